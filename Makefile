@@ -1,0 +1,29 @@
+# The two commands of the README.  Everything else is set-up they do on first use.
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed
+
+.PHONY: demo test derive notebooks clean
+
+$(STAMP): pyproject.toml constraints.txt
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -c constraints.txt -e '.[test,notebooks]'
+	touch $(STAMP)
+
+demo: $(STAMP)            ## the 1D verification study: table on stdout, figures in out/
+	$(PY) -m hydrolab.verify --out out
+
+test: $(STAMP)            ## unit tests, doctests and every notebook under nbval
+	$(PY) -m pytest -q
+
+derive: $(STAMP)          ## regenerate hydrolab/elements/_generated.py from the sympy derivation
+	$(PY) -m hydrolab.derive
+
+notebooks: $(STAMP)       ## re-execute the notebooks in place (stored outputs)
+	for nb in notebooks/*.ipynb; do \
+	  $(VENV)/bin/jupyter nbconvert --to notebook --execute --inplace "$$nb" || exit 1; done
+
+clean:
+	rm -rf $(VENV) out
