@@ -1,0 +1,132 @@
+"""Boundary conditions on named boundaries and the time functions that scale them.
+
+A time function is a callable of t (s).  Boundary values are SI: displacement (m),
+concentration increment (mol/m³), traction on the **total** stress σ·n (Pa), outward ion
+flux q̄ = J·n (mol/(m² s)).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+FIELDS = ("u", "c")
+
+
+@dataclass(frozen=True)
+class TimeFunction:
+    """A scalar function of time: use :func:`constant`, :func:`ramp`, :func:`step`, :func:`table`.
+
+    >>> f = ramp(2.0, duration=10.0)
+    >>> [float(f(t)) for t in (0.0, 5.0, 20.0)]
+    [0.0, 1.0, 2.0]
+    """
+
+    times: tuple
+    values: tuple
+    after_start: float | None = None   # step: the value for t > start (None: interpolate)
+
+    def __call__(self, t: float) -> float:
+        if self.after_start is not None:
+            return self.after_start if t > self.times[0] else self.values[0]
+        return float(np.interp(t, self.times, self.values))
+
+
+def _finite(name: str, value) -> float:
+    if not np.isfinite(value):
+        raise ValueError(f"{name} = {value!r} is out of range: allowed a finite number")
+    return float(value)
+
+
+def constant(value: float) -> TimeFunction:
+    """The same value at every time, t = 0 included."""
+    v = _finite("value", value)
+    return TimeFunction((0.0,), (v,))
+
+
+def ramp(value: float, duration: float, start: float = 0.0) -> TimeFunction:
+    """0 until ``start``, linear to ``value`` over ``duration`` (s), then held."""
+    if not (np.isfinite(duration) and duration > 0):
+        raise ValueError(f"duration = {duration!r} is out of range: allowed a finite number > 0")
+    return TimeFunction((float(start), float(start + duration)), (0.0, _finite("value", value)))
+
+
+def step(value: float, start: float = 0.0) -> TimeFunction:
+    """0 for t ≤ ``start`` and ``value`` after: a sudden load applied just after ``start``."""
+    return TimeFunction((float(start),), (0.0,), after_start=_finite("value", value))
+
+
+def table(times, values) -> TimeFunction:
+    """Piecewise-linear interpolation of (times, values); held constant outside."""
+    t = np.asarray(times, dtype=float)
+    v = np.asarray(values, dtype=float)
+    if t.ndim != 1 or t.shape != v.shape or t.size < 1:
+        raise ValueError(f"times, values: shapes {t.shape}, {v.shape} out of range: allowed two "
+                         "1D arrays of the same length >= 1")
+    if np.any(np.diff(t) <= 0) or not np.all(np.isfinite(t)) or not np.all(np.isfinite(v)):
+        raise ValueError(f"times = {t.tolist()} out of range: allowed finite, strictly increasing")
+    return TimeFunction(tuple(t), tuple(v))
+
+
+def as_time_function(value) -> TimeFunction:
+    """Numbers become :func:`constant`; time functions pass through."""
+    return value if isinstance(value, TimeFunction) else constant(value)
+
+
+@dataclass(frozen=True)
+class Dirichlet:
+    """Prescribed ``field`` ("u" or "c") on the nodes of ``boundary``."""
+
+    field: str
+    boundary: str
+    value: TimeFunction
+
+    def __post_init__(self):
+        if self.field not in FIELDS:
+            raise ValueError(f"field = {self.field!r} is out of range: allowed one of {FIELDS}")
+        object.__setattr__(self, "value", as_time_function(self.value))
+
+
+@dataclass(frozen=True)
+class Traction:
+    """Traction t̄ = σ·n on the total stress (Pa) at ``boundary``; Eq. (26)."""
+
+    boundary: str
+    value: TimeFunction
+
+    def __post_init__(self):
+        object.__setattr__(self, "value", as_time_function(self.value))
+
+
+@dataclass(frozen=True)
+class Flux:
+    """Outward ion flux q̄ = J·n (mol/(m² s)) at ``boundary``; Eq. (35) gives F_c = −∫ N q̄."""
+
+    boundary: str
+    value: TimeFunction
+
+    def __post_init__(self):
+        object.__setattr__(self, "value", as_time_function(self.value))
+
+
+@dataclass(frozen=True)
+class Piecewise:
+    """Piecewise-constant initial concentration: ``values[k]`` on [breaks[k-1], breaks[k]).
+
+    >>> p = Piecewise(breaks=(1.0,), values=(5.0, 0.0))
+    >>> p(np.array([0.5, 1.0, 2.0])).tolist()
+    [5.0, 0.0, 0.0]
+    """
+
+    breaks: tuple
+    values: tuple
+
+    def __post_init__(self):
+        if len(self.values) != len(self.breaks) + 1:
+            raise ValueError(f"values: {len(self.values)} given, out of range: allowed "
+                             f"len(breaks) + 1 = {len(self.breaks) + 1}")
+        if np.any(np.diff(self.breaks) <= 0):
+            raise ValueError(f"breaks = {self.breaks} out of range: allowed strictly increasing")
+
+    def __call__(self, x: np.ndarray) -> np.ndarray:
+        return np.asarray(self.values, dtype=float)[np.searchsorted(self.breaks, x, side="right")]

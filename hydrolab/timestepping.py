@@ -1,0 +1,161 @@
+"""Time stepping of C ẏ + K y = F (Eqs. (31)-(32)) as generators of ``(t, State)``.
+
+Schemes (``scheme=``):
+
+* ``"backward-euler"``, ``"crank-nicolson"``, ``"theta"`` (with ``theta=``): θ on the
+  conservation rows, equilibrium (31) enforced at t_{n+1} — the usual choice for this
+  differential-algebraic system.
+* ``"bdf2"``: variable-step BDF2, started by one backward-Euler step.
+* ``"paper-printed"``: Eq. (38) literally: θ on both rows, −X on the right and the printed
+  K_c = −∫ B_cᵀ D B_c.  Kept to show what it does (it is unstable: see ``04_fe_1d``).
+* ``"paper-corrected"``: Eq. (38) with θ on both rows but the signs derived in
+  ``03_weak_form`` (+X, K_c = +∫ B_cᵀ D B_c).
+
+The step matrix is factored once per distinct step size (and BDF2 step ratio) and reused.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Iterator
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from .problem import Problem
+from .system import System, assemble_system
+
+SCHEMES = ("backward-euler", "crank-nicolson", "theta", "bdf2", "paper-printed",
+           "paper-corrected")
+
+
+@dataclass(frozen=True)
+class State:
+    """Nodal displacement u (m) and concentration increment c (mol/m³), each (n_nodes,)."""
+
+    u: np.ndarray
+    c: np.ndarray
+
+    @property
+    def y(self) -> np.ndarray:
+        return np.concatenate([self.u, self.c])
+
+
+class _Blocks:
+    """The row blocks of the system, (n, 2n) each, built once."""
+
+    def __init__(self, s: System, k_sign: float = 1.0):
+        zero = sp.csr_matrix((s.n, s.n))
+        c0 = s.problem.material.c0
+        self.equilibrium = sp.hstack([s.K_s, s.coupling * s.M]).tocsr()
+        self.capacity = sp.hstack([c0 * s.M.T, s.X]).tocsr()
+        self.capacity_printed = sp.hstack([c0 * s.M.T, -s.X]).tocsr()
+        self.diffusion = sp.hstack([zero, k_sign * s.K_c]).tocsr()
+
+
+class _DirichletSolver:
+    """Solves A y = b with y[fixed] = g by elimination; factors each distinct A once."""
+
+    def __init__(self, n_total: int, fixed: np.ndarray):
+        self.fixed = fixed
+        self.free = np.setdiff1d(np.arange(n_total), fixed)
+        self._factors: dict = {}
+        self.n_factorizations = 0
+
+    def solve(self, key, build, rhs: np.ndarray, g: np.ndarray) -> np.ndarray:
+        if key not in self._factors:
+            a = build().tocsr()
+            a_ff = a[self.free][:, self.free].tocsc()
+            self._factors[key] = (spla.splu(a_ff), a[self.free][:, self.fixed])
+            self.n_factorizations += 1
+        lu, a_fd = self._factors[key]
+        y = np.empty(rhs.size)
+        y[self.fixed] = g
+        y[self.free] = lu.solve(rhs[self.free] - a_fd @ g)
+        return y
+
+
+def initial_state(system: System, t0: float = 0.0) -> State:
+    """c from the problem's initial concentration (Dirichlet values at t0 imposed) and the
+    displacement in equilibrium with it, K_s u = F_s(t0) − χ RT M c (Eq. (31))."""
+    n = system.n
+    c = system.problem.initial_concentration()
+    fixed, g = system.fixed(), system.fixed_values(t0)
+    c[fixed[fixed >= n] - n] = g[fixed >= n]
+    f_s, _ = system.loads(t0)
+    solver = _DirichletSolver(n, fixed[fixed < n])
+    u = solver.solve("u", lambda: system.K_s, f_s - system.coupling * (system.M @ c), g[fixed < n])
+    return State(u, c)
+
+
+def _check_times(times) -> np.ndarray:
+    t = np.asarray(times, dtype=float)
+    if t.ndim != 1 or t.size < 2 or not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
+        raise ValueError(f"times (shape {t.shape}) out of range: allowed a 1D array of >= 2 "
+                         "finite, strictly increasing times (s)")
+    return t
+
+
+def _theta_for(scheme: str, theta) -> tuple[float, float]:
+    """(θ on the equilibrium rows, θ on the conservation rows)."""
+    if scheme not in SCHEMES:
+        raise ValueError(f"scheme = {scheme!r} is out of range: allowed one of {SCHEMES}")
+    fixed = {"backward-euler": 1.0, "crank-nicolson": 0.5, "bdf2": 1.0}
+    if scheme in fixed:
+        return 1.0, fixed[scheme]
+    theta = 0.5 if theta is None else theta
+    low_ok = theta > 0 if scheme.startswith("paper") else theta >= 0
+    if not (np.isfinite(theta) and low_ok and theta <= 1):
+        allowed = "0 < theta <= 1" if scheme.startswith("paper") else "0 <= theta <= 1"
+        raise ValueError(f"theta = {theta!r} is out of range: allowed {allowed}")
+    return (theta if scheme.startswith("paper") else 1.0), theta
+
+
+def integrate(problem: Problem, times, scheme: str = "backward-euler", theta: float | None = None,
+              capacity: str = "consistent") -> Iterator[tuple[float, State]]:
+    """Yield ``(t, State)`` at each of ``times`` (s), the first being the initial state.
+
+    >>> from hydrolab.problem import layer
+    >>> run = integrate(layer(c_b=10.0, n_el=4), [0.0, 1e3, 2e3])
+    >>> [round(t) for t, _ in run]
+    [0, 1000, 2000]
+    """
+    t = _check_times(times)
+    th_u, th_c = _theta_for(scheme, theta)
+    system = assemble_system(problem, capacity)
+    blocks = _Blocks(system, k_sign=-1.0 if scheme == "paper-printed" else 1.0)
+    solver = _DirichletSolver(2 * system.n, system.fixed())
+    state = initial_state(system, t[0])
+    yield t[0], state
+    y, y_prev = state.y, None
+    for k in range(1, t.size):
+        dt = t[k] - t[k - 1]
+        if scheme == "bdf2" and y_prev is not None:
+            y_new = _bdf2_step(system, blocks, solver, t[k], dt, t[k - 1] - t[k - 2], y, y_prev)
+        else:
+            y_new = _theta_step(system, blocks, solver, t[k - 1], dt, y, th_u, th_c,
+                                printed=scheme == "paper-printed")
+        y_prev, y = y, y_new
+        yield t[k], State(y[:system.n].copy(), y[system.n:].copy())
+
+
+def _theta_step(s, b, solver, t0, dt, y0, th_u, th_c, printed=False):
+    """One θ step; th_u = 1 enforces equilibrium at t0 + dt."""
+    fs0, fc0 = s.loads(t0)
+    fs1, fc1 = s.loads(t0 + dt)
+    cap_rhs = b.capacity_printed if printed else b.capacity
+    rhs_u = -(1 - th_u) * (b.equilibrium @ y0) + th_u * fs1 + (1 - th_u) * fs0
+    rhs_c = cap_rhs @ y0 - (1 - th_c) * dt * (b.diffusion @ y0) + dt * (th_c * fc1 + (1 - th_c) * fc0)
+    build = lambda: sp.vstack([th_u * b.equilibrium, b.capacity + th_c * dt * b.diffusion])
+    return solver.solve(("theta", th_u, th_c, dt), build, np.concatenate([rhs_u, rhs_c]),
+                        s.fixed_values(t0 + dt))
+
+
+def _bdf2_step(s, b, solver, t1, dt, dt_prev, y0, y_prev):
+    """Variable-step BDF2: ẏ ≈ (a0 y1 − a1 y0 + a2 y_prev)/dt with ω = dt/dt_prev."""
+    w = dt / dt_prev
+    a0, a1, a2 = (1 + 2 * w) / (1 + w), 1 + w, w**2 / (1 + w)
+    fs1, fc1 = s.loads(t1)
+    rhs_c = b.capacity @ (a1 * y0 - a2 * y_prev) + dt * fc1
+    build = lambda: sp.vstack([b.equilibrium, a0 * b.capacity + dt * b.diffusion])
+    return solver.solve(("bdf2", dt, w), build, np.concatenate([fs1, rhs_c]), s.fixed_values(t1))
