@@ -65,13 +65,16 @@ class _DirichletSolver:
     def solve(self, key, build, rhs: np.ndarray, g: np.ndarray) -> np.ndarray:
         if key not in self._factors:
             a = build().tocsr()
-            a_ff = a[self.free][:, self.free].tocsc()
-            self._factors[key] = (spla.splu(a_ff), a[self.free][:, self.fixed])
+            a_ff = a[self.free][:, self.free]
+            d = np.abs(a_ff.diagonal())
+            scale = 1.0 / np.sqrt(np.where(d > 0, d, 1.0))   # Jacobi scaling: u and c rows
+            a_ss = (sp.diags(scale) @ a_ff @ sp.diags(scale)).tocsc()   # of one size
+            self._factors[key] = (spla.splu(a_ss), scale, a[self.free][:, self.fixed])
             self.n_factorizations += 1
-        lu, a_fd = self._factors[key]
+        lu, scale, a_fd = self._factors[key]
         y = np.empty(rhs.size)
         y[self.fixed] = g
-        y[self.free] = lu.solve(rhs[self.free] - a_fd @ g)
+        y[self.free] = scale * lu.solve(scale * (rhs[self.free] - a_fd @ g))
         return y
 
 
@@ -134,15 +137,20 @@ def integrate(problem: Problem, times, scheme: str = "backward-euler", theta: fl
             y_new = _bdf2_step(system, blocks, solver, t[k], dt, t[k - 1] - t[k - 2], y, y_prev)
         else:
             y_new = _theta_step(system, blocks, solver, t[k - 1], dt, y, th_u, th_c,
+                                literal=scheme.startswith("paper"),
                                 printed=scheme == "paper-printed")
         y_prev, y = y, y_new
         yield t[k], State(y[:system.n].copy(), y[system.n:].copy())
 
 
-def _theta_step(s, b, solver, t0, dt, y0, th_u, th_c, printed=False):
-    """One θ step; th_u = 1 enforces equilibrium at t0 + dt."""
-    fs0, fc0 = s.loads(t0)
+def _theta_step(s, b, solver, t0, dt, y0, th_u, th_c, literal=False, printed=False):
+    """One θ step; th_u = 1 enforces equilibrium at t0 + dt.
+
+    ``literal``: the load vector of (38), {F_s; Δt F_c} at t_{n+1}, not θ-weighted.
+    ``printed``: −X on the right of the conservation rows, as printed in (38).
+    """
     fs1, fc1 = s.loads(t0 + dt)
+    fs0, fc0 = (fs1, fc1) if literal else s.loads(t0)   # literal: θ F1 + (1 − θ) F1 = F1
     cap_rhs = b.capacity_printed if printed else b.capacity
     rhs_u = -(1 - th_u) * (b.equilibrium @ y0) + th_u * fs1 + (1 - th_u) * fs0
     rhs_c = cap_rhs @ y0 - (1 - th_c) * dt * (b.diffusion @ y0) + dt * (th_c * fc1 + (1 - th_c) * fc0)

@@ -1,0 +1,55 @@
+"""Figures of the 1D verification study, written atomically under an output folder."""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from . import analytic, plot  # noqa: E402
+from .material import Material  # noqa: E402
+from .problem import layer  # noqa: E402
+from .timestepping import integrate  # noqa: E402
+from .verify import C_LOAD, LENGTH, THEORY_SPACE, THEORY_TIME, spatial_study, time_study  # noqa: E402
+
+
+def _save(fig, path: Path) -> Path:
+    fig.tight_layout()
+    tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
+    fig.savefig(tmp, dpi=90)
+    plt.close(fig)
+    os.replace(tmp, path)
+    return path
+
+
+def write_verification_figures(out: str | os.PathLike) -> list[Path]:
+    """Profiles against the exact series, and the convergence plots; returns the paths."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    m = Material()
+    p = layer(m, LENGTH, 16, "line2", c_b=C_LOAD)
+    scale = LENGTH**2 / m.effective_diffusivity()
+    keep = scale * np.array([0.01, 0.05, 0.2, 1.0])
+    times = np.union1d(np.linspace(0, keep[-1], 401), keep)
+    states = {t: s for t, s in integrate(p, times, "backward-euler") if np.isin(t, keep)}
+    x = p.mesh.nodes[:, 0]
+    numeric = np.column_stack([states[t].c for t in keep])
+    exact, _ = analytic.concentration_load(x, keep, m, LENGTH, C_LOAD)
+    fig, ax = plt.subplots(figsize=(5, 3.2))
+    plot.profiles(ax, x, numeric, exact, keep)
+    ax.set_title("concentration load, 16 linear elements, backward Euler")
+    paths = [_save(fig, out / "profiles_1d.png")]
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.4))
+    for el in THEORY_SPACE:
+        s = spatial_study(el)
+        plot.convergence(a1, s["h"], s["err_c"], s["rate_c"], f"{el} c")
+        plot.convergence(a1, s["h"], s["err_u"], s["rate_u"], f"{el} u")
+    for sch in THEORY_TIME:
+        s = time_study(sch)
+        plot.convergence(a2, s["dt"], s["err_c"], s["rate_c"], sch, xlabel="Δt (s)")
+    paths.append(_save(fig, out / "convergence_1d.png"))
+    return paths

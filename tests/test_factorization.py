@@ -1,0 +1,33 @@
+"""The step matrix is factored once per distinct step size and reused."""
+import numpy as np
+import pytest
+
+import hydrolab.timestepping as ts
+from hydrolab.problem import layer
+
+
+@pytest.fixture
+def count_splu(monkeypatch):
+    calls = []
+    real = ts.spla.splu
+
+    def counting(a, *args, **kw):
+        calls.append(a.shape)
+        return real(a, *args, **kw)
+    monkeypatch.setattr(ts.spla, "splu", counting)
+    return calls
+
+
+@pytest.mark.parametrize("scheme, expected", [("backward-euler", 1), ("crank-nicolson", 1),
+                                              ("bdf2", 2)])      # BDF2: its BE start + itself
+def test_one_factorization_for_constant_steps(count_splu, scheme, expected):
+    list(ts.integrate(layer(c_b=1.0), np.linspace(0, 100.0, 101), scheme))
+    n_nodes = 17
+    steps = [s for s in count_splu if s[0] > n_nodes]          # leave out the initial u solve
+    assert len(steps) == expected
+
+
+def test_repeated_step_sizes_reuse_their_factors(count_splu):
+    times = np.cumsum([0.0] + [1.0, 2.0] * 20)                  # two sizes, alternating
+    list(ts.integrate(layer(c_b=1.0), times, "backward-euler"))
+    assert len([s for s in count_splu if s[0] > 17]) == 2

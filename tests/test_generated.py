@@ -1,0 +1,17 @@
+import subprocess
+import sys
+from pathlib import Path
+
+from hydrolab.derive import codegen
+
+
+def test_generated_kernels_match_the_sympy_derivation():
+    """Drift test: regenerating in memory gives the committed file byte for byte."""
+    assert Path(codegen.TARGET).read_text() == codegen.render()
+
+
+def test_runtime_does_not_import_sympy():
+    code = ("import sys, hydrolab, hydrolab.timestepping, hydrolab.verify, hydrolab.post, "
+            "hydrolab.analytic; print('sympy' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"

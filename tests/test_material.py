@@ -1,0 +1,53 @@
+import math
+
+import pytest
+
+from hydrolab import Material
+from hydrolab.problem import layer
+
+
+def test_table1_defaults_and_derived_moduli():
+    m = Material()
+    E, nu = 1.08e6, 0.1
+    assert m.lam == pytest.approx(E * nu / ((1 + nu) * (1 - 2 * nu)), rel=1e-15)
+    assert m.mu == pytest.approx(E / (2 * (1 + nu)), rel=1e-15)
+    assert m.oedometric == pytest.approx(E * (1 - nu) / ((1 + nu) * (1 - 2 * nu)), rel=1e-14)
+    assert m.RTc0 == pytest.approx(8.314 * 298 * 159, rel=1e-15)
+    # MODEL.md: RT c0 ≈ 0.394 MPa, rounded to the digits given there
+    assert abs(m.RTc0 / 1e6 - 0.394) < 5e-4
+
+
+def test_default_convention_swells():
+    assert Material().convention == "swelling" and Material().chi == -1.0
+
+
+@pytest.mark.parametrize("conv, sign", [("swelling", -1), ("printed", +1)])
+def test_effective_diffusivity(conv, sign):
+    m = Material(convention=conv)
+    s = 1 - sign * m.RTc0 / m.oedometric
+    assert m.effective_diffusivity() == pytest.approx(m.D / s, rel=1e-15)
+
+
+@pytest.mark.parametrize("name, value, allowed", [
+    ("E", 0.0, "> 0"), ("E", -1.0, "> 0"), ("D", 0.0, "> 0"), ("c0", -5.0, "> 0"),
+    ("T", 0.0, "> 0"), ("E", math.nan, "> 0"), ("nu", 0.5, "-1 < nu < 0.5"),
+    ("nu", -1.0, "-1 < nu < 0.5"), ("nu", math.nan, "-1 < nu < 0.5"),
+    ("convention", "other", "printed"),
+])
+def test_invalid_values_are_refused_with_name_value_and_range(name, value, allowed):
+    with pytest.raises(ValueError) as err:
+        Material(**{name: value})
+    msg = str(err.value)
+    assert msg.startswith(f"{name} = ") and repr(value) in msg and allowed in msg
+
+
+def test_printed_convention_refused_past_its_bound():
+    # RT c0 > λ + 2μ: c0 chosen 10 % past the bound
+    m0 = Material(convention="printed")
+    c0 = 1.1 * m0.oedometric / m0.RT
+    bad = Material(convention="printed", c0=c0)
+    with pytest.raises(ValueError, match="ill-posed.*RT\\*c0"):
+        bad.effective_diffusivity()
+    with pytest.raises(ValueError, match="ill-posed"):
+        layer(bad, c_b=1.0)                 # refused before any assembly
+    Material(convention="swelling", c0=c0).effective_diffusivity()   # the other convention is fine
