@@ -1,0 +1,18 @@
+# conda / Binder: the same packages as `make test`, then the package itself with pip.
+name: hydrolab
+channels:
+  - conda-forge
+dependencies:
+  - python=3.11
+  - numpy=2.4
+  - scipy=1.17
+  - sympy=1.14
+  - matplotlib=3.11
+  - pytest
+  - nbval
+  - ipykernel
+  - nbconvert
+  - nbformat
+  - pip
+  - pip:
+      - -e .
