@@ -6,6 +6,7 @@ so its c0 = 0.159 kmol/m³ is 159 mol/m³ here.
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass
 
 #: Names of the two sign conventions of the chemical term in the stress.
@@ -21,9 +22,12 @@ def _require(name: str, value: float, ok: bool, allowed: str) -> None:
         raise ValueError(f"{name} = {value!r} is out of range: allowed {allowed}")
 
 
+def _real(value) -> bool:
+    return isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(value)
+
+
 def _positive(name: str, value: float) -> None:
-    _require(name, value, isinstance(value, (int, float)) and math.isfinite(value) and value > 0,
-             "a finite number > 0")
+    _require(name, value, _real(value) and value > 0, "a finite number > 0")
 
 
 @dataclass(frozen=True)
@@ -59,8 +63,7 @@ class Material:
         for name in ("E", "D", "c0", "T", "R"):
             _positive(name, getattr(self, name))
         nu = self.nu
-        _require("nu", nu, isinstance(nu, (int, float)) and math.isfinite(nu) and -1.0 < nu < 0.5,
-                 "-1 < nu < 0.5")
+        _require("nu", nu, _real(nu) and -1.0 < nu < 0.5, "-1 < nu < 0.5")
         _require("convention", self.convention, self.convention in CONVENTIONS,
                  f"one of {sorted(CONVENTIONS)}")
 
@@ -80,8 +83,18 @@ class Material:
         return self.lam + 2 * self.mu
 
     @property
+    def plane_strain_bulk(self) -> float:
+        """λ + μ (Pa): the modulus a plane-strain plate free in its plane leaves."""
+        return self.lam + self.mu
+
+    @property
+    def bulk(self) -> float:
+        """Bulk modulus K = λ + 2μ/3 (Pa): the modulus a body free in all directions leaves."""
+        return self.lam + 2 * self.mu / 3
+
+    @property
     def RT(self) -> float:
-        """RT (J/mol), the chemo-mechanical coupling coefficient H of Eq. (14)."""
+        """RT (J/mol); the coupling coefficient of Eq. (14) is H = χ RT."""
         return self.R * self.T
 
     @property
@@ -101,10 +114,12 @@ class Material:
         """
         return 1.0 - self.chi * self.RTc0 / modulus
 
-    def effective_diffusivity(self, modulus: float | None = None) -> float:
-        """D / S (m²/s); ``modulus`` defaults to λ + 2μ (uniaxial strain)."""
-        modulus = self.oedometric if modulus is None else modulus
-        self.check_well_posed(modulus)
+    def effective_diffusivity(self, modulus: float | None = None, scene: str | None = None) -> float:
+        """D / S (m²/s); ``modulus`` defaults to λ + 2μ (uniaxial strain); ``scene`` names it
+        in the error message."""
+        if modulus is None:
+            modulus, scene = self.oedometric, "uniaxial strain (λ+2μ)"
+        self.check_well_posed(modulus, scene or "given modulus")
         return self.D / self.storage(modulus)
 
     def check_well_posed(self, modulus: float, scene: str = "uniaxial strain (λ+2μ)") -> None:

@@ -15,11 +15,22 @@ class Mesh:
     nodes : (n_nodes, dim) coordinates in m.
     cells : (n_el, nen) zero-based node indices, in the element's local node order.
     boundaries : name -> array of node indices.
+    facets : name -> (n_f, nfn) node indices of the boundary's edges (2D meshes), each in
+        the edge element's order (end, end[, middle]).
+    element : name of the element the cells are made for ("line2", "q4", "t6", ...).
+    regions : name -> array of cell indices (e.g. gmsh physical surfaces).
     """
 
     nodes: np.ndarray
     cells: np.ndarray
     boundaries: dict = field(default_factory=dict)
+    facets: dict = field(default_factory=dict)
+    element: str = ""
+    regions: dict = field(default_factory=dict)
+
+    @property
+    def dim(self) -> int:
+        return self.nodes.shape[1]
 
     @property
     def n_nodes(self) -> int:
@@ -50,4 +61,5 @@ def line(length: float, n_el: int, order: int = 1) -> Mesh:
     first = order * np.arange(n_el)
     ends = np.column_stack([first, first + order])
     cells = ends if order == 1 else np.column_stack([ends, first + 1])
-    return Mesh(x[:, None], cells, {"left": np.array([0]), "right": np.array([n_nodes - 1])})
+    return Mesh(x[:, None], cells, {"left": np.array([0]), "right": np.array([n_nodes - 1])},
+                element="line2" if order == 1 else "line3")

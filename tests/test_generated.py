@@ -6,8 +6,9 @@ from hydrolab.derive import codegen
 
 
 def test_generated_kernels_match_the_sympy_derivation():
-    """Drift test: regenerating in memory gives the committed file byte for byte."""
+    """Drift test: regenerating in memory gives the committed files byte for byte."""
     assert Path(codegen.TARGET).read_text() == codegen.render()
+    assert Path(codegen.TARGET_PLANE).read_text() == codegen.render_plane()
 
 
 def test_runtime_does_not_import_sympy():

@@ -2,4 +2,5 @@
 from .codegen import write
 
 if __name__ == "__main__":
-    print(f"wrote {write()}")
+    for path in write():
+        print(f"wrote {path}")

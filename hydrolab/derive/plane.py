@@ -1,0 +1,99 @@
+"""2D reference elements (Q4, Q9, T3, T6) and plane-strain/plane-stress elasticity, with sympy.
+
+Quadrilaterals live on ξ, η ∈ [−1, 1]², triangles on {ξ, η ≥ 0, ξ + η ≤ 1}.  Node orders are
+those of gmsh and VTK (corners counter-clockwise, then edge midpoints, then the centre), so
+meshes read through meshio need no reordering.
+
+The element matrices of Eqs. (33)-(34) are integrals over the physical element of
+products of N, ∇N and the elasticity matrix C; :func:`rectangle_integrals` gives them in
+closed form for an a × b rectangle (the tests compare the numeric kernels with it).
+"""
+from __future__ import annotations
+
+import sympy as sp
+
+xi, eta = sp.symbols("xi eta", real=True)
+E, nu = sp.symbols("E nu", positive=True)
+
+NODES = {
+    "q4": [(-1, -1), (1, -1), (1, 1), (-1, 1)],
+    "q9": [(-1, -1), (1, -1), (1, 1), (-1, 1), (0, -1), (1, 0), (0, 1), (-1, 0), (0, 0)],
+    "t3": [(0, 0), (1, 0), (0, 1)],
+    "t6": [(0, 0), (1, 0), (0, 1), (sp.Rational(1, 2), 0), (sp.Rational(1, 2), sp.Rational(1, 2)),
+           (0, sp.Rational(1, 2))],
+}
+#: reference shape of each element: "quad" or "triangle"
+SHAPES = {"q4": "quad", "q9": "quad", "t3": "triangle", "t6": "triangle"}
+#: local node indices of each edge (end, end[, middle]), counter-clockwise
+EDGES = {
+    "q4": [(0, 1), (1, 2), (2, 3), (3, 0)],
+    "q9": [(0, 1, 4), (1, 2, 5), (2, 3, 6), (3, 0, 7)],
+    "t3": [(0, 1), (1, 2), (2, 0)],
+    "t6": [(0, 1, 3), (1, 2, 4), (2, 0, 5)],
+}
+
+
+def _lagrange_1d(s, nodes, i):
+    expr = sp.Integer(1)
+    for j, sj in enumerate(nodes):
+        if j != i:
+            expr *= (s - sj) / (nodes[i] - sj)
+    return expr
+
+
+def _quad(name):
+    order = 1 if name == "q4" else 2
+    line_nodes = [-1, 1] if order == 1 else [-1, 0, 1]
+    out = []
+    for (a, b) in NODES[name]:
+        i, j = line_nodes.index(a), line_nodes.index(b)
+        out.append(sp.expand(_lagrange_1d(xi, line_nodes, i) * _lagrange_1d(eta, line_nodes, j)))
+    return out
+
+
+def _triangle(name):
+    l1, l2, l3 = 1 - xi - eta, xi, eta
+    if name == "t3":
+        return [sp.expand(v) for v in (l1, l2, l3)]
+    corners = [l * (2 * l - 1) for l in (l1, l2, l3)]
+    mids = [4 * l1 * l2, 4 * l2 * l3, 4 * l3 * l1]
+    return [sp.expand(v) for v in corners + mids]
+
+
+def shape_functions(name: str) -> list[sp.Expr]:
+    """N_a(ξ, η), a = 0..nen-1, in the node order of :data:`NODES`."""
+    return _quad(name) if SHAPES[name] == "quad" else _triangle(name)
+
+
+def elasticity_matrix(plane: str = "strain") -> sp.Matrix:
+    """Voigt matrix C (σ_xx, σ_yy, σ_xy) = C (ε_xx, ε_yy, 2ε_xy) in E, ν.
+
+    Plane stress is σ_zz = 0 with the in-plane law condensed; see ``05_fe_2d``.
+    """
+    lam = E * nu / ((1 + nu) * (1 - 2 * nu))
+    mu = E / (2 * (1 + nu))
+    if plane == "stress":
+        lam = sp.simplify(2 * lam * mu / (lam + 2 * mu))
+    return sp.Matrix([[lam + 2 * mu, lam, 0], [lam, lam + 2 * mu, 0], [0, 0, mu]]).applyfunc(sp.simplify)
+
+
+def rectangle_integrals(name: str, a, b, plane: str = "strain") -> dict[str, sp.Matrix]:
+    """Exact element integrals on the rectangle [0, a] × [0, b] (quadrilaterals only).
+
+    Keys: ``stiffness`` ∫ ∇N·∇N (for K_c/D), ``mass`` ∫ N Nᵀ (X), ``coupling`` ∫ B_vᵀ N (M,
+    rows interleaved u_x, u_y per node), ``elastic`` ∫ B_uᵀ C B_u (K_s).
+    """
+    n = sp.Matrix(shape_functions(name))
+    jac = a * b / 4
+    dx = n.diff(xi) * 2 / a
+    dy = n.diff(eta) * 2 / b
+    nen = len(n)
+    b_v = sp.Matrix(1, 2 * nen, lambda _, k: dx[k // 2] if k % 2 == 0 else dy[k // 2])
+    b_u = sp.zeros(3, 2 * nen)
+    for k in range(nen):
+        b_u[0, 2 * k], b_u[1, 2 * k + 1] = dx[k], dy[k]
+        b_u[2, 2 * k], b_u[2, 2 * k + 1] = dy[k], dx[k]
+    integ = lambda m: m.applyfunc(
+        lambda e: sp.simplify(sp.integrate(sp.expand(e * jac), (xi, -1, 1), (eta, -1, 1))))
+    return {"stiffness": integ(dx * dx.T + dy * dy.T), "mass": integ(n * n.T),
+            "coupling": integ(b_v.T * n.T), "elastic": integ(b_u.T * elasticity_matrix(plane) * b_u)}
