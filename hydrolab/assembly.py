@@ -14,10 +14,17 @@ def assemble(cells: np.ndarray, element_matrices: np.ndarray, n_dofs: int) -> sp
     >>> assemble(np.array([[0, 1], [1, 2]]), k, 3).toarray().tolist()
     [[1.0, -1.0, 0.0], [-1.0, 2.0, -1.0], [0.0, -1.0, 1.0]]
     """
-    nen = cells.shape[1]
-    rows = np.repeat(cells, nen, axis=1).ravel()
-    cols = np.tile(cells, (1, nen)).ravel()
-    return sp.coo_matrix((element_matrices.ravel(), (rows, cols)), shape=(n_dofs, n_dofs)).tocsr()
+    return assemble_rect(cells, cells, element_matrices, (n_dofs, n_dofs))
+
+
+def assemble_rect(row_dofs: np.ndarray, col_dofs: np.ndarray, element_matrices: np.ndarray,
+                  shape: tuple[int, int]) -> sp.csr_matrix:
+    """Sum rectangular element matrices (n_el, r, s) with row map (n_el, r) and column map
+    (n_el, s) into a CSR matrix of ``shape``."""
+    r, s = row_dofs.shape[1], col_dofs.shape[1]
+    rows = np.repeat(row_dofs, s, axis=1).ravel()
+    cols = np.tile(col_dofs, (1, r)).ravel()
+    return sp.coo_matrix((element_matrices.ravel(), (rows, cols)), shape=shape).tocsr()
 
 
 def lump(matrix: sp.spmatrix) -> sp.csr_matrix:

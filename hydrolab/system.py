@@ -34,6 +34,20 @@ class System:
     def n(self) -> int:
         return self.problem.mesh.n_nodes
 
+    n_u = n_c = n
+
+    @property
+    def u_shape(self) -> tuple:
+        return (self.n,)
+
+    @property
+    def storage_coupling(self) -> float:
+        """c0 (mol/m³): the factor of Mᵀ in (32)."""
+        return self.problem.material.c0
+
+    def initial_c(self) -> np.ndarray:
+        return self.problem.initial_concentration()
+
     @property
     def coupling(self) -> float:
         """χ RT (J/mol): the factor of M in (31)."""
@@ -63,8 +77,12 @@ class System:
                                for d in self.problem.dirichlet])
 
 
-def assemble_system(problem: Problem, capacity: str = "consistent") -> System:
-    """Assemble K_s, K_c, M, X (Eqs. (33)-(34)) for all elements at once."""
+def assemble_system(problem, capacity: str = "consistent"):
+    """Assemble K_s, K_c, M, X (Eqs. (33)-(34)) for all elements at once; a 2D problem
+    (:class:`~hydrolab.plate.PlateProblem`) gives a :class:`~hydrolab.plate.PlateSystem`."""
+    if problem.mesh.dim == 2:
+        from .plate import assemble_plate
+        return assemble_plate(problem, capacity)
     if capacity not in CAPACITIES:
         raise ValueError(f"capacity = {capacity!r} is out of range: allowed one of {CAPACITIES}")
     mesh, el, mat = problem.mesh, problem.element, problem.material

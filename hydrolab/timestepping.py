@@ -7,11 +7,15 @@ Schemes (``scheme=``):
   differential-algebraic system.
 * ``"bdf2"``: variable-step BDF2, started by one backward-Euler step.
 * ``"paper-printed"``: Eq. (38) literally: θ on both rows, −X on the right and the printed
-  K_c = −∫ B_cᵀ D B_c.  Kept to show what it does (it is unstable: see ``04_fe_1d``).
+  K_c = −∫ B_cᵀ D B_c, load vector at t_{n+1}.  Kept to show what it does (it is unstable:
+  see ``04_fe_1d``).  The coupling sign is the material's: use
+  ``Material(convention="printed")`` for the +RT M printed in (38).
 * ``"paper-corrected"``: Eq. (38) with θ on both rows but the signs derived in
   ``03_weak_form`` (+X, K_c = +∫ B_cᵀ D B_c).
 
-The step matrix is factored once per distinct step size (and BDF2 step ratio) and reused.
+The step matrix is factored once per distinct step size (and BDF2 step ratio) and reused;
+a step size within 1e-12 (relative) of one already seen counts as that one (``np.linspace``
+grids differ in the last bits), and the step then uses the size seen first.  The same code serves 1D and 2D systems.
 """
 from __future__ import annotations
 
@@ -22,8 +26,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from .problem import Problem
-from .system import System, assemble_system
+from .system import assemble_system
 
 SCHEMES = ("backward-euler", "crank-nicolson", "theta", "bdf2", "paper-printed",
            "paper-corrected")
@@ -31,25 +34,25 @@ SCHEMES = ("backward-euler", "crank-nicolson", "theta", "bdf2", "paper-printed",
 
 @dataclass(frozen=True)
 class State:
-    """Nodal displacement u (m) and concentration increment c (mol/m³), each (n_nodes,)."""
+    """Nodal displacement u (m), (n_nodes,) in 1D or (n_nodes, 2) in 2D, and concentration
+    increment c (mol/m³), (n_nodes,)."""
 
     u: np.ndarray
     c: np.ndarray
 
     @property
     def y(self) -> np.ndarray:
-        return np.concatenate([self.u, self.c])
+        return np.concatenate([self.u.ravel(), self.c])
 
 
 class _Blocks:
     """The row blocks of the system, (n, 2n) each, built once."""
 
-    def __init__(self, s: System, k_sign: float = 1.0):
-        zero = sp.csr_matrix((s.n, s.n))
-        c0 = s.problem.material.c0
+    def __init__(self, s, k_sign: float = 1.0):
+        zero = sp.csr_matrix((s.n_c, s.n_u))
         self.equilibrium = sp.hstack([s.K_s, s.coupling * s.M]).tocsr()
-        self.capacity = sp.hstack([c0 * s.M.T, s.X]).tocsr()
-        self.capacity_printed = sp.hstack([c0 * s.M.T, -s.X]).tocsr()
+        self.capacity = sp.hstack([s.storage_coupling * s.M.T, s.X]).tocsr()
+        self.capacity_printed = sp.hstack([s.storage_coupling * s.M.T, -s.X]).tocsr()
         self.diffusion = sp.hstack([zero, k_sign * s.K_c]).tocsr()
 
 
@@ -60,7 +63,16 @@ class _DirichletSolver:
         self.fixed = fixed
         self.free = np.setdiff1d(np.arange(n_total), fixed)
         self._factors: dict = {}
+        self._sizes: list[float] = []
         self.n_factorizations = 0
+
+    def canonical(self, dt: float) -> float:
+        """The first step size seen within 1e-12 (relative) of ``dt``, or ``dt`` itself."""
+        for known in self._sizes:
+            if abs(dt - known) <= 1e-12 * known:
+                return known
+        self._sizes.append(dt)
+        return dt
 
     def solve(self, key, build, rhs: np.ndarray, g: np.ndarray) -> np.ndarray:
         if key not in self._factors:
@@ -78,17 +90,17 @@ class _DirichletSolver:
         return y
 
 
-def initial_state(system: System, t0: float = 0.0) -> State:
+def initial_state(system, t0: float = 0.0) -> State:
     """c from the problem's initial concentration (Dirichlet values at t0 imposed) and the
     displacement in equilibrium with it, K_s u = F_s(t0) − χ RT M c (Eq. (31))."""
-    n = system.n
-    c = system.problem.initial_concentration()
+    n = system.n_u
+    c = system.initial_c()
     fixed, g = system.fixed(), system.fixed_values(t0)
     c[fixed[fixed >= n] - n] = g[fixed >= n]
     f_s, _ = system.loads(t0)
     solver = _DirichletSolver(n, fixed[fixed < n])
     u = solver.solve("u", lambda: system.K_s, f_s - system.coupling * (system.M @ c), g[fixed < n])
-    return State(u, c)
+    return State(u.reshape(system.u_shape), c)
 
 
 def _check_times(times) -> np.ndarray:
@@ -114,7 +126,7 @@ def _theta_for(scheme: str, theta) -> tuple[float, float]:
     return (theta if scheme.startswith("paper") else 1.0), theta
 
 
-def integrate(problem: Problem, times, scheme: str = "backward-euler", theta: float | None = None,
+def integrate(problem, times, scheme: str = "backward-euler", theta: float | None = None,
               capacity: str = "consistent") -> Iterator[tuple[float, State]]:
     """Yield ``(t, State)`` at each of ``times`` (s), the first being the initial state.
 
@@ -127,20 +139,23 @@ def integrate(problem: Problem, times, scheme: str = "backward-euler", theta: fl
     th_u, th_c = _theta_for(scheme, theta)
     system = assemble_system(problem, capacity)
     blocks = _Blocks(system, k_sign=-1.0 if scheme == "paper-printed" else 1.0)
-    solver = _DirichletSolver(2 * system.n, system.fixed())
+    solver = _DirichletSolver(system.n_u + system.n_c, system.fixed())
+    n_u = system.n_u
     state = initial_state(system, t[0])
     yield t[0], state
     y, y_prev = state.y, None
     for k in range(1, t.size):
-        dt = t[k] - t[k - 1]
+        dt = solver.canonical(t[k] - t[k - 1])
         if scheme == "bdf2" and y_prev is not None:
-            y_new = _bdf2_step(system, blocks, solver, t[k], dt, t[k - 1] - t[k - 2], y, y_prev)
+            dt_prev = solver.canonical(t[k - 1] - t[k - 2])
+            y_new = _bdf2_step(system, blocks, solver, t[k], dt, dt_prev, y, y_prev)
         else:
             y_new = _theta_step(system, blocks, solver, t[k - 1], dt, y, th_u, th_c,
                                 literal=scheme.startswith("paper"),
                                 printed=scheme == "paper-printed")
         y_prev, y = y, y_new
-        yield t[k], State(y[:system.n].copy(), y[system.n:].copy())
+        yield t[k], State(y[:n_u].reshape(system.u_shape).copy(), y[n_u:].copy())
+
 
 
 def _theta_step(s, b, solver, t0, dt, y0, th_u, th_c, literal=False, printed=False):

@@ -3,6 +3,7 @@ import numpy as np
 import pytest
 
 from hydrolab import Material, analytic
+from hydrolab.analytic import SHORT_TIME, _cosine_series, _image_series
 
 L = 1e-3
 
@@ -41,3 +42,30 @@ def test_traction_starts_from_the_undrained_state():
     t = 1e-4 * L**2 / m.effective_diffusivity()
     c, _ = analytic.traction_load(np.array([0.0, 0.5 * L]), [t], m, L, -1e4)
     assert np.allclose(c[:, 0], analytic.undrained_concentration(m, -1e4), rtol=1e-12)
+
+
+@pytest.mark.parametrize("tau", [1e-6, 0.02, SHORT_TIME, 0.2])
+def test_image_and_cosine_series_agree(tau):
+    """Two exact representations of one solution: equal to round-off where both converge."""
+    m = Material()
+    d = m.effective_diffusivity()
+    x = np.linspace(0, L, 11)
+    t = np.array([tau * L**2 / d])
+    f_i, big_i = _image_series(x, t, L, d)
+    f_c, big_c = _cosine_series(x, t, L, d, terms=4000)
+    assert np.max(np.abs(f_i - f_c)) < 1e-12
+    assert np.max(np.abs(big_i - big_c)) < 1e-12 * L
+
+
+def test_short_times_stay_exact():
+    # at τ = 1e-9 the front has moved sqrt(τ) L: 0.5 L away nothing has changed yet
+    m = Material()
+    t = 1e-9 * L**2 / m.effective_diffusivity()
+    c, u = analytic.concentration_load(np.array([0.0, 0.5 * L]), [t], m, L, 20.0)
+    assert np.all(np.abs(c) < 1e-300) and np.all(np.abs(u) < 1e-300)
+
+
+def test_undrained_response_refuses_ill_posed_material():
+    bad = Material(convention="printed", c0=500.0)
+    with pytest.raises(ValueError, match="ill-posed"):
+        analytic.undrained_concentration(bad, -1e4)

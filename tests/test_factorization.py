@@ -31,3 +31,11 @@ def test_repeated_step_sizes_reuse_their_factors(count_splu):
     times = np.cumsum([0.0] + [1.0, 2.0] * 20)                  # two sizes, alternating
     list(ts.integrate(layer(c_b=1.0), times, "backward-euler"))
     assert len([s for s in count_splu if s[0] > 17]) == 2
+
+
+def test_linspace_grids_share_one_factorization(count_splu):
+    """np.linspace steps differ in their last bits; they still count as one size."""
+    times = np.linspace(0.37, 123.4, 801)
+    assert len(set(np.diff(times))) > 1                         # the grid is not bit-uniform
+    list(ts.integrate(layer(c_b=1.0), times, "bdf2"))
+    assert len([s for s in count_splu if s[0] > 17]) == 2

@@ -1,0 +1,229 @@
+"""The 2D coupled problem (plane strain by default, plane stress as an option) and its
+assembled system, Eqs. (28)-(35) in 2D.
+
+Plane stress (σ_zz = 0) condenses ε_zz = −(λ tr ε + χRTc)/(λ+2μ) out of the 3D law, which
+gives λ* = 2λμ/(λ+2μ) in C, the coupling factor β = 2μ/(λ+2μ) on both M blocks and the
+capacity X scaled by 1 − χRTc0/(λ+2μ) (derived in ``05_fe_2d``).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable, Union
+
+import numpy as np
+import scipy.sparse as sp
+
+from .assembly import assemble, assemble_rect, lump
+from .boundary import Dirichlet, as_time_function
+from .elements import plane_matrices as pm
+from .elements.plane import PlaneElement
+from .material import Material
+from .mesh import Mesh
+from .system import CAPACITIES
+
+PLANES = ("strain", "stress")
+FIELDS_2D = ("ux", "uy", "c")
+InitialC = Union[float, dict, Callable[[np.ndarray], np.ndarray]]
+
+
+@dataclass(frozen=True)
+class Load2D:
+    """A traction t̄ = σ·n on the total stress (Pa, ``value`` = (t_x, t_y)) or an outward ion
+    flux q̄ (mol/(m² s), ``value`` a scalar) on the facets of ``boundary``."""
+
+    boundary: str
+    value: object
+
+    def components(self) -> tuple:
+        v = self.value if isinstance(self.value, (tuple, list)) else (self.value,)
+        return tuple(as_time_function(c) for c in v)
+
+
+def traction(boundary: str, tx=0.0, ty=0.0) -> Load2D:
+    """Traction (t_x, t_y) in Pa on ``boundary``; numbers or time functions."""
+    return Load2D(boundary, (tx, ty))
+
+
+def flux(boundary: str, q) -> Load2D:
+    """Outward ion flux q̄ = J·n in mol/(m² s) on ``boundary``."""
+    return Load2D(boundary, q)
+
+
+def rollers(*boundaries: str) -> tuple:
+    """Symmetry planes: zero normal displacement on the named sides of a rectangle."""
+    normal = {"left": "ux", "right": "ux", "bottom": "uy", "top": "uy"}
+    bad = [b for b in boundaries if b not in normal]
+    if bad:
+        raise ValueError(f"boundaries {bad} out of range: allowed {sorted(normal)}")
+    return tuple(Dirichlet(normal[b], b, 0.0) for b in boundaries)
+
+
+@dataclass(frozen=True)
+class PlateProblem:
+    """A coupled problem on a 2D mesh.
+
+    Attributes
+    ----------
+    mesh, element : the 2D mesh and its :class:`PlaneElement`.
+    material : the :class:`Material`.
+    dirichlet : tuple of :class:`Dirichlet` with fields "ux", "uy" or "c".
+    tractions, fluxes : tuples of :class:`Load2D` (see :func:`traction`, :func:`flux`).
+    initial_c : mol/m³: a number, {region name: value} (later regions win on shared nodes,
+        other nodes 0), or a callable of node coordinates (n_nodes, 2).
+    plane : "strain" (default) or "stress".
+    """
+
+    mesh: Mesh
+    element: PlaneElement
+    material: Material
+    dirichlet: tuple = ()
+    tractions: tuple = ()
+    fluxes: tuple = ()
+    initial_c: InitialC = 0.0
+    plane: str = "strain"
+
+    def __post_init__(self):
+        if self.plane not in PLANES:
+            raise ValueError(f"plane = {self.plane!r} is out of range: allowed one of {PLANES}")
+        self.material.check_well_posed(*self.well_posedness_modulus())
+        if self.mesh.cells.shape[1] != self.element.nen:
+            raise ValueError(f"element = {self.element.name!r} has {self.element.nen} nodes, "
+                             f"the mesh's cells have {self.mesh.cells.shape[1]}")
+        for d in self.dirichlet:
+            if d.field not in FIELDS_2D:
+                raise ValueError(f"field = {d.field!r} is out of range: allowed {FIELDS_2D}")
+        for bc in (*self.dirichlet, *self.tractions, *self.fluxes):
+            names = self.mesh.boundaries if isinstance(bc, Dirichlet) else self.mesh.facets
+            if bc.boundary not in names:
+                raise ValueError(f"boundary = {bc.boundary!r} is out of range: allowed one of "
+                                 f"{sorted(names)}")
+
+    def well_posedness_modulus(self) -> tuple[float, str]:
+        """The smallest modulus any 2D scene leaves: λ+μ (plane strain), K (plane stress).
+
+        Cε:ε ≥ (λ+μ)(tr ε)² for every plane strain ε, with equality for uniform in-plane
+        swelling of a free plate; see ``02_governing`` and ``05_fe_2d``.
+        """
+        m = self.material
+        if self.plane == "strain":
+            return m.plane_strain_bulk, "free plane-strain plate (λ+μ)"
+        return m.bulk, "free plane-stress plate (bulk modulus K)"
+
+    def constitutive(self) -> tuple[np.ndarray, float, float]:
+        """Voigt C (3, 3) in Pa, coupling factor β and capacity factor of this plane model."""
+        m = self.material
+        lam, mu = m.lam, m.mu
+        beta, capacity = 1.0, 1.0
+        if self.plane == "stress":
+            beta = 2 * mu / (lam + 2 * mu)
+            capacity = 1.0 - m.chi * m.RTc0 / (lam + 2 * mu)
+            lam = 2 * lam * mu / (lam + 2 * mu)
+        c = np.array([[lam + 2 * mu, lam, 0.0], [lam, lam + 2 * mu, 0.0], [0.0, 0.0, mu]])
+        return c, beta, capacity
+
+    def initial_concentration(self) -> np.ndarray:
+        """Initial c at the nodes, (n_nodes,) in mol/m³."""
+        xy = self.mesh.nodes
+        if callable(self.initial_c):
+            return np.asarray(self.initial_c(xy), dtype=float) * np.ones(xy.shape[0])
+        if isinstance(self.initial_c, dict):
+            c = np.zeros(xy.shape[0])
+            for name, value in self.initial_c.items():
+                if name not in self.mesh.regions:
+                    raise ValueError(f"initial_c: region {name!r} out of range: allowed one of "
+                                     f"{sorted(self.mesh.regions)}")
+                c[np.unique(self.mesh.cells[self.mesh.regions[name]])] = value
+            return c
+        return np.full(xy.shape[0], float(self.initial_c))
+
+
+@dataclass(frozen=True)
+class PlateSystem:
+    """Assembled blocks: K_s (2n × 2n), K_c, X (n × n), M (2n × n); CSR."""
+
+    problem: PlateProblem
+    K_s: sp.csr_matrix
+    K_c: sp.csr_matrix
+    M: sp.csr_matrix
+    X: sp.csr_matrix
+    beta: float
+
+    @property
+    def n_c(self) -> int:
+        return self.problem.mesh.n_nodes
+
+    @property
+    def n_u(self) -> int:
+        return 2 * self.n_c
+
+    @property
+    def u_shape(self) -> tuple:
+        return (self.n_c, 2)
+
+    @property
+    def coupling(self) -> float:
+        """χ RT β (J/mol): the factor of M in (31)."""
+        m = self.problem.material
+        return m.chi * m.RT * self.beta
+
+    @property
+    def storage_coupling(self) -> float:
+        """c0 β (mol/m³): the factor of Mᵀ in (32)."""
+        return self.problem.material.c0 * self.beta
+
+    def initial_c(self) -> np.ndarray:
+        return self.problem.initial_concentration()
+
+    def loads(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """F_s (N/m per unit thickness, (2n,)) and F_c (mol/(m s), (n,)) at t; Eq. (35)."""
+        f_s, f_c = np.zeros(self.n_u), np.zeros(self.n_c)
+        for load in self.problem.tractions:
+            nodes, w = self._edge_weights(load.boundary)
+            for comp, tf in enumerate(load.components()):
+                np.add.at(f_s, 2 * nodes + comp, tf(t) * w)
+        for load in self.problem.fluxes:
+            nodes, w = self._edge_weights(load.boundary)
+            np.add.at(f_c, nodes, -load.components()[0](t) * w)
+        return f_s, f_c
+
+    def _edge_weights(self, boundary: str):
+        """Facet node ids (n_f·nfn,) and ∫ N ds of each (m)."""
+        facets = self.problem.mesh.facets[boundary]
+        n, wlen = pm.edge_geometry(self.problem.element.edge_element,
+                                   self.problem.mesh.nodes[facets])
+        return facets.ravel(), (wlen @ n).ravel()
+
+    def _dirichlet(self, t: float | None):
+        bnd = self.problem.mesh.boundaries
+        offset = {"ux": lambda k: 2 * k, "uy": lambda k: 2 * k + 1, "c": lambda k: self.n_u + k}
+        ids = np.concatenate([offset[d.field](bnd[d.boundary]) for d in self.problem.dirichlet])
+        vals = np.concatenate([np.full(bnd[d.boundary].size, 0.0 if t is None else d.value(t))
+                               for d in self.problem.dirichlet])
+        uniq, last = np.unique(ids[::-1], return_index=True)      # a later condition wins
+        return uniq.astype(int), vals[::-1][last]
+
+    def fixed(self) -> np.ndarray:
+        """Indices into y = [u, c] of the Dirichlet dofs (sorted, unique)."""
+        return self._dirichlet(None)[0]
+
+    def fixed_values(self, t: float) -> np.ndarray:
+        """Dirichlet values at time t, in the order of :meth:`fixed`."""
+        return self._dirichlet(t)[1]
+
+
+def assemble_plate(problem: PlateProblem, capacity: str = "consistent") -> PlateSystem:
+    """Assemble K_s, K_c, M, X (Eqs. (33)-(34)) for all elements at once."""
+    if capacity not in CAPACITIES:
+        raise ValueError(f"capacity = {capacity!r} is out of range: allowed one of {CAPACITIES}")
+    mesh, el, mat = problem.mesh, problem.element, problem.material
+    c_voigt, beta, cap = problem.constitutive()
+    geo = pm.geometry(el, mesh.nodes[mesh.cells])
+    n = mesh.n_nodes
+    udofs = np.stack([2 * mesh.cells, 2 * mesh.cells + 1], axis=-1).reshape(mesh.n_el, -1)
+    X = cap * assemble(mesh.cells, pm.mass(geo), n)
+    return PlateSystem(problem,
+                       K_s=assemble(udofs, pm.elastic(geo, c_voigt), 2 * n),
+                       K_c=assemble(mesh.cells, mat.D * pm.diffusion(geo), n),
+                       M=assemble_rect(udofs, mesh.cells, pm.coupling(geo), (2 * n, n)),
+                       X=lump(X) if capacity == "lumped" else X.tocsr(),
+                       beta=beta)
