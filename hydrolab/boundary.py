@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-FIELDS = ("u", "c")
+FIELDS = ("u", "c", "ux", "uy")   # "u" in 1D; "ux", "uy" in 2D
 
 
 @dataclass(frozen=True)
@@ -68,9 +68,27 @@ def table(times, values) -> TimeFunction:
     return TimeFunction(tuple(t), tuple(v))
 
 
-def as_time_function(value) -> TimeFunction:
-    """Numbers become :func:`constant`; time functions pass through."""
-    return value if isinstance(value, TimeFunction) else constant(value)
+@dataclass(frozen=True)
+class Field:
+    """A value that varies in space and time: ``fn(points, t)`` with points (n, dim) in m
+    returns (n,) values (SI).  Used for manufactured solutions and non-uniform loads."""
+
+    fn: object
+
+    def at(self, points: np.ndarray, t: float) -> np.ndarray:
+        return np.broadcast_to(np.asarray(self.fn(points, t), dtype=float), points.shape[:1])
+
+
+def as_time_function(value):
+    """Numbers become :func:`constant`; time functions and :class:`Field` pass through."""
+    return value if isinstance(value, (TimeFunction, Field)) else constant(value)
+
+
+def evaluate(value, points: np.ndarray, t: float) -> np.ndarray:
+    """A time function or :class:`Field` at points (n, dim) and time t: (n,) values."""
+    if isinstance(value, Field):
+        return value.at(points, t)
+    return np.full(points.shape[0], value(t))
 
 
 @dataclass(frozen=True)

@@ -40,7 +40,8 @@ def graded_coordinates(length: float, n: int, ratio_start: float = 1.0,
 
 def rectangle(lx: float, ly: float, nx: int, ny: int, element: str = "q4",
               grading: dict | None = None) -> Mesh:
-    """Structured mesh of [0, lx] × [0, ly] with nx × ny Q4 or Q9 cells.
+    """Structured mesh of [0, lx] × [0, ly] with nx × ny Q4 or Q9 cells, or each of those
+    squares cut along its diagonal into two T3 or T6 triangles.
 
     ``grading`` maps side names to size ratios (>= 1), refining towards those sides, e.g.
     ``{"top": 4.0}``.  Boundaries and facets are named left, right, bottom, top.
@@ -55,19 +56,28 @@ def rectangle(lx: float, ly: float, nx: int, ny: int, element: str = "q4",
     for name, v in (("nx", nx), ("ny", ny)):
         if not (isinstance(v, (int, np.integer)) and v >= 1):
             raise ValueError(f"{name} = {v!r} is out of range: allowed an integer >= 1")
-    if element not in ("q4", "q9"):
-        raise ValueError(f"element = {element!r} is out of range: allowed 'q4' or 'q9'")
+    if element not in _SPLIT:
+        raise ValueError(f"element = {element!r} is out of range: allowed one of {sorted(_SPLIT)}")
     grading = dict(grading or {})
     unknown = set(grading) - set(SIDES)
     if unknown:
         raise ValueError(f"grading: sides {sorted(unknown)} out of range: allowed {SIDES}")
     x = graded_coordinates(lx, nx, grading.get("left", 1.0), grading.get("right", 1.0))
     y = graded_coordinates(ly, ny, grading.get("bottom", 1.0), grading.get("top", 1.0))
-    p = 1 if element == "q4" else 2
+    p = 1 if element in ("q4", "t3") else 2
     if p == 2:                                       # straight edges, midside nodes at midpoints
         x = np.insert(x, np.arange(1, x.size), (x[:-1] + x[1:]) / 2)
         y = np.insert(y, np.arange(1, y.size), (y[:-1] + y[1:]) / 2)
-    return _structured(x, y, p, element)
+    mesh = _structured(x, y, p, "q4" if p == 1 else "q9")
+    if _SPLIT[element] is None:
+        return mesh
+    cells = np.concatenate([mesh.cells[:, list(half)] for half in _SPLIT[element]])
+    return Mesh(mesh.nodes, cells, mesh.boundaries, mesh.facets, element)
+
+
+# local Q4/Q9 nodes of the two triangles of each square (corners a b c d, mids 4-7, centre 8)
+_SPLIT = {"q4": None, "q9": None, "t3": ((0, 1, 2), (0, 2, 3)),
+          "t6": ((0, 1, 2, 4, 5, 8), (0, 2, 3, 8, 6, 7))}
 
 
 def _edges(on_line: np.ndarray, p: int) -> np.ndarray:

@@ -14,7 +14,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .assembly import assemble, assemble_rect, lump
-from .boundary import Dirichlet, as_time_function
+from .boundary import Dirichlet, Field, as_time_function, evaluate
 from .elements import plane_matrices as pm
 from .elements.plane import PlaneElement
 from .material import Material
@@ -71,6 +71,10 @@ class PlateProblem:
     initial_c : mol/m³: a number, {region name: value} (later regions win on shared nodes,
         other nodes 0), or a callable of node coordinates (n_nodes, 2).
     plane : "strain" (default) or "stress".
+    body_force : :class:`Field` of (f_x, f_y) as ``fn(points, t) -> (n, 2)`` in N/m³, the f_i
+        of Eq. (19); or None.
+    source : :class:`Field` of an ion source in mol/(m³ s) added to the right of (20) (not
+        in the paper; used by manufactured solutions); or None.
     """
 
     mesh: Mesh
@@ -81,6 +85,8 @@ class PlateProblem:
     fluxes: tuple = ()
     initial_c: InitialC = 0.0
     plane: str = "strain"
+    body_force: Field | None = None
+    source: Field | None = None
 
     def __post_init__(self):
         if self.plane not in PLANES:
@@ -178,26 +184,52 @@ class PlateSystem:
         """F_s (N/m per unit thickness, (2n,)) and F_c (mol/(m s), (n,)) at t; Eq. (35)."""
         f_s, f_c = np.zeros(self.n_u), np.zeros(self.n_c)
         for load in self.problem.tractions:
-            nodes, w = self._edge_weights(load.boundary)
-            for comp, tf in enumerate(load.components()):
-                np.add.at(f_s, 2 * nodes + comp, tf(t) * w)
+            for comp, value in enumerate(load.components()):
+                nodes, w = self._edge_weights(load.boundary, value, t)
+                np.add.at(f_s, 2 * nodes + comp, w)
         for load in self.problem.fluxes:
-            nodes, w = self._edge_weights(load.boundary)
-            np.add.at(f_c, nodes, -load.components()[0](t) * w)
+            nodes, w = self._edge_weights(load.boundary, load.components()[0], t)
+            np.add.at(f_c, nodes, -w)
+        self._add_volume_loads(t, f_s, f_c)
         return f_s, f_c
 
-    def _edge_weights(self, boundary: str):
-        """Facet node ids (n_f·nfn,) and ∫ N ds of each (m)."""
+    def _edge_weights(self, boundary: str, value, t: float):
+        """Facet node ids (n_f·nfn,) and ∫ N v ds of each, v the load's value on the edge."""
         facets = self.problem.mesh.facets[boundary]
-        n, wlen = pm.edge_geometry(self.problem.element.edge_element,
-                                   self.problem.mesh.nodes[facets])
-        return facets.ravel(), (wlen @ n).ravel()
+        coords = self.problem.mesh.nodes[facets]
+        n, wlen = pm.edge_geometry(self.problem.element.edge_element, coords)
+        points = np.einsum("qa,fai->fqi", n, coords)
+        v = evaluate(value, points.reshape(-1, 2), t).reshape(wlen.shape)
+        return facets.ravel(), ((wlen * v) @ n).ravel()
+
+    def _add_volume_loads(self, t: float, f_s: np.ndarray, f_c: np.ndarray) -> None:
+        """∫ N f dA into F_s and ∫ N s dA into F_c (Eq. (35) and the manufactured source)."""
+        p = self.problem
+        if p.body_force is None and p.source is None:
+            return
+        geo, points = self._volume_quadrature()
+        cells = p.mesh.cells
+        if p.body_force is not None:
+            f = np.asarray(p.body_force.fn(points.reshape(-1, 2), t)).reshape(*geo.wdet.shape, 2)
+            nodal = np.einsum("eq,qa,eqi->eai", geo.wdet, geo.N, f)
+            np.add.at(f_s, 2 * cells, nodal[..., 0])
+            np.add.at(f_s, 2 * cells + 1, nodal[..., 1])
+        if p.source is not None:
+            s = p.source.at(points.reshape(-1, 2), t).reshape(geo.wdet.shape)
+            np.add.at(f_c, cells, np.einsum("eq,qa,eq->ea", geo.wdet, geo.N, s))
+
+    def _volume_quadrature(self):
+        p = self.problem
+        coords = p.mesh.nodes[p.mesh.cells]
+        geo = pm.geometry(p.element, coords, 2 * p.element.order + 2)
+        return geo, np.einsum("qa,eai->eqi", geo.N, coords)
 
     def _dirichlet(self, t: float | None):
-        bnd = self.problem.mesh.boundaries
+        bnd, xy = self.problem.mesh.boundaries, self.problem.mesh.nodes
         offset = {"ux": lambda k: 2 * k, "uy": lambda k: 2 * k + 1, "c": lambda k: self.n_u + k}
         ids = np.concatenate([offset[d.field](bnd[d.boundary]) for d in self.problem.dirichlet])
-        vals = np.concatenate([np.full(bnd[d.boundary].size, 0.0 if t is None else d.value(t))
+        vals = np.concatenate([np.zeros(bnd[d.boundary].size) if t is None
+                               else evaluate(d.value, xy[bnd[d.boundary]], t)
                                for d in self.problem.dirichlet])
         uniq, last = np.unique(ids[::-1], return_index=True)      # a later condition wins
         return uniq.astype(int), vals[::-1][last]

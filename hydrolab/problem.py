@@ -43,6 +43,9 @@ class Problem:
         if self.mesh.cells.shape[1] != self.element.nen:
             raise ValueError(f"element = {self.element.name!r} has {self.element.nen} nodes, "
                              f"the mesh's cells have {self.mesh.cells.shape[1]}")
+        for d in self.dirichlet:
+            if d.field not in ("u", "c"):
+                raise ValueError(f"field = {d.field!r} is out of range: allowed 'u' or 'c' in 1D")
         for bc in (*self.dirichlet, *self.tractions, *self.fluxes):
             if bc.boundary not in self.mesh.boundaries:
                 raise ValueError(f"boundary = {bc.boundary!r} is out of range: allowed one of "

@@ -15,6 +15,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .assembly import assemble, lump
+from .boundary import evaluate
 from .problem import Problem
 
 CAPACITIES = ("consistent", "lumped")
@@ -72,8 +73,8 @@ class System:
 
     def fixed_values(self, t: float) -> np.ndarray:
         """Dirichlet values at time t, (n_fixed,)."""
-        bnd = self.problem.mesh.boundaries
-        return np.concatenate([np.full(bnd[d.boundary].size, d.value(t))
+        bnd, x = self.problem.mesh.boundaries, self.problem.mesh.nodes
+        return np.concatenate([evaluate(d.value, x[bnd[d.boundary]], t)
                                for d in self.problem.dirichlet])
 
 

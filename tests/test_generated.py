@@ -9,6 +9,7 @@ def test_generated_kernels_match_the_sympy_derivation():
     """Drift test: regenerating in memory gives the committed files byte for byte."""
     assert Path(codegen.TARGET).read_text() == codegen.render()
     assert Path(codegen.TARGET_PLANE).read_text() == codegen.render_plane()
+    assert Path(codegen.TARGET_MMS).read_text() == codegen.render_mms()
 
 
 def test_runtime_does_not_import_sympy():

@@ -1,0 +1,104 @@
+"""2D verification: the manufactured solution and the rollers plate against the 1D model.
+
+The manufactured solution (``hydrolab/derive/manufactured.py``, generated into
+``hydrolab/_generated_mms.py``) is run from its exact state at t = 0 to T_END on a square of
+side L; errors are relative L2 norms at T_END.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import _generated_mms as mms
+from .boundary import Dirichlet, Field
+from .elements.plane import get
+from .material import Material
+from .mesh2d import rectangle
+from .plate import PlateProblem, flux, traction
+from .post import fit_rate
+from .post2d import l2_error
+from .timestepping import integrate
+
+L = 1e-3                 # m
+U_AMP, C_AMP = 1e-5, 10.0
+THEORY_SPACE = {"q4": 2.0, "t3": 2.0, "q9": 3.0, "t6": 3.0}
+THEORY_TIME = {"backward-euler": 1.0, "crank-nicolson": 2.0, "bdf2": 2.0}
+
+
+@dataclass(frozen=True)
+class Manufactured:
+    """The manufactured problem on one mesh, with its exact fields."""
+
+    problem: PlateProblem
+    params: dict
+    t_end: float
+
+    def exact(self, name: str, t: float):
+        """points (n, 2) -> exact ``name`` ("ux", "uy", "c", "u" as (n, 2)) at time t."""
+        if name == "u":
+            return lambda p: np.column_stack([self.exact("ux", t)(p), self.exact("uy", t)(p)])
+        fn = getattr(mms, name)
+        return lambda p: fn(p[:, 0], p[:, 1], t, **self.params)
+
+
+def _params(m: Material, plane: str, problem_constitutive) -> dict:
+    c_voigt, beta, capacity = problem_constitutive
+    scale = L**2 / m.D
+    return dict(L=L, T=0.05 * scale, U=U_AMP, C=C_AMP, lam=c_voigt[0, 1], mu=c_voigt[2, 2],
+                chi_rt_beta=m.chi * m.RT * beta, c0_beta=m.c0 * beta, capacity=capacity, D=m.D)
+
+
+def manufactured(element: str = "q4", n: int = 8, convention: str = "swelling",
+                 plane: str = "strain") -> Manufactured:
+    """The manufactured problem on an n × n mesh of ``element``."""
+    m = Material(convention=convention)
+    mesh = rectangle(L, L, n, n, element)
+    probe = PlateProblem(mesh, get(element), m, plane=plane)          # for its constitutive law
+    prm = _params(m, plane, probe.constitutive())
+    field = lambda name: Field(lambda p, t: getattr(mms, name)(p[:, 0], p[:, 1], t, **prm))
+    dirichlet = tuple(Dirichlet(f, side, field(f)) for side in ("left", "bottom")
+                      for f in ("ux", "uy", "c"))
+    dirichlet += (Dirichlet("c", "top", field("c")), Dirichlet("ux", "right", field("ux")),
+                  Dirichlet("uy", "right", field("uy")))
+    p = PlateProblem(mesh, get(element), m, dirichlet=dirichlet,
+                     tractions=(traction("top", field("top_tx"), field("top_ty")),),
+                     fluxes=(flux("right", field("right_flux")),),
+                     initial_c=lambda xy: mms.c(xy[:, 0], xy[:, 1], 0.0, **prm), plane=plane,
+                     body_force=Field(lambda p, t: np.column_stack(
+                         [mms.fx(p[:, 0], p[:, 1], t, **prm), mms.fy(p[:, 0], p[:, 1], t, **prm)])),
+                     source=field("source"))
+    return Manufactured(p, prm, prm["T"])
+
+
+def mms_errors(case: Manufactured, n_steps: int, scheme: str = "bdf2") -> tuple[float, float]:
+    """Relative L2 errors of u and c at t_end after ``n_steps`` equal steps."""
+    *_, (t, s) = integrate(case.problem, np.linspace(0.0, case.t_end, n_steps + 1), scheme)
+    p = case.problem
+    rel = lambda v, name: (l2_error(p, v, case.exact(name, t))
+                           / l2_error(p, 0 * v, case.exact(name, t)))
+    return rel(s.u, "u"), rel(s.c, "c")
+
+
+def spatial_study(element: str, convention: str = "swelling", plane: str = "strain",
+                  sizes=None, n_steps: int = 200) -> dict:
+    """Errors and fitted rates over mesh refinement (BDF2 keeps the time error below)."""
+    sizes = sizes or ((4, 8, 16) if element in ("q9", "t6") else (8, 16, 32))
+    eu, ec = [], []
+    for n in sizes:
+        e = mms_errors(manufactured(element, n, convention, plane), n_steps)
+        eu.append(e[0]), ec.append(e[1])
+    h = [L / n for n in sizes]
+    return {"h": h, "err_u": eu, "err_c": ec, "rate_u": fit_rate(h, eu), "rate_c": fit_rate(h, ec)}
+
+
+def time_study(scheme: str, convention: str = "swelling", n_steps=(4, 8, 16, 32),
+               element: str = "q9", n: int = 16) -> dict:
+    """Errors and fitted rate over time-step refinement on a fine Q9 mesh."""
+    case = manufactured(element, n, convention)
+    dt, eu, ec = [], [], []
+    for k in n_steps:
+        e = mms_errors(case, k, scheme)
+        dt.append(case.t_end / k), eu.append(e[0]), ec.append(e[1])
+    return {"dt": dt, "err_u": eu, "err_c": ec, "rate_u": fit_rate(dt, eu),
+            "rate_c": fit_rate(dt, ec)}
