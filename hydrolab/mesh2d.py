@@ -167,7 +167,8 @@ _REVERSE = {"q4": [0, 3, 2, 1], "t3": [0, 2, 1], "q9": [0, 3, 2, 1, 7, 6, 5, 4, 
 
 def _counter_clockwise(nodes, cells, element):
     p = nodes[cells[:, :3]]
-    area = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    a, b = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
+    area = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
     out = cells.copy()
     out[area < 0] = cells[area < 0][:, _REVERSE[element]]
     return out

@@ -8,6 +8,7 @@ capacity X scaled by 1 − χRTc0/(λ+2μ) (derived in ``05_fe_2d``).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Callable, Union
 
 import numpy as np
@@ -193,21 +194,28 @@ class PlateSystem:
         self._add_volume_loads(t, f_s, f_c)
         return f_s, f_c
 
+    @cached_property
+    def _edges(self) -> dict:
+        """Per boundary: shape functions (nq, nfn), weights·length (n_f, nq), points (n_f·nq, 2)."""
+        out = {}
+        for name, facets in self.problem.mesh.facets.items():
+            coords = self.problem.mesh.nodes[facets]
+            n, wlen = pm.edge_geometry(self.problem.element.edge_element, coords)
+            out[name] = (n, wlen, np.einsum("qa,fai->fqi", n, coords).reshape(-1, 2))
+        return out
+
     def _edge_weights(self, boundary: str, value, t: float):
         """Facet node ids (n_f·nfn,) and ∫ N v ds of each, v the load's value on the edge."""
-        facets = self.problem.mesh.facets[boundary]
-        coords = self.problem.mesh.nodes[facets]
-        n, wlen = pm.edge_geometry(self.problem.element.edge_element, coords)
-        points = np.einsum("qa,fai->fqi", n, coords)
-        v = evaluate(value, points.reshape(-1, 2), t).reshape(wlen.shape)
-        return facets.ravel(), ((wlen * v) @ n).ravel()
+        n, wlen, points = self._edges[boundary]
+        v = evaluate(value, points, t).reshape(wlen.shape)
+        return self.problem.mesh.facets[boundary].ravel(), ((wlen * v) @ n).ravel()
 
     def _add_volume_loads(self, t: float, f_s: np.ndarray, f_c: np.ndarray) -> None:
         """∫ N f dA into F_s and ∫ N s dA into F_c (Eq. (35) and the manufactured source)."""
         p = self.problem
         if p.body_force is None and p.source is None:
             return
-        geo, points = self._volume_quadrature()
+        geo, points = self._volume_quadrature
         cells = p.mesh.cells
         if p.body_force is not None:
             f = np.asarray(p.body_force.fn(points.reshape(-1, 2), t)).reshape(*geo.wdet.shape, 2)
@@ -218,6 +226,7 @@ class PlateSystem:
             s = p.source.at(points.reshape(-1, 2), t).reshape(geo.wdet.shape)
             np.add.at(f_c, cells, np.einsum("eq,qa,eq->ea", geo.wdet, geo.N, s))
 
+    @cached_property
     def _volume_quadrature(self):
         p = self.problem
         coords = p.mesh.nodes[p.mesh.cells]

@@ -81,9 +81,13 @@ def mms_errors(case: Manufactured, n_steps: int, scheme: str = "bdf2") -> tuple[
 
 
 def spatial_study(element: str, convention: str = "swelling", plane: str = "strain",
-                  sizes=None, n_steps: int = 200) -> dict:
-    """Errors and fitted rates over mesh refinement (BDF2 keeps the time error below)."""
-    sizes = sizes or ((4, 8, 16) if element in ("q9", "t6") else (8, 16, 32))
+                  sizes=None, n_steps: int | None = None) -> dict:
+    """Errors and fitted rates over mesh refinement.  BDF2 with 200 steps (linear elements)
+    or 800 (quadratic: their finest error, ~1.5e-5, would otherwise meet the time error,
+    ~5e-6 at 200 steps) keeps the time error below a tenth of the spatial one."""
+    quadratic = element in ("q9", "t6")
+    sizes = sizes or ((4, 8, 16) if quadratic else (8, 16, 32))
+    n_steps = n_steps or (800 if quadratic else 200)
     eu, ec = [], []
     for n in sizes:
         e = mms_errors(manufactured(element, n, convention, plane), n_steps)

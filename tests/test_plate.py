@@ -1,0 +1,122 @@
+"""The 2D plate: the rollers plate is the 1D model, symmetry, conservation, well-posedness,
+reactions."""
+import dataclasses
+
+import numpy as np
+import pytest
+
+from hydrolab import Material, analytic
+from hydrolab.boundary import Dirichlet, step
+from hydrolab.elements.plane import get
+from hydrolab.mesh2d import rectangle
+from hydrolab.plate import PlateProblem, assemble_plate, rollers, traction
+from hydrolab.post import fit_rate
+from hydrolab.post2d import ion_content, l2_error, reaction
+from hydrolab.problem import layer
+from hydrolab.timestepping import integrate
+
+L = 1e-3
+MAT = Material()
+SCALE = L**2 / MAT.effective_diffusivity()
+EPS = np.finfo(float).eps
+
+
+def rollers_column(element, n, material=MAT, c_b=10.0, start=0.0):
+    mesh = rectangle(0.3 * L, L, 1, n, element)
+    return PlateProblem(mesh, get(element), material, initial_c=start,
+                        dirichlet=rollers("left", "right", "bottom") + (Dirichlet("c", "top", c_b),))
+
+
+@pytest.mark.parametrize("convention", ["swelling", "printed"])
+@pytest.mark.parametrize("element, line", [("q4", "line2"), ("q9", "line3")])
+def test_rollers_plate_is_the_1d_model(element, line, convention):
+    m = Material(convention=convention)
+    plate = rollers_column(element, 8, m)
+    column = layer(m, L, 8, line, c_b=10.0)
+    times = np.linspace(0, 0.2 * SCALE, 21)
+    y = plate.mesh.nodes[:, 1]
+    order = np.argsort(column.mesh.nodes[:, 0])
+    for (t, s2), (_, s1) in zip(integrate(plate, times), integrate(column, times)):
+        at_y = lambda v: np.interp(y, column.mesh.nodes[order, 0], v[order])
+        assert np.max(np.abs(s2.c - at_y(s1.c))) <= 1e3 * EPS * 10.0
+        assert np.max(np.abs(s2.u[:, 1] - at_y(s1.u))) <= 1e4 * EPS * np.abs(s1.u).max() + 1e-30
+        assert np.max(np.abs(s2.u[:, 0])) <= 1e4 * EPS * np.abs(s1.u).max() + 1e-30
+
+
+def test_rollers_plate_converges_to_the_exact_series():
+    t1, t2 = 0.02 * SCALE, 0.1 * SCALE
+    exact = lambda t, k: (lambda p: analytic.concentration_load(p[:, 1], [t], MAT, L, 10.0)[k][:, 0])
+    errs = []
+    for n in (4, 8, 16):
+        p = rollers_column("q4", n, start=lambda xy: exact(t1, 0)(xy))
+        *_, (t, s) = integrate(p, np.linspace(t1, t2, 401), "bdf2")
+        errs.append(l2_error(p, s.c, exact(t, 0)) / l2_error(p, 0 * s.c, exact(t, 0)))
+    assert abs(fit_rate([L / n for n in (4, 8, 16)], errs) - 2.0) <= 0.15
+
+
+def symmetric_plate(element):
+    mesh = rectangle(2 * L, L, 6, 3, element)
+    centre = np.flatnonzero(np.isclose(mesh.nodes[:, 0], L) & np.isclose(mesh.nodes[:, 1], 0))
+    mesh = dataclasses.replace(mesh, boundaries={**mesh.boundaries, "centre": centre})
+    bcs = (Dirichlet("uy", "bottom", 0.0), Dirichlet("ux", "centre", 0.0),
+           Dirichlet("c", "left", 10.0), Dirichlet("c", "right", 10.0))
+    return PlateProblem(mesh, get(element), MAT, dirichlet=bcs,
+                        tractions=(traction("top", 0.0, step(-2e3)),))
+
+
+@pytest.mark.parametrize("element", ["q4", "q9"])     # diagonal-cut triangles are not mirror images
+def test_symmetric_scene_gives_symmetric_fields(element):
+    p = symmetric_plate(element)
+    xy = p.mesh.nodes
+    mirror = np.lexsort(((np.round(xy[:, 0] / L, 9)), np.round(xy[:, 1] / L, 9)))
+    mirrored = np.lexsort((np.round((2 * L - xy[:, 0]) / L, 9), np.round(xy[:, 1] / L, 9)))
+    pair = np.empty(xy.shape[0], int)
+    pair[mirror] = mirrored
+    assert np.allclose(xy[pair, 0], 2 * L - xy[:, 0]) and np.allclose(xy[pair, 1], xy[:, 1])
+    for t, s in integrate(p, np.linspace(0, 0.1 * SCALE, 11)):
+        assert np.max(np.abs(s.c - s.c[pair])) <= 1e3 * EPS * 10.0
+        assert np.max(np.abs(s.u[:, 0] + s.u[pair, 0])) <= 1e4 * EPS * np.abs(s.u).max()
+        assert np.max(np.abs(s.u[:, 1] - s.u[pair, 1])) <= 1e4 * EPS * np.abs(s.u).max()
+
+
+@pytest.mark.parametrize("capacity", ["consistent", "lumped"])
+@pytest.mark.parametrize("scheme", ["backward-euler", "crank-nicolson", "bdf2"])
+@pytest.mark.parametrize("element, plane", [("q4", "strain"), ("t6", "strain"), ("q9", "stress")])
+def test_closed_plate_conserves_its_ions_over_1000_steps(element, plane, scheme, capacity):
+    mesh = rectangle(2 * L, L, 6, 3, element)
+    blob = lambda xy: 20.0 * np.exp(-((xy[:, 0] - 0.5 * L)**2 + (xy[:, 1] - 0.7 * L)**2) / (0.2 * L)**2)
+    p = PlateProblem(mesh, get(element), MAT, dirichlet=rollers("left", "bottom"),
+                     initial_c=blob, plane=plane)
+    content = np.array([ion_content(p, s.u, s.c) for _, s in
+                        integrate(p, np.linspace(0, SCALE, 1001), scheme, capacity=capacity)])
+    assert content.size == 1001
+    assert np.max(np.abs(content - content[0])) <= 1e-12 * abs(content[0])
+
+
+def test_printed_convention_bound_depends_on_the_scene():
+    m0 = Material(convention="printed")
+    c0 = (m0.plane_strain_bulk + 0.5 * (m0.oedometric - m0.plane_strain_bulk)) / m0.RT
+    m = Material(convention="printed", c0=c0)          # λ+μ < RT c0 < λ+2μ
+    layer(m, L, 4, c_b=1.0)                              # the confined column is well posed
+    with pytest.raises(ValueError, match="ill-posed.*plane-strain"):
+        rollers_column("q4", 4, m)
+    m = Material(convention="printed", c0=1.01 * m0.bulk / m0.RT)
+    with pytest.raises(ValueError, match="ill-posed.*plane-stress"):
+        PlateProblem(rectangle(L, L, 2, 2), get("q4"), m, plane="stress")
+    with pytest.raises(ValueError, match="^plane"):
+        PlateProblem(rectangle(L, L, 2, 2), get("q4"), MAT, plane="shell")
+
+
+@pytest.mark.parametrize("element", ["q4", "q9", "t3", "t6"])
+def test_reaction_balances_the_applied_traction(element):
+    mesh = rectangle(0.5 * L, L, 2, 4, element)
+    p = PlateProblem(mesh, get(element), MAT, dirichlet=rollers("left", "bottom"),
+                     tractions=(traction("top", 1e3, -1e4),))
+    system = assemble_plate(p)
+    *_, (t, s) = integrate(p, [0.0, 100.0, 200.0])
+    r_bottom = reaction(system, s.u, s.c, "bottom", t)
+    r_left = reaction(system, s.u, s.c, "left", t)
+    width = 0.5 * L
+    # the bottom rollers carry the vertical load, the left rollers the horizontal one
+    assert r_bottom[1] == pytest.approx(1e4 * width, rel=1e-9)
+    assert r_left[0] == pytest.approx(-1e3 * width, rel=1e-9)
