@@ -2,6 +2,8 @@
 and point location for probes."""
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from .mesh import Mesh
@@ -106,6 +108,30 @@ def _structured(x, y, p, element):
     facets = {name: _edges(nodes_on, p) for name, nodes_on in sides.items()}
     return Mesh(nodes, cells, {k: v.astype(int) for k, v in sides.items()},
                 {k: v.astype(int) for k, v in facets.items()}, element)
+
+
+def with_node_set(mesh: Mesh, name: str, where) -> Mesh:
+    """A copy of ``mesh`` with a named node set: ``where`` is node indices or a callable of
+    the coordinates (n_nodes, 2) returning a boolean mask.
+
+    >>> m = with_node_set(rectangle(2.0, 1.0, 2, 1), "corner", lambda xy: (xy[:, 0] == 0) & (xy[:, 1] == 0))
+    >>> m.boundaries["corner"].tolist()
+    [0]
+    """
+    ids = np.flatnonzero(where(mesh.nodes)) if callable(where) else np.asarray(where, dtype=int)
+    if ids.size == 0:
+        raise ValueError(f"where: the node set {name!r} is empty; allowed: at least one node")
+    return replace(mesh, boundaries={**mesh.boundaries, name: ids})
+
+
+def with_region(mesh: Mesh, name: str, where) -> Mesh:
+    """A copy of ``mesh`` with a named region of cells whose centroids satisfy ``where``
+    (a callable of centroids (n_el, 2) returning a boolean mask), or given cell indices."""
+    centroids = mesh.nodes[mesh.cells].mean(axis=1)
+    ids = np.flatnonzero(where(centroids)) if callable(where) else np.asarray(where, dtype=int)
+    if ids.size == 0:
+        raise ValueError(f"where: the region {name!r} is empty; allowed: at least one cell")
+    return replace(mesh, regions={**mesh.regions, name: ids})
 
 
 _MESHIO_CELLS = {"quad": "q4", "quad9": "q9", "triangle": "t3", "triangle6": "t6"}

@@ -256,6 +256,9 @@ def assemble_plate(problem: PlateProblem, capacity: str = "consistent") -> Plate
     """Assemble K_s, K_c, M, X (Eqs. (33)-(34)) for all elements at once."""
     if capacity not in CAPACITIES:
         raise ValueError(f"capacity = {capacity!r} is out of range: allowed one of {CAPACITIES}")
+    if capacity == "lumped" and problem.element.name == "t6":
+        raise ValueError("capacity = 'lumped' is out of range for element t6 (its row sums "
+                         "vanish at the corners); allowed 'consistent'")
     mesh, el, mat = problem.mesh, problem.element, problem.material
     c_voigt, beta, cap = problem.constitutive()
     geo = pm.geometry(el, mesh.nodes[mesh.cells])

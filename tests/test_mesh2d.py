@@ -79,3 +79,25 @@ def test_probes_interpolate_the_element_field(element):
     assert np.allclose(interpolate(m, get(element), f(m.nodes), pts), f(pts), atol=1e-13)
     with pytest.raises(ValueError, match=r"^points\[1\]"):
         locate(m, get(element), [[0.5, 0.5], [2.5, 0.5]])
+
+
+def test_quadratic_triangles_through_meshio():
+    import meshio
+    pts = np.array([[0, 0], [1, 0], [0, 1], [0.5, 0], [0.5, 0.5], [0, 0.5]], dtype=float)
+    m = meshio.Mesh(pts, [("triangle6", np.array([[0, 1, 2, 3, 4, 5]])),
+                          ("line3", np.array([[0, 1, 3]]))],
+                    cell_sets={"bottom": [np.array([], int), np.array([0])]})
+    mesh = from_meshio(m)
+    assert mesh.element == "t6" and mesh.facets["bottom"].tolist() == [[0, 1, 3]]
+    from hydrolab.elements import plane_matrices as pm
+    assert pm.geometry(get("t6"), mesh.nodes[mesh.cells]).wdet.sum() == pytest.approx(0.5)
+
+
+def test_named_node_sets_and_regions():
+    from hydrolab.mesh2d import with_node_set, with_region
+    m = with_region(rectangle(2.0, 1.0, 4, 2), "left_half", lambda c: c[:, 0] < 1.0)
+    assert m.regions["left_half"].size == 4
+    m = with_node_set(m, "probe", [3])
+    assert m.boundaries["probe"].tolist() == [3] and "left" in m.boundaries
+    with pytest.raises(ValueError, match="^where"):
+        with_node_set(m, "none", lambda xy: xy[:, 0] > 5)

@@ -79,9 +79,12 @@ def test_symmetric_scene_gives_symmetric_fields(element):
         assert np.max(np.abs(s.u[:, 1] - s.u[pair, 1])) <= 1e4 * EPS * np.abs(s.u).max()
 
 
-@pytest.mark.parametrize("capacity", ["consistent", "lumped"])
+CLOSED = [("q4", "strain", "consistent"), ("q4", "strain", "lumped"), ("t6", "strain", "consistent"),
+          ("t3", "strain", "lumped"), ("q9", "stress", "consistent"), ("q9", "stress", "lumped")]
+
+
 @pytest.mark.parametrize("scheme", ["backward-euler", "crank-nicolson", "bdf2"])
-@pytest.mark.parametrize("element, plane", [("q4", "strain"), ("t6", "strain"), ("q9", "stress")])
+@pytest.mark.parametrize("element, plane, capacity", CLOSED)
 def test_closed_plate_conserves_its_ions_over_1000_steps(element, plane, scheme, capacity):
     mesh = rectangle(2 * L, L, 6, 3, element)
     blob = lambda xy: 20.0 * np.exp(-((xy[:, 0] - 0.5 * L)**2 + (xy[:, 1] - 0.7 * L)**2) / (0.2 * L)**2)
@@ -120,3 +123,18 @@ def test_reaction_balances_the_applied_traction(element):
     # the bottom rollers carry the vertical load, the left rollers the horizontal one
     assert r_bottom[1] == pytest.approx(1e4 * width, rel=1e-9)
     assert r_left[0] == pytest.approx(-1e3 * width, rel=1e-9)
+
+
+def test_initial_concentration_per_region_and_lumping_guard():
+    from hydrolab.mesh2d import with_region
+    mesh = with_region(rectangle(2 * L, L, 4, 2), "ends", lambda c: np.abs(c[:, 0] - L) > 0.5 * L)
+    p = PlateProblem(mesh, get("q4"), MAT, dirichlet=rollers("left", "bottom"),
+                     initial_c={"ends": 441.0})
+    c = p.initial_concentration()
+    x = mesh.nodes[:, 0]
+    assert np.all(c[(x <= 0.5 * L) | (x >= 1.5 * L)] == 441.0) and np.all(c[np.abs(x - L) < 0.4 * L] == 0)
+    with pytest.raises(ValueError, match="initial_c: region"):
+        PlateProblem(mesh, get("q4"), MAT, initial_c={"middle": 1.0}).initial_concentration()
+    t6 = PlateProblem(rectangle(L, L, 2, 2, "t6"), get("t6"), MAT, dirichlet=rollers("left", "bottom"))
+    with pytest.raises(ValueError, match="^capacity = 'lumped' is out of range for element t6"):
+        assemble_plate(t6, "lumped")
