@@ -12,8 +12,9 @@ $(STAMP): pyproject.toml constraints.txt
 	$(PY) -m pip install --quiet -c constraints.txt -e '.[test,notebooks]'
 	touch $(STAMP)
 
-demo: $(STAMP)            ## the 1D verification study: table on stdout, figures in out/
+demo: $(STAMP)            ## the 1D verification table, then the paper's four examples (out/)
 	$(PY) -m hydrolab.verify --out out
+	$(PY) -m hydrolab.cli reproduce --out out/examples
 
 test: $(STAMP)            ## unit tests, doctests and every notebook under nbval
 	$(PY) -m pytest -q

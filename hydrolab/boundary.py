@@ -15,7 +15,12 @@ FIELDS = ("u", "c", "ux", "uy")   # "u" in 1D; "ux", "uy" in 2D
 
 @dataclass(frozen=True)
 class TimeFunction:
-    """A scalar function of time: use :func:`constant`, :func:`ramp`, :func:`step`, :func:`table`.
+    """A scalar function of time: use :func:`constant`, :func:`ramp`, :func:`step`,
+    :func:`staircase`, :func:`table`.
+
+    ``kind="linear"``: interpolate (times, values), held outside.  ``kind="steps"``:
+    ``values[j]`` on (times[j-1], times[j]], so len(values) = len(times) + 1 (a load applied
+    just after each listed time).
 
     >>> f = ramp(2.0, duration=10.0)
     >>> [float(f(t)) for t in (0.0, 5.0, 20.0)]
@@ -24,11 +29,11 @@ class TimeFunction:
 
     times: tuple
     values: tuple
-    after_start: float | None = None   # step: the value for t > start (None: interpolate)
+    kind: str = "linear"
 
     def __call__(self, t: float) -> float:
-        if self.after_start is not None:
-            return self.after_start if t > self.times[0] else self.values[0]
+        if self.kind == "steps":
+            return float(self.values[int(np.searchsorted(self.times, t, side="left"))])
         return float(np.interp(t, self.times, self.values))
 
 
@@ -53,7 +58,24 @@ def ramp(value: float, duration: float, start: float = 0.0) -> TimeFunction:
 
 def step(value: float, start: float = 0.0) -> TimeFunction:
     """0 for t ≤ ``start`` and ``value`` after: a sudden load applied just after ``start``."""
-    return TimeFunction((float(start),), (0.0,), after_start=_finite("value", value))
+    return TimeFunction((float(start),), (0.0, _finite("value", value)), kind="steps")
+
+
+def staircase(increment: float, interval: float, count: int) -> TimeFunction:
+    """0 at t = 0, then ``increment`` more on each interval (0, Δ], (Δ, 2Δ], … up to ``count``
+    increments: the paper's "0.02 kmol/m³ at each time step" (Example 1) when Δ is the step.
+
+    >>> f = staircase(20.0, 100.0, 3)
+    >>> [f(t) for t in (0.0, 50.0, 100.0, 150.0, 1e6)]
+    [0.0, 20.0, 20.0, 40.0, 60.0]
+    """
+    if not (np.isfinite(interval) and interval > 0):
+        raise ValueError(f"interval = {interval!r} is out of range: allowed a finite number > 0")
+    if not (isinstance(count, (int, np.integer)) and count >= 1):
+        raise ValueError(f"count = {count!r} is out of range: allowed an integer >= 1")
+    inc = _finite("increment", increment)
+    return TimeFunction(tuple(interval * np.arange(count)), tuple(inc * np.arange(count + 1)),
+                        kind="steps")
 
 
 def table(times, values) -> TimeFunction:

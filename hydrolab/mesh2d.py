@@ -124,6 +124,20 @@ def with_node_set(mesh: Mesh, name: str, where) -> Mesh:
     return replace(mesh, boundaries={**mesh.boundaries, name: ids})
 
 
+def with_facet_set(mesh: Mesh, name: str, side: str, where) -> Mesh:
+    """A copy of ``mesh`` with the facets of ``side`` whose nodes all satisfy ``where`` (a
+    callable of coordinates (n, 2) -> mask) as a named boundary (facets and nodes), e.g. the
+    loaded part of an edge."""
+    if side not in mesh.facets:
+        raise ValueError(f"side = {side!r} is out of range: allowed one of {sorted(mesh.facets)}")
+    facets = mesh.facets[side]
+    keep = where(mesh.nodes[facets.ravel()]).reshape(facets.shape).all(axis=1)
+    if not keep.any():
+        raise ValueError(f"where: the facet set {name!r} is empty; allowed: at least one facet")
+    return replace(mesh, facets={**mesh.facets, name: facets[keep]},
+                   boundaries={**mesh.boundaries, name: np.unique(facets[keep])})
+
+
 def with_region(mesh: Mesh, name: str, where) -> Mesh:
     """A copy of ``mesh`` with a named region of cells whose centroids satisfy ``where``
     (a callable of centroids (n_el, 2) returning a boolean mask), or given cell indices."""

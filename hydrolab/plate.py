@@ -69,8 +69,10 @@ class PlateProblem:
     material : the :class:`Material`.
     dirichlet : tuple of :class:`Dirichlet` with fields "ux", "uy" or "c".
     tractions, fluxes : tuples of :class:`Load2D` (see :func:`traction`, :func:`flux`).
-    initial_c : mol/m³: a number, {region name: value} (later regions win on shared nodes,
-        other nodes 0), or a callable of node coordinates (n_nodes, 2).
+    initial_c : mol/m³: a number, {region name: value} (cells in no region start at 0; a
+        node takes the area-weighted mean of its cells' values, so ∫c is that of the
+        piecewise-constant field on uniform meshes), or a callable of node coordinates
+        (n_nodes, 2).
     plane : "strain" (default) or "stress".
     body_force : :class:`Field` of (f_x, f_y) as ``fn(points, t) -> (n, 2)`` in N/m³, the f_i
         of Eq. (19); or None.
@@ -134,14 +136,23 @@ class PlateProblem:
         if callable(self.initial_c):
             return np.asarray(self.initial_c(xy), dtype=float) * np.ones(xy.shape[0])
         if isinstance(self.initial_c, dict):
-            c = np.zeros(xy.shape[0])
-            for name, value in self.initial_c.items():
-                if name not in self.mesh.regions:
-                    raise ValueError(f"initial_c: region {name!r} out of range: allowed one of "
-                                     f"{sorted(self.mesh.regions)}")
-                c[np.unique(self.mesh.cells[self.mesh.regions[name]])] = value
-            return c
+            return self._from_regions(self.initial_c)
         return np.full(xy.shape[0], float(self.initial_c))
+
+
+    def _from_regions(self, values: dict) -> np.ndarray:
+        mesh = self.mesh
+        per_cell = np.zeros(mesh.n_el)
+        for name, value in values.items():
+            if name not in mesh.regions:
+                raise ValueError(f"initial_c: region {name!r} out of range: allowed one of "
+                                 f"{sorted(mesh.regions)}")
+            per_cell[mesh.regions[name]] = value
+        area = pm.geometry(self.element, mesh.nodes[mesh.cells]).wdet.sum(axis=1)
+        num, den = np.zeros(mesh.n_nodes), np.zeros(mesh.n_nodes)
+        np.add.at(num, mesh.cells, (area * per_cell)[:, None])
+        np.add.at(den, mesh.cells, area[:, None])
+        return num / den
 
 
 @dataclass(frozen=True)

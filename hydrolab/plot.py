@@ -23,3 +23,49 @@ def convergence(ax, sizes, errors, rate, label, xlabel="h (m)"):
     ax.grid(True, which="both", lw=0.3)
     ax.legend(fontsize=7)
     return ax
+
+
+def _triangles(cells: np.ndarray) -> np.ndarray:
+    """Corner triangles of the cells (quads split along a diagonal), for matplotlib."""
+    if cells.shape[1] in (4, 9):
+        return np.concatenate([cells[:, [0, 1, 2]], cells[:, [0, 2, 3]]])
+    return cells[:, :3]
+
+
+def outline(ax, nodes, cells, u=None, scale=1.0, **style):
+    """Cell edges of the mesh displaced by scale·u (m); u None draws the undeformed mesh."""
+    from matplotlib.collections import PolyCollection
+    xy = nodes if u is None else nodes + scale * u
+    corners = cells[:, :4] if cells.shape[1] in (4, 9) else cells[:, :3]
+    style = {"facecolor": "none", "edgecolor": "k", "linewidth": 0.3, **style}
+    ax.add_collection(PolyCollection(xy[corners] * 1e3, **style))
+    ax.autoscale_view()
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+    return ax
+
+
+def contour(ax, nodes, cells, values, label, levels=12, cmap="viridis"):
+    """Filled contours of a nodal field on the mesh (coordinates shown in mm)."""
+    import matplotlib.tri as mtri
+    tri = mtri.Triangulation(nodes[:, 0] * 1e3, nodes[:, 1] * 1e3, _triangles(cells))
+    cs = ax.tricontourf(tri, values, levels=levels, cmap=cmap)
+    ax.figure.colorbar(cs, ax=ax, label=label, shrink=0.8)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+    return ax
+
+
+def histories(ax, times, series: dict, ylabel, logx=True):
+    """Time histories {label: (nt,) values} against t (s)."""
+    for label, v in series.items():
+        ax.plot(times, v, label=label)
+    if logx:
+        ax.set_xscale("log")
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel(ylabel)
+    ax.grid(True, lw=0.3)
+    ax.legend(fontsize=7)
+    return ax

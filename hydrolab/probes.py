@@ -50,3 +50,17 @@ def interpolate(mesh: Mesh, element: PlaneElement, values: np.ndarray, points) -
     cells, ref = locate(mesh, element, points)
     n = element.shape(ref[:, 0], ref[:, 1])                            # (n_p, nen)
     return np.einsum("pa,pa...->p...", n, np.asarray(values)[mesh.cells[cells]])
+
+
+def interpolate_line(mesh: Mesh, element, values: np.ndarray, points) -> np.ndarray:
+    """Values of a nodal field (n_nodes,) of a 1D mesh at points x (n_p,) in m, with the
+    element's shape functions; returns (n_p,)."""
+    x = np.atleast_1d(np.asarray(points, dtype=float)).ravel()
+    xn = mesh.nodes[:, 0]
+    xa, xb = xn[mesh.cells[:, 0]], xn[mesh.cells[:, 1]]
+    cell = np.clip(np.searchsorted(xb, x, side="left"), 0, mesh.n_el - 1)
+    if np.any((x < xa.min() - 1e-12) | (x > xb.max() + 1e-12)):
+        bad = int(np.argmax((x < xa.min()) | (x > xb.max())))
+        raise ValueError(f"points[{bad}] = {x[bad]!r} is out of range: allowed points in the mesh")
+    xi = 2 * (x - xa[cell]) / (xb[cell] - xa[cell]) - 1
+    return np.einsum("pa,pa->p", element.shape(xi), values[mesh.cells[cell]])

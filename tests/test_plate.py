@@ -132,7 +132,10 @@ def test_initial_concentration_per_region_and_lumping_guard():
                      initial_c={"ends": 441.0})
     c = p.initial_concentration()
     x = mesh.nodes[:, 0]
-    assert np.all(c[(x <= 0.5 * L) | (x >= 1.5 * L)] == 441.0) and np.all(c[np.abs(x - L) < 0.4 * L] == 0)
+    assert np.all(c[(x < 0.5 * L) | (x > 1.5 * L)] == 441.0) and np.all(c[np.abs(x - L) < 0.4 * L] == 0)
+    assert np.allclose(c[np.isclose(x, 0.5 * L) | np.isclose(x, 1.5 * L)], 220.5)   # border: mean
+    # on a uniform mesh the interpolated field carries the piecewise-constant field's ions
+    assert ion_content(p, 0 * mesh.nodes, c) == pytest.approx(441.0 * L * L, rel=1e-13)
     with pytest.raises(ValueError, match="initial_c: region"):
         PlateProblem(mesh, get("q4"), MAT, initial_c={"middle": 1.0}).initial_concentration()
     t6 = PlateProblem(rectangle(L, L, 2, 2, "t6"), get("t6"), MAT, dirichlet=rollers("left", "bottom"))
