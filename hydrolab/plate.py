@@ -59,6 +59,25 @@ def rollers(*boundaries: str) -> tuple:
     return tuple(Dirichlet(normal[b], b, 0.0) for b in boundaries)
 
 
+def plane_constitutive(material: Material, plane: str = "strain") -> tuple[np.ndarray, float, float]:
+    """Voigt C (3, 3) in Pa, coupling factor β and capacity factor of a plane model.
+
+    Plane strain: C(λ, μ), β = 1, capacity 1.  Plane stress: C(λ*, μ) with
+    λ* = 2λμ/(λ+2μ), β = 2μ/(λ+2μ), capacity 1 − χRTc0/(λ+2μ).
+    """
+    if plane not in PLANES:
+        raise ValueError(f"plane = {plane!r} is out of range: allowed one of {PLANES}")
+    m = material
+    lam, mu = m.lam, m.mu
+    beta, capacity = 1.0, 1.0
+    if plane == "stress":
+        beta = 2 * mu / (lam + 2 * mu)
+        capacity = 1.0 - m.chi * m.RTc0 / (lam + 2 * mu)
+        lam = 2 * lam * mu / (lam + 2 * mu)
+    c = np.array([[lam + 2 * mu, lam, 0.0], [lam, lam + 2 * mu, 0.0], [0.0, 0.0, mu]])
+    return c, beta, capacity
+
+
 @dataclass(frozen=True)
 class PlateProblem:
     """A coupled problem on a 2D mesh.
@@ -106,6 +125,28 @@ class PlateProblem:
             if bc.boundary not in names:
                 raise ValueError(f"boundary = {bc.boundary!r} is out of range: allowed one of "
                                  f"{sorted(names)}")
+        self._check_rigid_motion()
+
+    def _check_rigid_motion(self) -> None:
+        """Refuse displacement conditions that leave a rigid motion free (K_s singular).
+
+        The rigid motions (1, 0), (0, 1), (−y, x) restricted to the fixed displacement dofs
+        must be independent: rank 3 of the (n_fixed, 3) matrix of their values there.
+        """
+        xy = self.mesh.nodes - self.mesh.nodes.mean(axis=0)
+        xy = xy / max(np.abs(xy).max(), 1e-300)
+        rows = []
+        for d in self.dirichlet:
+            nodes = self.mesh.boundaries[d.boundary]
+            if d.field == "ux":
+                rows.append(np.column_stack([np.ones(nodes.size), 0 * nodes, -xy[nodes, 1]]))
+            elif d.field == "uy":
+                rows.append(np.column_stack([0 * nodes, np.ones(nodes.size), xy[nodes, 0]]))
+        rank = np.linalg.matrix_rank(np.concatenate(rows), tol=1e-9) if rows else 0
+        if rank < 3:
+            raise ValueError(f"dirichlet: the displacement conditions fix {rank} of the 3 rigid "
+                             "motions (x and y translation, rotation), so u is not determined; "
+                             "allowed: conditions on u_x and u_y that fix all three")
 
     def well_posedness_modulus(self) -> tuple[float, str]:
         """The smallest modulus any 2D scene leaves: λ+μ (plane strain), K (plane stress).
@@ -119,16 +160,9 @@ class PlateProblem:
         return m.bulk, "free plane-stress plate (bulk modulus K)"
 
     def constitutive(self) -> tuple[np.ndarray, float, float]:
-        """Voigt C (3, 3) in Pa, coupling factor β and capacity factor of this plane model."""
-        m = self.material
-        lam, mu = m.lam, m.mu
-        beta, capacity = 1.0, 1.0
-        if self.plane == "stress":
-            beta = 2 * mu / (lam + 2 * mu)
-            capacity = 1.0 - m.chi * m.RTc0 / (lam + 2 * mu)
-            lam = 2 * lam * mu / (lam + 2 * mu)
-        c = np.array([[lam + 2 * mu, lam, 0.0], [lam, lam + 2 * mu, 0.0], [0.0, 0.0, mu]])
-        return c, beta, capacity
+        """Voigt C (3, 3) in Pa, coupling factor β and capacity factor; see
+        :func:`plane_constitutive`."""
+        return plane_constitutive(self.material, self.plane)
 
     def initial_concentration(self) -> np.ndarray:
         """Initial c at the nodes, (n_nodes,) in mol/m³."""

@@ -15,7 +15,7 @@ from .boundary import Dirichlet, Field
 from .elements.plane import get
 from .material import Material
 from .mesh2d import rectangle
-from .plate import PlateProblem, flux, traction
+from .plate import PlateProblem, flux, plane_constitutive, traction
 from .post import fit_rate
 from .post2d import l2_error
 from .timestepping import integrate
@@ -54,8 +54,7 @@ def manufactured(element: str = "q4", n: int = 8, convention: str = "swelling",
     """The manufactured problem on an n × n mesh of ``element``."""
     m = Material(convention=convention)
     mesh = rectangle(L, L, n, n, element)
-    probe = PlateProblem(mesh, get(element), m, plane=plane)          # for its constitutive law
-    prm = _params(m, plane, probe.constitutive())
+    prm = _params(m, plane, plane_constitutive(m, plane))
     field = lambda name: Field(lambda p, t: getattr(mms, name)(p[:, 0], p[:, 1], t, **prm))
     dirichlet = tuple(Dirichlet(f, side, field(f)) for side in ("left", "bottom")
                       for f in ("ux", "uy", "c"))

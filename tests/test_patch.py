@@ -8,7 +8,7 @@ from hydrolab.boundary import Dirichlet, Field
 from hydrolab.elements.plane import get
 from hydrolab.mesh import Mesh
 from hydrolab.mesh2d import rectangle
-from hydrolab.plate import PlateProblem, traction
+from hydrolab.plate import PlateProblem, plane_constitutive, traction
 from hydrolab.timestepping import integrate
 
 GRAD_U = np.array([[2e-3, -1e-3], [5e-4, 3e-3]])      # du_i/dx_j
@@ -45,8 +45,7 @@ def test_linear_fields_are_reproduced(element, convention):
     u = lambda p: (p - 0.5e-3) @ GRAD_U.T + [1e-6, -2e-6]
     c = lambda p: 5.0 + (p - 0.5e-3) @ G_C
     eps = np.array([GRAD_U[0, 0], GRAD_U[1, 1], GRAD_U[0, 1] + GRAD_U[1, 0]])
-    probe = PlateProblem(mesh, get(element), mat)
-    c_voigt, beta, _ = probe.constitutive()
+    c_voigt, beta, _ = plane_constitutive(mat, "strain")
     sig = c_voigt @ eps                                 # elastic part, uniform
     p_chem = lambda p: mat.chi * mat.RT * beta * c(p)
     dirichlet = tuple(Dirichlet(f, side, Field(lambda p, t, k=k: u(p)[:, k]))

@@ -137,7 +137,15 @@ def test_initial_concentration_per_region_and_lumping_guard():
     # on a uniform mesh the interpolated field carries the piecewise-constant field's ions
     assert ion_content(p, 0 * mesh.nodes, c) == pytest.approx(441.0 * L * L, rel=1e-13)
     with pytest.raises(ValueError, match="initial_c: region"):
-        PlateProblem(mesh, get("q4"), MAT, initial_c={"middle": 1.0}).initial_concentration()
+        PlateProblem(mesh, get("q4"), MAT, dirichlet=rollers("left", "bottom"),
+                     initial_c={"middle": 1.0}).initial_concentration()
     t6 = PlateProblem(rectangle(L, L, 2, 2, "t6"), get("t6"), MAT, dirichlet=rollers("left", "bottom"))
     with pytest.raises(ValueError, match="^capacity = 'lumped' is out of range for element t6"):
         assemble_plate(t6, "lumped")
+
+
+@pytest.mark.parametrize("bcs, rank", [((), 0), ((Dirichlet("c", "top", 1.0),), 0),
+                                       (rollers("left"), 2), (rollers("left", "right"), 2)])
+def test_rigid_motions_left_free_are_refused(bcs, rank):
+    with pytest.raises(ValueError, match=f"^dirichlet: the displacement conditions fix {rank} of"):
+        PlateProblem(rectangle(2 * L, L, 4, 2), get("q4"), MAT, dirichlet=bcs)
