@@ -26,6 +26,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from .linsolve import Factorized
 from .system import assemble_system
 
 SCHEMES = ("backward-euler", "crank-nicolson", "theta", "bdf2", "paper-printed",
@@ -57,11 +58,16 @@ class _Blocks:
 
 
 class _DirichletSolver:
-    """Solves A y = b with y[fixed] = g by elimination; factors each distinct A once."""
+    """Solves A y = b with y[fixed] = g by elimination; factors each distinct A once.
 
-    def __init__(self, n_total: int, fixed: np.ndarray):
+    ``rows`` (n_total,) scales the rows of A and b so that the free block is symmetric (see
+    :mod:`hydrolab.linsolve`); ``solver`` names the factorization.
+    """
+
+    def __init__(self, n_total: int, fixed: np.ndarray, solver: str = "auto", n_u: int = 0):
         self.fixed = fixed
         self.free = np.setdiff1d(np.arange(n_total), fixed)
+        self.solver, self.n_u_free = solver, int(np.sum(self.free < n_u))
         self._factors: dict = {}
         self._sizes: list[float] = []
         self.n_factorizations = 0
@@ -74,20 +80,25 @@ class _DirichletSolver:
         self._sizes.append(dt)
         return dt
 
-    def solve(self, key, build, rhs: np.ndarray, g: np.ndarray) -> np.ndarray:
+    def solve(self, key, build, rhs: np.ndarray, g: np.ndarray, rows=None) -> np.ndarray:
+        rows = np.ones(rhs.size) if rows is None else rows
         if key not in self._factors:
-            a = build().tocsr()
+            a = (sp.diags(rows) @ build()).tocsr()
             a_ff = a[self.free][:, self.free]
-            d = np.abs(a_ff.diagonal())
-            scale = 1.0 / np.sqrt(np.where(d > 0, d, 1.0))   # Jacobi scaling: u and c rows
-            a_ss = (sp.diags(scale) @ a_ff @ sp.diags(scale)).tocsc()   # of one size
-            self._factors[key] = (spla.splu(a_ss), scale, a[self.free][:, self.fixed])
+            self._factors[key] = (Factorized(a_ff, self.solver, self.n_u_free),
+                                  a[self.free][:, self.fixed])
             self.n_factorizations += 1
-        lu, scale, a_fd = self._factors[key]
+        lu, a_fd = self._factors[key]
         y = np.empty(rhs.size)
         y[self.fixed] = g
-        y[self.free] = scale * lu.solve(scale * (rhs[self.free] - a_fd @ g))
+        y[self.free] = lu.solve((rows * rhs)[self.free] - a_fd @ g)
         return y
+
+
+def _rows(system, th_u: float, capacity_coefficient: float) -> np.ndarray:
+    """Row scales that make the step matrix symmetric: 1/θ_u on (31), χRT/(a c0) on (32)."""
+    s_c = system.coupling / (capacity_coefficient * system.storage_coupling)
+    return np.concatenate([np.full(system.n_u, 1.0 / th_u), np.full(system.n_c, s_c)])
 
 
 def initial_state(system, t0: float = 0.0) -> State:
@@ -127,8 +138,10 @@ def _theta_for(scheme: str, theta) -> tuple[float, float]:
 
 
 def integrate(problem, times, scheme: str = "backward-euler", theta: float | None = None,
-              capacity: str = "consistent") -> Iterator[tuple[float, State]]:
+              capacity: str = "consistent", solver: str = "auto") -> Iterator[tuple[float, State]]:
     """Yield ``(t, State)`` at each of ``times`` (s), the first being the initial state.
+
+    ``solver``: see :mod:`hydrolab.linsolve` (the paper's literal schemes always use "lu").
 
     >>> from hydrolab.problem import layer
     >>> run = integrate(layer(c_b=10.0, n_el=4), [0.0, 1e3, 2e3])
@@ -139,7 +152,8 @@ def integrate(problem, times, scheme: str = "backward-euler", theta: float | Non
     th_u, th_c = _theta_for(scheme, theta)
     system = assemble_system(problem, capacity)
     blocks = _Blocks(system, k_sign=-1.0 if scheme == "paper-printed" else 1.0)
-    solver = _DirichletSolver(system.n_u + system.n_c, system.fixed())
+    solver = _DirichletSolver(system.n_u + system.n_c, system.fixed(),
+                              "lu" if scheme.startswith("paper") else solver, system.n_u)
     n_u = system.n_u
     state = initial_state(system, t[0])
     yield t[0], state
@@ -171,7 +185,7 @@ def _theta_step(s, b, solver, t0, dt, y0, th_u, th_c, literal=False, printed=Fal
     rhs_c = cap_rhs @ y0 - (1 - th_c) * dt * (b.diffusion @ y0) + dt * (th_c * fc1 + (1 - th_c) * fc0)
     build = lambda: sp.vstack([th_u * b.equilibrium, b.capacity + th_c * dt * b.diffusion])
     return solver.solve(("theta", th_u, th_c, dt), build, np.concatenate([rhs_u, rhs_c]),
-                        s.fixed_values(t0 + dt))
+                        s.fixed_values(t0 + dt), _rows(s, th_u, 1.0))
 
 
 def _bdf2_step(s, b, solver, t1, dt, dt_prev, y0, y_prev):
@@ -181,4 +195,5 @@ def _bdf2_step(s, b, solver, t1, dt, dt_prev, y0, y_prev):
     fs1, fc1 = s.loads(t1)
     rhs_c = b.capacity @ (a1 * y0 - a2 * y_prev) + dt * fc1
     build = lambda: sp.vstack([b.equilibrium, a0 * b.capacity + dt * b.diffusion])
-    return solver.solve(("bdf2", dt, w), build, np.concatenate([fs1, rhs_c]), s.fixed_values(t1))
+    return solver.solve(("bdf2", dt, w), build, np.concatenate([fs1, rhs_c]), s.fixed_values(t1),
+                        _rows(s, 1.0, a0))

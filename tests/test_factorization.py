@@ -8,13 +8,14 @@ from hydrolab.problem import layer
 
 @pytest.fixture
 def count_splu(monkeypatch):
+    """Shapes of the matrices factored (whatever the solver)."""
     calls = []
-    real = ts.spla.splu
 
-    def counting(a, *args, **kw):
-        calls.append(a.shape)
-        return real(a, *args, **kw)
-    monkeypatch.setattr(ts.spla, "splu", counting)
+    class Counting(ts.Factorized):
+        def __init__(self, a, *args, **kw):
+            calls.append(a.shape)
+            super().__init__(a, *args, **kw)
+    monkeypatch.setattr(ts, "Factorized", Counting)
     return calls
 
 

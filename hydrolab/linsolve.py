@@ -1,0 +1,94 @@
+"""Sparse solvers for the step matrix, chosen by what the matrix is.
+
+Scaled by rows (equilibrium rows by 1/θ, conservation rows by χRT/(a c0), a the capacity
+coefficient of the scheme), the step matrix of (31)-(32) is symmetric: positive definite for
+the "printed" convention, symmetric quasi-definite ([[K, B], [Bᵀ, −C]] with K, C positive
+definite) for "swelling".  Both have an LDLᵀ factorization for every symmetric ordering
+(Vanderbei, SIAM J. Optim. 5, 1995), which ``qdldl`` computes with an AMD ordering: half the
+memory of an LU.  Without qdldl, SuperLU is used with a symmetric ordering and diagonal
+pivots (its defaults, partial pivoting with COLAMD, about double the fill here).  A symmetric
+Jacobi scaling makes the u and c rows of one size first.
+
+``kind``: "auto" (qdldl if installed, else "superlu"), "qdldl", "superlu", "lu" (SuperLU
+with partial pivoting, for matrices that are not symmetric after scaling), or "krylov"
+(MINRES with an algebraic-multigrid block preconditioner from pyamg, for very large meshes).
+"""
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+KINDS = ("auto", "qdldl", "superlu", "lu", "krylov")
+
+
+def available_direct() -> str:
+    """"qdldl" when it is installed, else "superlu"."""
+    try:
+        import qdldl  # noqa: F401
+        return "qdldl"
+    except ImportError:
+        return "superlu"
+
+
+class Factorized:
+    """solve(b) for a sparse matrix A (n, n) that is symmetric after Jacobi scaling.
+
+    ``A`` is scaled as S A S with S = diag(|A_ii|^-1/2); ``nnz_factors`` counts the stored
+    factor entries (for the bandwidth bound of a solve).
+    """
+
+    def __init__(self, a: sp.spmatrix, kind: str = "auto", n_u: int | None = None):
+        if kind not in KINDS:
+            raise ValueError(f"solver = {kind!r} is out of range: allowed one of {KINDS}")
+        self.kind = available_direct() if kind == "auto" else kind
+        d = np.abs(a.diagonal())
+        self.scale = 1.0 / np.sqrt(np.where(d > 0, d, 1.0))
+        s = sp.diags(self.scale)
+        a_s = (s @ a @ s).tocsc()
+        self._solve, self.nnz_factors = getattr(self, f"_{self.kind}")(a_s, n_u)
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        return self.scale * self._solve(self.scale * b)
+
+    @staticmethod
+    def _qdldl(a, _):
+        import qdldl
+        f = qdldl.Solver(sp.triu(a, format="csc"), upper=True)
+        return f.solve, f.factors()[0].nnz + a.shape[0]
+
+    @staticmethod
+    def _superlu(a, _):
+        lu = spla.splu(a, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+                       options={"SymmetricMode": True})
+        return lu.solve, lu.L.nnz + lu.U.nnz
+
+    @staticmethod
+    def _lu(a, _):
+        lu = spla.splu(a)
+        return lu.solve, lu.L.nnz + lu.U.nnz
+
+    @staticmethod
+    def _krylov(a, n_u):
+        return _block_amg_minres(a, n_u), 0
+
+
+def _block_amg_minres(a, n_u):
+    """MINRES preconditioned by AMG on the two diagonal blocks (absolute values), tol 1e-12."""
+    import pyamg
+    n_u = a.shape[0] // 2 if n_u is None else n_u
+    blocks = [a[:n_u, :n_u], a[n_u:, n_u:]]
+    signs = [np.sign(b.diagonal().sum()) or 1.0 for b in blocks]
+    amg = [pyamg.smoothed_aggregation_solver((sgn * b).tocsr()) for b, sgn in zip(blocks, signs)]
+
+    def apply(r):
+        return np.concatenate([amg[0].solve(r[:n_u], tol=1e-3, maxiter=1, cycle="V"),
+                               amg[1].solve(r[n_u:], tol=1e-3, maxiter=1, cycle="V")])
+    prec = spla.LinearOperator(a.shape, matvec=apply)
+
+    def solve(b):
+        x, info = spla.minres(a, b, M=prec, rtol=1e-12, maxiter=2000)
+        if info != 0:
+            raise RuntimeError(f"MINRES did not converge (info = {info})")
+        return x
+    return solve

@@ -1,0 +1,59 @@
+"""The solvers agree; the scaled step matrix is symmetric (definite or quasi-definite)."""
+import numpy as np
+import pytest
+import scipy.sparse as sp
+
+from hydrolab import Material
+from hydrolab.boundary import Dirichlet
+from hydrolab.elements.plane import get
+from hydrolab.linsolve import Factorized
+from hydrolab.mesh2d import rectangle
+from hydrolab.plate import PlateProblem, rollers
+from hydrolab.timestepping import integrate
+
+L = 1e-3
+
+
+def plate(convention):
+    return PlateProblem(rectangle(2 * L, L, 12, 6, "q9"), get("q9"), Material(convention=convention),
+                        dirichlet=rollers("left", "bottom") + (Dirichlet("c", "top", 10.0),))
+
+
+@pytest.mark.parametrize("convention", ["swelling", "printed"])
+@pytest.mark.parametrize("scheme", ["backward-euler", "bdf2"])
+def test_all_solvers_give_the_same_states(convention, scheme):
+    times = np.geomspace(1.0, 2e3, 8)
+    times = np.concatenate([[0.0], times])
+    runs = {k: [s for _, s in integrate(plate(convention), times, scheme, solver=k)]
+            for k in ("qdldl", "superlu", "lu", "krylov")}
+    ref = runs["lu"]
+    for kind, states in runs.items():
+        tol = 1e-7 if kind == "krylov" else 1e-10           # MINRES stops at 1e-12 residual
+        for a, b in zip(states, ref):
+            assert np.max(np.abs(a.c - b.c)) <= tol * np.abs(b.c).max()
+            assert np.max(np.abs(a.u - b.u)) <= tol * np.abs(b.u).max()
+
+
+@pytest.mark.parametrize("convention, negative", [("printed", 0), ("swelling", None)])
+def test_scaled_step_matrix_is_symmetric_and_of_the_expected_inertia(convention, negative):
+    from hydrolab.system import assemble_system
+    from hydrolab.timestepping import _Blocks, _rows
+    s = assemble_system(plate(convention))
+    b = _Blocks(s)
+    dt = 10.0
+    a = sp.vstack([b.equilibrium, b.capacity + dt * b.diffusion]).tocsr()
+    a = (sp.diags(_rows(s, 1.0, 1.0)) @ a).toarray()
+    free = np.setdiff1d(np.arange(a.shape[0]), s.fixed())
+    a = a[np.ix_(free, free)]
+    assert np.abs(a - a.T).max() <= 1e-12 * np.abs(a).max()
+    ev = np.linalg.eigvalsh(a)
+    n_c_free = int(np.sum(free >= s.n_u))
+    if negative == 0:
+        assert np.all(ev > 0)                         # "printed": positive definite
+    else:
+        assert np.sum(ev < 0) == n_c_free              # quasi-definite: one sign per block
+
+
+def test_unknown_solver_is_refused():
+    with pytest.raises(ValueError, match="^solver = 'cholmod' is out of range"):
+        Factorized(sp.eye(3).tocsc(), "cholmod")
