@@ -9,7 +9,7 @@ STAMP  := $(VENV)/.installed
 $(STAMP): pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -c constraints.txt -e '.[test,notebooks]'
+	$(PY) -m pip install --quiet -c constraints.txt -e '.[test,notebooks,bench]'
 	touch $(STAMP)
 
 demo: $(STAMP)            ## the 1D verification table, then the paper's four examples (out/)

@@ -1,0 +1,59 @@
+"""Adaptive BDF2: tens of steps over five decades of time, at the error thousands of uniform
+steps give; conservation holds with variable steps."""
+import numpy as np
+import pytest
+
+from hydrolab import Material, analytic
+from hydrolab.adaptive import integrate_adaptive
+from hydrolab.boundary import Dirichlet, Piecewise, Traction
+from hydrolab.elements.line import get
+from hydrolab.mesh import line
+from hydrolab.post import ion_content, l2_error, l2_norm
+from hydrolab.problem import Problem, layer
+from hydrolab.timestepping import integrate
+
+M = Material()
+L, CB, T_END = 2e-3, 10.0, 1e5          # the paper's half thickness and its t = 100,000 s
+OUTS = (1e2, 1e3, 1e4, 1e5)
+P = layer(M, L, 32, "line3", c_b=CB)
+
+
+def max_error(run):
+    ex = lambda t: (lambda x: analytic.concentration_load(np.ravel(x), [t], M, L, CB)[0].reshape(np.shape(x)))
+    errs = [l2_error(P.mesh, P.element, s.c, ex(t)) / l2_norm(P.mesh, P.element, ex(t))
+            for t, s in run if np.any(np.isclose(t, OUTS, rtol=1e-9))]
+    assert len(errs) == len(OUTS)
+    return max(errs)
+
+
+def test_tens_of_steps_where_uniform_steps_need_thousands():
+    stats = {}
+    err = max_error(integrate_adaptive(P, T_END, tol=1e-3, outputs=OUTS, stats=stats))
+    n = stats["accepted"]
+    assert n <= 150 and err <= 3e-3
+    uniform = max_error(integrate(P, np.unique(np.concatenate([np.linspace(0, T_END, n + 1), OUTS])),
+                                  "bdf2"))
+    assert uniform >= 10 * err                 # the same number of uniform steps: far worse
+    assert stats["factorizations"] < n          # step sizes on a ladder: factors reused
+
+
+def test_error_follows_the_tolerance():
+    errs = [max_error(integrate_adaptive(P, T_END, tol=tol, outputs=OUTS)) for tol in (1e-2, 1e-3, 1e-4)]
+    assert errs[0] > errs[1] > errs[2]
+
+
+def test_closed_layer_conserves_ions_with_variable_steps():
+    el = get("line2")
+    p = Problem(line(L, 20, 1), el, M, dirichlet=(Dirichlet("u", "left", 0.0),),
+                tractions=(Traction("right", 0.0),),
+                initial_c=Piecewise(breaks=(0.6 * L,), values=(0.0, 20.0)))
+    q = [ion_content(p.mesh, el, s.u, s.c, M.c0) for _, s in integrate_adaptive(p, T_END, tol=1e-4)]
+    assert len(q) > 20 and np.max(np.abs(np.array(q) - q[0])) <= 1e-12 * abs(q[0])
+
+
+@pytest.mark.parametrize("kw, name", [({"t_end": -1.0}, "t_end"), ({"tol": 2.0}, "tol"),
+                                      ({"dt0": 2e5}, "dt0")])
+def test_bad_input_is_refused(kw, name):
+    args = {"t_end": T_END, **kw}
+    with pytest.raises(ValueError, match=f"^{name} ="):
+        next(integrate_adaptive(P, **args))
