@@ -29,6 +29,8 @@ def _reproduce(args) -> int:
 
 
 def main(argv=None) -> int:
+    import matplotlib
+    matplotlib.use("Agg")            # the command line writes files; notebooks keep theirs
     parser = argparse.ArgumentParser(prog="hydrolab", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
     p_run = sub.add_parser("run", help="run one scene file")

@@ -4,17 +4,14 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from . import analytic, plot  # noqa: E402
-from .material import Material  # noqa: E402
-from .problem import layer  # noqa: E402
-from .timestepping import integrate  # noqa: E402
-from .verify import C_LOAD, LENGTH, THEORY_SPACE, THEORY_TIME, spatial_study, time_study  # noqa: E402
+from . import analytic, plot
+from .material import Material
+from .problem import layer
+from .timestepping import integrate
+from .verify import C_LOAD, LENGTH, THEORY_SPACE, THEORY_TIME, spatial_study, time_study
 
 
 def _save(fig, path: Path) -> Path:

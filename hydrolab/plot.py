@@ -32,13 +32,22 @@ def _triangles(cells: np.ndarray) -> np.ndarray:
     return cells[:, :3]
 
 
-def outline(ax, nodes, cells, u=None, scale=1.0, **style):
-    """Cell edges of the mesh displaced by scale·u (m); u None draws the undeformed mesh."""
-    from matplotlib.collections import PolyCollection
+def outline(ax, nodes, cells, u=None, scale=1.0, boundary_only=False, **style):
+    """Cell edges of the mesh displaced by scale·u (m); u None draws the undeformed mesh;
+    ``boundary_only`` draws just the outer boundary (edges that belong to one cell)."""
+    from matplotlib.collections import LineCollection, PolyCollection
     xy = nodes if u is None else nodes + scale * u
     corners = cells[:, :4] if cells.shape[1] in (4, 9) else cells[:, :3]
     style = {"facecolor": "none", "edgecolor": "k", "linewidth": 0.3, **style}
-    ax.add_collection(PolyCollection(xy[corners] * 1e3, **style))
+    if boundary_only:
+        edges = np.stack([corners, np.roll(corners, -1, axis=1)], axis=-1).reshape(-1, 2)
+        key = np.sort(edges, axis=1)
+        _, inverse, counts = np.unique(key, axis=0, return_inverse=True, return_counts=True)
+        outer = edges[counts[inverse.ravel()] == 1]
+        style.pop("facecolor")
+        ax.add_collection(LineCollection(xy[outer] * 1e3, colors=style.pop("edgecolor"), **style))
+    else:
+        ax.add_collection(PolyCollection(xy[corners] * 1e3, **style))
     ax.autoscale_view()
     ax.set_aspect("equal")
     ax.set_xlabel("x (mm)")

@@ -9,15 +9,12 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from . import plot  # noqa: E402
-from .run import Result, run, write_npz, write_xdmf  # noqa: E402
-from .scene import Scene  # noqa: E402
+from . import plot
+from .run import Result, run, write_npz, write_xdmf
+from .scene import Scene
 
 SCENES = Path(__file__).resolve().parent.parent / "scenes"
 EXAMPLES = ("example1_free_swelling", "example2_constrained_ends", "example3_traction",
@@ -45,11 +42,12 @@ def magnification(result: Result, fraction: float = 0.08) -> float:
 def fig_deformed(result: Result, times, title: str):
     """Deformed shapes (magnified) over the undeformed outline: Figs. 2, 4, 7."""
     scale = magnification(result)
-    fig, axes = plt.subplots(len(times), 1, figsize=(6, 1.6 * len(times) + 0.4), squeeze=False)
+    fig, axes = plt.subplots(len(times), 1, figsize=(6, 2.0 * len(times) + 0.4), squeeze=False)
     for ax, t in zip(axes[:, 0], times):
         k = index_at(result, t)
-        plot.outline(ax, result.nodes, result.cells, edgecolor="0.6", linestyle="--")
         plot.outline(ax, result.nodes, result.cells, result.u[k], scale, edgecolor="C0")
+        plot.outline(ax, result.nodes, result.cells, facecolor="none", edgecolor="0.2",
+                     linewidth=0.9, linestyle=":", boundary_only=True)
         ax.set_title(f"{title}, t = {result.times[k]:.3g} s, displacement x {scale:.3g}", fontsize=8)
     return fig
 

@@ -122,6 +122,8 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default="out", help="folder for the figures (created)")
     args = parser.parse_args(argv)
+    import matplotlib
+    matplotlib.use("Agg")
     rows = table()
     print(format_table(rows))
     from .figures import write_verification_figures
