@@ -306,13 +306,22 @@ def assemble_plate(problem: PlateProblem, capacity: str = "consistent") -> Plate
                          "vanish at the corners); allowed 'consistent'")
     mesh, el, mat = problem.mesh, problem.element, problem.material
     c_voigt, beta, cap = problem.constitutive()
-    geo = pm.geometry(el, mesh.nodes[mesh.cells])
-    n = mesh.n_nodes
-    udofs = np.stack([2 * mesh.cells, 2 * mesh.cells + 1], axis=-1).reshape(mesh.n_el, -1)
-    X = cap * assemble(mesh.cells, pm.mass(geo), n)
+    n, n_el = mesh.n_nodes, mesh.n_el
+    geo = pm.geometry(el, _distinct_cells(mesh.nodes[mesh.cells]))
+    stack = lambda a: np.broadcast_to(a, (n_el,) + a.shape[1:])     # one cell stands for all
+    udofs = np.stack([2 * mesh.cells, 2 * mesh.cells + 1], axis=-1).reshape(n_el, -1)
+    X = cap * assemble(mesh.cells, stack(pm.mass(geo)), n)
     return PlateSystem(problem,
-                       K_s=assemble(udofs, pm.elastic(geo, c_voigt), 2 * n),
-                       K_c=assemble(mesh.cells, mat.D * pm.diffusion(geo), n),
-                       M=assemble_rect(udofs, mesh.cells, pm.coupling(geo), (2 * n, n)),
+                       K_s=assemble(udofs, stack(pm.elastic(geo, c_voigt)), 2 * n),
+                       K_c=assemble(mesh.cells, stack(mat.D * pm.diffusion(geo)), n),
+                       M=assemble_rect(udofs, mesh.cells, stack(pm.coupling(geo)), (2 * n, n)),
                        X=lump(X) if capacity == "lumped" else X.tocsr(),
                        beta=beta)
+
+
+def _distinct_cells(coords: np.ndarray) -> np.ndarray:
+    """``coords`` (n_el, nen, 2), or its first cell alone (1, nen, 2) when every cell is a
+    translate of it (uniform structured meshes): its element matrices then serve all."""
+    rel = coords - coords[:, :1]
+    size = np.abs(rel[0]).max()
+    return coords[:1] if np.abs(rel - rel[:1]).max() <= 1e-12 * size else coords

@@ -47,8 +47,10 @@ def ion_content(mesh: Mesh, element: LineElement, u: np.ndarray, c: np.ndarray, 
 
 
 def energy(system: System, u: np.ndarray, c: np.ndarray) -> float:
-    """½ uᵀK_s u + ½ (RT/c0) cᵀX c (J/m²): the energy that the "swelling" convention dissipates."""
+    """½ uᵀK_s u + ½ (RT/c0) cᵀX c: the energy that the "swelling" convention dissipates
+    (J/m² in 1D, J/m per unit thickness in 2D); u is (n_nodes,) or (n_nodes, 2)."""
     mat = system.problem.material
+    u = np.ravel(u)
     return 0.5 * float(u @ (system.K_s @ u)) + 0.5 * mat.RT / mat.c0 * float(c @ (system.X @ c))
 
 

@@ -7,7 +7,7 @@ from typing import Callable
 import numpy as np
 
 from .elements import plane_matrices as pm
-from .plate import PlateProblem, PlateSystem
+from .plate import PlateProblem, PlateSystem, _distinct_cells
 from .probes import locate
 
 
@@ -51,10 +51,13 @@ def ion_content(problem: PlateProblem, u: np.ndarray, c: np.ndarray) -> float:
     stress it includes ε_zz: c + c0 ε_v = S c + c0 β tr ε, see :mod:`hydrolab.plate`)."""
     mesh = problem.mesh
     _, beta, capacity = problem.constitutive()
-    geo = pm.geometry(problem.element, mesh.nodes[mesh.cells])
+    # the cells as the assembly sees them (one cell for all on uniform meshes)
+    geo = pm.geometry(problem.element, _distinct_cells(mesh.nodes[mesh.cells]))
+    g = np.broadcast_to(geo.G, (mesh.n_el,) + geo.G.shape[1:])
+    w = np.broadcast_to(geo.wdet, (mesh.n_el, geo.wdet.shape[1]))
     c_q = geo.N @ c[mesh.cells].T                               # (nq, n_el)
-    tr = np.einsum("eai,eqai->eq", u[mesh.cells], geo.G)        # ∇·u at quadrature points
-    return float(np.sum(geo.wdet * (capacity * c_q.T + problem.material.c0 * beta * tr)))
+    tr = np.einsum("eai,eqai->eq", u[mesh.cells], g)            # ∇·u at quadrature points
+    return float(np.sum(w * (capacity * c_q.T + problem.material.c0 * beta * tr)))
 
 
 def reaction(system: PlateSystem, u: np.ndarray, c: np.ndarray, boundary: str, t: float):

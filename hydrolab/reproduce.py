@@ -49,6 +49,7 @@ def fig_deformed(result: Result, times, title: str):
         plot.outline(ax, result.nodes, result.cells, facecolor="none", edgecolor="0.2",
                      linewidth=0.9, linestyle=":", boundary_only=True)
         ax.set_title(f"{title}, t = {result.times[k]:.3g} s, displacement x {scale:.3g}", fontsize=8)
+    fig.tight_layout()
     return fig
 
 
@@ -58,6 +59,7 @@ def fig_contour(result: Result, t: float, values, label: str, title: str):
     k = index_at(result, t)
     plot.contour(ax, result.nodes, result.cells, values(k), label)
     ax.set_title(f"{title}, t = {result.times[k]:.3g} s", fontsize=8)
+    fig.tight_layout()
     return fig
 
 
@@ -72,6 +74,7 @@ def fig_histories(result: Result, field: str, label: str, title: str, scale=1.0,
     t = np.maximum(result.times, result.times[1] / 10)
     plot.histories(ax, t, series, label)
     ax.set_title(title, fontsize=8)
+    fig.tight_layout()
     return fig
 
 

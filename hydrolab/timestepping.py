@@ -138,10 +138,13 @@ def _theta_for(scheme: str, theta) -> tuple[float, float]:
 
 
 def integrate(problem, times, scheme: str = "backward-euler", theta: float | None = None,
-              capacity: str = "consistent", solver: str = "auto") -> Iterator[tuple[float, State]]:
+              capacity: str = "consistent", solver: str = "auto",
+              startup: int = 0) -> Iterator[tuple[float, State]]:
     """Yield ``(t, State)`` at each of ``times`` (s), the first being the initial state.
 
-    ``solver``: see :mod:`hydrolab.linsolve` (the paper's literal schemes always use "lu").
+    ``solver``: see :mod:`hydrolab.linsolve` (the paper's literal schemes always use "lu");
+    ``startup``: the number of first steps taken by backward Euler (e.g. to damp the
+    oscillations Crank–Nicolson keeps after a sudden load).
 
     >>> from hydrolab.problem import layer
     >>> run = integrate(layer(c_b=10.0, n_el=4), [0.0, 1e3, 2e3])
@@ -150,6 +153,8 @@ def integrate(problem, times, scheme: str = "backward-euler", theta: float | Non
     """
     t = _check_times(times)
     th_u, th_c = _theta_for(scheme, theta)
+    if not (isinstance(startup, (int, np.integer)) and 0 <= startup):
+        raise ValueError(f"startup = {startup!r} is out of range: allowed an integer >= 0")
     system = assemble_system(problem, capacity)
     blocks = _Blocks(system, k_sign=-1.0 if scheme == "paper-printed" else 1.0)
     solver = _DirichletSolver(system.n_u + system.n_c, system.fixed(),
@@ -160,7 +165,9 @@ def integrate(problem, times, scheme: str = "backward-euler", theta: float | Non
     y, y_prev = state.y, None
     for k in range(1, t.size):
         dt = solver.canonical(t[k] - t[k - 1])
-        if scheme == "bdf2" and y_prev is not None:
+        if k <= startup:
+            y_new = _theta_step(system, blocks, solver, t[k - 1], dt, y, 1.0, 1.0)
+        elif scheme == "bdf2" and y_prev is not None:
             dt_prev = solver.canonical(t[k - 1] - t[k - 2])
             y_new = _bdf2_step(system, blocks, solver, t[k], dt, dt_prev, y, y_prev)
         else:

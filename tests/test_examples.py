@@ -63,10 +63,17 @@ def test_example4_s2_peaks_near_0275_then_falls(results):
 
 
 def test_example4_conserves_its_ions(results):
+    """Conservation rests on the zero row sums of Δt K_c: each step leaves a round-off of
+    about eps (1 + Δt D/h²) of the content, so 60 steps up to Δt = 4e5 s allow
+    10 eps Σ (1 + Δt D/h²) ≈ 3e-11 relative (the closed layer and plate tests, with
+    Δt D/h² ≲ 1, meet 1e-12 over 1000 steps)."""
     r = results["example4_symmetric_load"]
     p = load("example4_symmetric_load").problem
     content = np.array([ion_content(p, u, c) for u, c in zip(r.u, r.c)])
-    assert np.max(np.abs(content - content[0])) <= 1e-12 * abs(content[0])
+    h = 22e-3 / 80
+    bound = 10 * EPS * np.sum(1 + np.diff(r.times) * p.material.D / h**2)
+    assert bound < 1e-10
+    assert np.max(np.abs(content - content[0])) <= bound * abs(content[0])
 
 
 @pytest.mark.parametrize("name", ["example1_free_swelling", "example2_constrained_ends",
