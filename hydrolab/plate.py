@@ -89,8 +89,8 @@ class PlateProblem:
     dirichlet : tuple of :class:`Dirichlet` with fields "ux", "uy" or "c".
     tractions, fluxes : tuples of :class:`Load2D` (see :func:`traction`, :func:`flux`).
     initial_c : mol/m³: a number, {region name: value} (cells in no region start at 0; a
-        node takes the area-weighted mean of its cells' values, so ∫c is that of the
-        piecewise-constant field on uniform meshes), or a callable of node coordinates
+        node takes the area-weighted mean of its cells' values, so with linear elements ∫c
+        is exactly that of the piecewise-constant field, on any mesh), or a callable of node coordinates
         (n_nodes, 2).
     plane : "strain" (default) or "stress".
     body_force : :class:`Field` of (f_x, f_y) as ``fn(points, t) -> (n, 2)`` in N/m³, the f_i
