@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test derive notebooks clean
+.PHONY: demo test bench derive notebooks clean
 
 $(STAMP): pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
@@ -18,6 +18,9 @@ demo: $(STAMP)            ## the 1D verification table, then the paper's four ex
 
 test: $(STAMP)            ## unit tests, doctests and every notebook under nbval
 	$(PY) -m pytest -q
+
+bench: $(STAMP)           ## speed against error, scaling to 1e6 unknowns (about 15 min)
+	$(PY) benchmarks/bench.py
 
 derive: $(STAMP)          ## regenerate hydrolab/elements/_generated.py from the sympy derivation
 	$(PY) -m hydrolab.derive

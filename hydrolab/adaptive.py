@@ -15,7 +15,8 @@ from typing import Iterator
 import numpy as np
 
 from .system import assemble_system
-from .timestepping import State, _Blocks, _DirichletSolver, _bdf2_step, _theta_step, initial_state
+from .timestepping import (State, _Blocks, _DirichletSolver, _bdf2_step, _theta_step,
+                           check_finite, initial_state)
 
 LADDER = math.sqrt(2.0)
 
@@ -64,6 +65,7 @@ def integrate_adaptive(problem, t_end: float, tol: float = 1e-4, dt0: float | No
         next_stop = next(v for v in stops if v > t * (1 + 1e-12))
         dt_try = min(dt, next_stop - t)
         y_new = _attempt(system, blocks, lin, hist, t, dt_try)
+        check_finite(y_new, n_u, counts["accepted"] + 1, t + dt_try)
         if len(hist) >= 3:
             err = _error(y_new, _extrapolate(hist, t + dt_try), n_u, *scale, tol)
             factor = min(2.0, max(0.25, 0.9 * err ** (-1 / 3) if err > 0 else 2.0))

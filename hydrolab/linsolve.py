@@ -9,7 +9,9 @@ memory of an LU.  Without qdldl, SuperLU is used with a symmetric ordering and d
 pivots (its defaults, partial pivoting with COLAMD, about double the fill here).  A symmetric
 Jacobi scaling makes the u and c rows of one size first.
 
-``kind``: "auto" (qdldl if installed, else "superlu"), "qdldl", "superlu", "lu" (SuperLU
+``kind``: "auto" (the first installed of "pardiso" (from 20,000 unknowns), "qdldl",
+"superlu"), "pardiso" (MKL
+PARDISO via pypardiso, x86-64 only), "qdldl", "superlu", "lu" (SuperLU
 with partial pivoting, for matrices that are not symmetric after scaling), or "krylov"
 (MINRES with an algebraic-multigrid block preconditioner from pyamg, for very large meshes).
 """
@@ -19,16 +21,24 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-KINDS = ("auto", "qdldl", "superlu", "lu", "krylov")
+KINDS = ("auto", "pardiso", "qdldl", "superlu", "lu", "krylov")
 
 
-def available_direct() -> str:
-    """"qdldl" when it is installed, else "superlu"."""
-    try:
-        import qdldl  # noqa: F401
-        return "qdldl"
-    except ImportError:
-        return "superlu"
+PARDISO_FROM = 20_000   # unknowns; below it PARDISO's set-up (~0.1 s) costs more than it saves
+
+
+def available_direct(n: int = PARDISO_FROM) -> str:
+    """The fastest installed for an n × n matrix: "pardiso" (MKL PARDISO through pypardiso:
+    supernodal, multithreaded, METIS ordering) from PARDISO_FROM unknowns on, else "qdldl",
+    else "superlu"."""
+    kinds = (("pardiso", "pypardiso"), ("qdldl", "qdldl")) if n >= PARDISO_FROM else (("qdldl", "qdldl"),)
+    for kind, module in kinds:
+        try:
+            __import__(module)
+            return kind
+        except ImportError:
+            continue
+    return "superlu"
 
 
 class Factorized:
@@ -41,7 +51,7 @@ class Factorized:
     def __init__(self, a: sp.spmatrix, kind: str = "auto", n_u: int | None = None):
         if kind not in KINDS:
             raise ValueError(f"solver = {kind!r} is out of range: allowed one of {KINDS}")
-        self.kind = available_direct() if kind == "auto" else kind
+        self.kind = available_direct(a.shape[0]) if kind == "auto" else kind
         d = np.abs(a.diagonal())
         self.scale = 1.0 / np.sqrt(np.where(d > 0, d, 1.0))
         s = sp.diags(self.scale)
@@ -50,6 +60,22 @@ class Factorized:
 
     def solve(self, b: np.ndarray) -> np.ndarray:
         return self.scale * self._solve(self.scale * b)
+
+    @staticmethod
+    def _pardiso(a, _):
+        """Symmetric indefinite LDLᵀ (mtype −2) of the upper triangle; solves go straight to
+        PARDISO's phase 33 (pypardiso's solve() would compare the matrix with its copy)."""
+        import pypardiso
+        solver = pypardiso.PyPardisoSolver(mtype=-2)
+        solver.size_limit_storage = 0                 # keep a hash, not a copy, of the matrix
+        upper = sp.triu(a, format="csr")
+        upper.sort_indices()
+        solver.factorize(upper)
+
+        def solve(b):
+            solver.set_phase(33)
+            return solver._call_pardiso(upper, np.ascontiguousarray(b, dtype=float))
+        return solve, int(solver.iparm[17])
 
     @staticmethod
     def _qdldl(a, _):

@@ -95,6 +95,9 @@ class PlateProblem:
     plane : "strain" (default) or "stress".
     body_force : :class:`Field` of (f_x, f_y) as ``fn(points, t) -> (n, 2)`` in N/m³, the f_i
         of Eq. (19); or None.
+    integration : "full" (default) or "selective": the volumetric part λ (tr ε)² of K_s with
+        the reduced Gauss rule (1 point for Q4, 2 × 2 for Q9; Hughes, *The Finite Element
+        Method*, §4.4), the cure for volumetric locking as ν → 1/2 in plane strain.
     source : :class:`Field` of an ion source in mol/(m³ s) added to the right of (20) (not
         in the paper; used by manufactured solutions); or None.
     """
@@ -109,8 +112,15 @@ class PlateProblem:
     plane: str = "strain"
     body_force: Field | None = None
     source: Field | None = None
+    integration: str = "full"
 
     def __post_init__(self):
+        if self.integration not in ("full", "selective"):
+            raise ValueError(f"integration = {self.integration!r} is out of range: allowed "
+                             "'full' or 'selective'")
+        if self.integration == "selective" and self.element.reference != "quad":
+            raise ValueError(f"integration = 'selective' is out of range for element "
+                             f"{self.element.name}: allowed for q4 and q9")
         if self.plane not in PLANES:
             raise ValueError(f"plane = {self.plane!r} is out of range: allowed one of {PLANES}")
         self.material.check_well_posed(*self.well_posedness_modulus())
@@ -312,11 +322,25 @@ def assemble_plate(problem: PlateProblem, capacity: str = "consistent") -> Plate
     udofs = np.stack([2 * mesh.cells, 2 * mesh.cells + 1], axis=-1).reshape(n_el, -1)
     X = cap * assemble(mesh.cells, stack(pm.mass(geo)), n)
     return PlateSystem(problem,
-                       K_s=assemble(udofs, stack(pm.elastic(geo, c_voigt)), 2 * n),
+                       K_s=assemble(udofs, stack(_elastic(problem, geo, c_voigt)), 2 * n),
                        K_c=assemble(mesh.cells, stack(mat.D * pm.diffusion(geo)), n),
                        M=assemble_rect(udofs, mesh.cells, stack(pm.coupling(geo)), (2 * n, n)),
                        X=lump(X) if capacity == "lumped" else X.tocsr(),
                        beta=beta)
+
+
+def _elastic(problem: PlateProblem, geo, c_voigt: np.ndarray) -> np.ndarray:
+    """K_s element matrices; with selective integration the λ (tr ε)² part uses the reduced
+    rule (degree 2·order − 2 instead of 2·order)."""
+    if problem.integration == "full":
+        return pm.elastic(geo, c_voigt)
+    lam = c_voigt[0, 1]
+    m = np.array([1.0, 1.0, 0.0])
+    coords = problem.mesh.nodes[problem.mesh.cells]
+    if geo.G.shape[0] == 1:
+        coords = coords[:1]
+    reduced = pm.geometry(problem.element, coords, 2 * problem.element.order - 2)
+    return pm.elastic(geo, c_voigt - lam * np.outer(m, m)) + pm.elastic(reduced, lam * np.outer(m, m))
 
 
 def _distinct_cells(coords: np.ndarray) -> np.ndarray:

@@ -19,13 +19,14 @@ grids differ in the last bits), and the step then uses the size seen first.  The
 """
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from typing import Iterator
 
 import numpy as np
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
+from .bounds import MonotonicityWarning, line2_bound, monotone_step_bound, storage
 from .linsolve import Factorized
 from .system import assemble_system
 
@@ -83,10 +84,11 @@ class _DirichletSolver:
     def solve(self, key, build, rhs: np.ndarray, g: np.ndarray, rows=None) -> np.ndarray:
         rows = np.ones(rhs.size) if rows is None else rows
         if key not in self._factors:
-            a = (sp.diags(rows) @ build()).tocsr()
-            a_ff = a[self.free][:, self.free]
-            self._factors[key] = (Factorized(a_ff, self.solver, self.n_u_free),
-                                  a[self.free][:, self.fixed])
+            a = (sp.diags(rows) @ build()).tocsr()[self.free]
+            a_fd = a[:, self.fixed]
+            a = a[:, self.free]
+            self._factors[key] = (Factorized(a, self.solver, self.n_u_free), a_fd)
+            del a                                   # only the factors are kept
             self.n_factorizations += 1
         lu, a_fd = self._factors[key]
         y = np.empty(rhs.size)
@@ -112,6 +114,35 @@ def initial_state(system, t0: float = 0.0) -> State:
     solver = _DirichletSolver(n, fixed[fixed < n])
     u = solver.solve("u", lambda: system.K_s, f_s - system.coupling * (system.M @ c), g[fixed < n])
     return State(u.reshape(system.u_shape), c)
+
+
+def _warn_if_not_monotone(system, dt_min: float, theta: float, capacity: str) -> None:
+    """Warn when the smallest step is below the bound of :mod:`hydrolab.bounds`."""
+    if theta == 0:
+        return
+    problem = system.problem
+    if problem.mesh.dim == 1 and problem.element.order == 1:
+        x = problem.mesh.nodes[:, 0]
+        bound = line2_bound(problem.material, np.diff(np.sort(x)).max(), theta, capacity)
+    elif capacity == "consistent":   # an estimate: the laterally constrained storage S
+        bound = monotone_step_bound(system.X, system.K_c, storage(problem.material), theta)
+    else:
+        return
+    if np.isfinite(bound) and dt_min < bound:
+        warnings.warn(f"dt = {dt_min:.4g} s is below {bound:.4g} s, the step under which a "
+                      f"{capacity} capacity lets c overshoot or go negative near sudden loads; "
+                      + ("use capacity='lumped' or steps of at least the bound"
+                         if capacity == "consistent" else "use steps of at least the bound"),
+                      MonotonicityWarning, stacklevel=3)
+
+
+def check_finite(y: np.ndarray, n_u: int, step: int, t: float) -> None:
+    """Raise FloatingPointError naming the step, the time and the field if y has NaN or Inf."""
+    for name, part in (("u", y[:n_u]), ("c", y[n_u:])):
+        if not np.all(np.isfinite(part)):
+            bad = int(np.sum(~np.isfinite(part)))
+            raise FloatingPointError(f"step {step} (t = {t:.6g} s): {bad} non-finite value(s) "
+                                     f"in {name}; the scheme or the parameters are unstable")
 
 
 def _check_times(times) -> np.ndarray:
@@ -156,6 +187,7 @@ def integrate(problem, times, scheme: str = "backward-euler", theta: float | Non
     if not (isinstance(startup, (int, np.integer)) and 0 <= startup):
         raise ValueError(f"startup = {startup!r} is out of range: allowed an integer >= 0")
     system = assemble_system(problem, capacity)
+    _warn_if_not_monotone(system, np.diff(t).min(), th_c, capacity)
     blocks = _Blocks(system, k_sign=-1.0 if scheme == "paper-printed" else 1.0)
     solver = _DirichletSolver(system.n_u + system.n_c, system.fixed(),
                               "lu" if scheme.startswith("paper") else solver, system.n_u)
@@ -174,6 +206,7 @@ def integrate(problem, times, scheme: str = "backward-euler", theta: float | Non
             y_new = _theta_step(system, blocks, solver, t[k - 1], dt, y, th_u, th_c,
                                 literal=scheme.startswith("paper"),
                                 printed=scheme == "paper-printed")
+        check_finite(y_new, n_u, k, t[k])
         y_prev, y = y, y_new
         yield t[k], State(y[:n_u].reshape(system.u_shape).copy(), y[n_u:].copy())
 

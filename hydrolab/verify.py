@@ -10,12 +10,14 @@ initial layer (see ``04_fe_1d``).
 from __future__ import annotations
 
 import argparse
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
 from . import analytic
 from .boundary import constant
+from .bounds import MonotonicityWarning
 from .material import Material
 from .post import fit_rate, l2_error, l2_norm
 from .problem import Problem, layer
@@ -65,9 +67,12 @@ def make_case(name: str = "concentration", convention: str = "swelling", n_el: i
 
 
 def errors(case: Case, n_steps: int, scheme: str = "bdf2", capacity: str = "consistent"):
-    """Relative L2 errors of c and u at τ2 after ``n_steps`` equal steps from τ1."""
-    *_, (t, s) = integrate(case.problem, np.linspace(case.t1, case.t2, n_steps + 1), scheme,
-                           capacity=capacity)
+    """Relative L2 errors of c and u at τ2 after ``n_steps`` equal steps from τ1 (smooth
+    data: the monotonicity warning for small steps does not apply and is silenced)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", MonotonicityWarning)
+        *_, (t, s) = integrate(case.problem, np.linspace(case.t1, case.t2, n_steps + 1), scheme,
+                               capacity=capacity)
     mesh, el = case.problem.mesh, case.problem.element
     rel = lambda v, f: l2_error(mesh, el, v, case.exact(f, t)) / l2_norm(mesh, el, case.exact(f, t))
     return rel(s.c, "c"), rel(s.u, "u")

@@ -6,12 +6,14 @@ side L; errors are relative L2 norms at T_END.
 """
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
 from . import _generated_mms as mms
 from .boundary import Dirichlet, Field
+from .bounds import MonotonicityWarning
 from .elements.plane import get
 from .material import Material
 from .mesh2d import rectangle
@@ -71,8 +73,11 @@ def manufactured(element: str = "q4", n: int = 8, convention: str = "swelling",
 
 
 def mms_errors(case: Manufactured, n_steps: int, scheme: str = "bdf2") -> tuple[float, float]:
-    """Relative L2 errors of u and c at t_end after ``n_steps`` equal steps."""
-    *_, (t, s) = integrate(case.problem, np.linspace(0.0, case.t_end, n_steps + 1), scheme)
+    """Relative L2 errors of u and c at t_end after ``n_steps`` equal steps (smooth data: the
+    monotonicity warning does not apply and is silenced)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", MonotonicityWarning)
+        *_, (t, s) = integrate(case.problem, np.linspace(0.0, case.t_end, n_steps + 1), scheme)
     p = case.problem
     rel = lambda v, name: (l2_error(p, v, case.exact(name, t))
                            / l2_error(p, 0 * v, case.exact(name, t)))

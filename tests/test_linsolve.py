@@ -25,7 +25,7 @@ def test_all_solvers_give_the_same_states(convention, scheme):
     times = np.geomspace(1.0, 2e3, 8)
     times = np.concatenate([[0.0], times])
     runs = {k: [s for _, s in integrate(plate(convention), times, scheme, solver=k)]
-            for k in ("qdldl", "superlu", "lu", "krylov")}
+            for k in ("pardiso", "qdldl", "superlu", "lu", "krylov")}
     ref = runs["lu"]
     for kind, states in runs.items():
         tol = 1e-7 if kind == "krylov" else 1e-10           # MINRES stops at 1e-12 residual

@@ -1,0 +1,24 @@
+"""The benchmark's quick mode runs and writes its results (figures, not timed assertions)."""
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+BENCH = Path(__file__).resolve().parent.parent / "benchmarks" / "bench.py"
+
+
+def test_quick_benchmark_writes_json_and_markdown(tmp_path):
+    out = subprocess.run([sys.executable, str(BENCH), "--quick", "--out", str(tmp_path)],
+                         capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bench_quick.json", "bench_quick.md"]
+    r = json.loads((tmp_path / "bench_quick.json").read_text())
+    assert set(r["work_precision"]) == {"layer_1d", "rollers_plate_2d", "manufactured_2d"}
+    for case in r["work_precision"].values():
+        assert case["rows"] and all(row["time"] > 0 and row["error"] > 0 for row in case["rows"])
+        levels = [c["level"] for c in case["cheapest"]]
+        assert levels == sorted(levels, reverse=True)          # one cheapest setting per level
+    rows = r["scaling"]["rows"]
+    assert [row["unknowns"] for row in rows] == sorted(row["unknowns"] for row in rows)
+    assert all("failed" not in row and row["peak_rss_MiB"] > 0 for row in rows)
+    assert "## Scaling" in (tmp_path / "bench_quick.md").read_text()

@@ -1,0 +1,131 @@
+"""The atlas of hard cases: each test asserts the measured failure of the naive choice and the
+bound met by the remedy (numbers from hydrolab.stability)."""
+import warnings
+
+import numpy as np
+import pytest
+
+from hydrolab import Material
+from hydrolab import stability as st
+from hydrolab.bounds import MonotonicityWarning, line2_bound
+from hydrolab.problem import layer
+from hydrolab.timestepping import integrate
+
+EPS = np.finfo(float).eps
+
+
+def test_crank_nicolson_oscillates_after_a_step_load_and_the_remedies_damp_it():
+    cn = st.step_load_extremes("crank-nicolson", 40, 10.0)
+    # high modes have amplification (1 − λΔt/2)/(1 + λΔt/2) → −1: overshoot, slow decay
+    assert cn["overshoot"] > 0.1 and cn["sign_changes"] >= 30 and cn["decay_per_step"] > 0.8
+    for remedy in (st.step_load_extremes("crank-nicolson", 40, 10.0, startup=2),
+                   st.step_load_extremes("bdf2", 40, 10.0)):
+        assert remedy["overshoot"] <= 1e-12 and remedy["undershoot"] <= 1e-12
+        assert remedy["sign_changes"] < 10
+
+
+def test_consistent_capacity_threshold_equals_the_derived_bound():
+    r = st.first_negative_step()
+    # bisection to 60 halvings of log Δt: the measured threshold is the derived one
+    assert r["measured"] == pytest.approx(r["derived"], rel=1e-6)
+    assert r["derived"] == pytest.approx(r["h2_over_D"] * (1 / 6 + M_A / 4), rel=1e-12)
+
+
+M_A = -Material().chi * Material().RTc0 / Material().oedometric
+
+
+def test_lumping_is_monotone_and_what_it_costs():
+    naive = st.discontinuous_initial("consistent")
+    remedy = st.discontinuous_initial("lumped")
+    assert naive["min"] < -0.01 * 441 and naive["max"] > 1.01 * 441      # Gibbs-like overshoot
+    assert remedy["min"] >= -1e3 * EPS * 441 and remedy["max"] <= 441 * (1 + 1e3 * EPS)
+    cost = st.lumping_cost()
+    # both first order in h² at this mesh; lumping changes the error by less than a factor 2
+    assert 0.5 < cost["lumped"] / cost["consistent"] < 2.0
+
+
+def test_small_steps_with_consistent_capacity_warn_and_name_the_remedy():
+    p = layer(c_b=10.0, n_el=20)
+    h = 1e-3 / 20
+    bound = line2_bound(p.material, h)
+    with pytest.warns(MonotonicityWarning, match="capacity='lumped'"):
+        list(integrate(p, [0.0, 0.5 * bound]))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", MonotonicityWarning)
+        list(integrate(p, [0.0, 2.0 * bound]))                            # above the bound: silent
+        assert 0.5 * bound >= line2_bound(p.material, h, capacity="lumped")
+        list(integrate(p, [0.0, 0.5 * bound], capacity="lumped"))          # lumped: its own bound
+
+
+def test_printed_convention_near_its_bound():
+    r = st.printed_near_bound()
+    storages = [row["storage"] for row in r["rows"]]
+    conds = [row["cond"] for row in r["rows"]]
+    assert storages == pytest.approx([0.5, 0.1, 0.01, 0.001], rel=1e-9)
+    assert all(b > a for a, b in zip(conds, conds[1:]))                  # conditioning worsens
+    assert conds[-1] > 50 * conds[0]
+    assert r["refused"].startswith("ill-posed")                          # beyond: refused
+    blow = st.unguarded_blow_up()                                         # tiny, guard bypassed
+    assert blow["growth"] > 1.2 and blow["max_c"][-1] > 1e4
+
+
+def test_nan_in_a_step_is_named():
+    from hydrolab.timestepping import check_finite
+    y = np.zeros(6)
+    y[4] = np.nan
+    with pytest.raises(FloatingPointError, match=r"^step 7 \(t = 3.5 s\): 1 non-finite value\(s\) in c"):
+        check_finite(y, 3, 7, 3.5)
+
+
+def test_volumetric_locking_and_its_remedies():
+    r = st.locking()
+    q4, sri, q9 = r["errors"]["q4"], r["errors"]["q4 selective"], r["errors"]["q9"]
+    assert q4[-1] > 0.9 and q4[-1] > 10 * q4[0]          # Q4 locks as ν → 1/2
+    assert max(sri) < 1.1 * min(sri)                       # selective integration does not
+    assert max(q9) < 0.05                                  # Q9 stays accurate
+
+
+def test_selective_q4_converges_at_nearly_incompressible_nu():
+    errs = []
+    for n in (8, 16, 32):
+        r = st.locking(nus=(0.4999,), n=n)
+        errs.append(r["errors"]["q4 selective"][0])
+    from hydrolab.post import fit_rate
+    assert abs(fit_rate([1 / 8, 1 / 16, 1 / 32], errs) - 2.0) <= 0.15
+
+
+def test_high_aspect_ratio_keeps_accuracy_but_not_conditioning():
+    rows = st.aspect_ratio()["rows"]
+    errs = [r["error"] for r in rows]
+    assert max(errs) - min(errs) <= 1e-9 * max(errs)       # uniaxial strain: 1D error whatever the plate
+    conds = [r["cond"] for r in rows]
+    assert conds[-1] > 1e4 * conds[0]                       # ~ aspect²: 1e3 → ~1e6 worse
+
+
+def test_grading_towards_the_load_helps_at_a_conditioning_cost():
+    rows = st.graded()["rows"]
+    assert rows[1]["error"] < 0.5 * rows[0]["error"]
+    assert rows[2]["cond"] > rows[1]["cond"] > rows[0]["cond"]
+
+
+def test_one_huge_step_reaches_the_steady_state():
+    r = st.steady_in_one_step()
+    # the slowest mode decays by 1/(1 + λ1 Δt) = 1/(1 + π²/4 · 1e6 · D_eff/D) ≈ 5.5e-7
+    assert r["c_error"] < 2e-6 and r["u_error"] < 2e-6
+
+
+def test_ten_thousand_steps_no_drift_energy_bounded():
+    r = st.long_run()
+    assert r["drift"] <= 1e-11                     # 1e4 steps of round-off, each ~eps (1 + ΔtD/h²)
+    assert r["energy_rise"] <= 1e-12 and r["energy_ratio"] < 1.0
+
+
+def test_stability_map_orders_the_schemes():
+    m = st.stability_map(ratios=(0.03, 0.3, 3.0, 30.0), n_steps=20)
+    c = m["curves"]
+    # lumped: monotone above its own bound a h²/(4D) ≈ 0.09 h²/D, and far better below it
+    assert max(c["backward-euler, lumped"][1:]) <= 1e-12
+    assert c["backward-euler, lumped"][0] < 0.5 * c["backward-euler, consistent"][0]
+    assert c["backward-euler, consistent"][0] > 1e-3          # small Δt: consistent overshoots
+    assert c["crank-nicolson, consistent"][-1] > 0.1          # large Δt: CN oscillates
+    assert c["crank-nicolson +2 BE, consistent"][-1] <= 1e-12
