@@ -54,8 +54,7 @@ class Factorized:
         self.kind = available_direct(a.shape[0]) if kind == "auto" else kind
         d = np.abs(a.diagonal())
         self.scale = 1.0 / np.sqrt(np.where(d > 0, d, 1.0))
-        s = sp.diags(self.scale)
-        a_s = (s @ a @ s).tocsc()
+        a_s = _scaled(a, self.scale)
         self._solve, self.nnz_factors = getattr(self, f"_{self.kind}")(a_s, n_u)
 
     def solve(self, b: np.ndarray) -> np.ndarray:
@@ -64,13 +63,16 @@ class Factorized:
     @staticmethod
     def _pardiso(a, _):
         """Symmetric indefinite LDLᵀ (mtype −2) of the upper triangle; solves go straight to
-        PARDISO's phase 33 (pypardiso's solve() would compare the matrix with its copy)."""
+        PARDISO's phase 33 (pypardiso's solve() would compare the matrix with its copy),
+        without iterative refinement unless pivots were perturbed (iparm[7] = 0) and with
+        parallel substitution (iparm[24] = 2)."""
         import pypardiso
         solver = pypardiso.PyPardisoSolver(mtype=-2)
         solver.size_limit_storage = 0                 # keep a hash, not a copy, of the matrix
         upper = sp.triu(a, format="csr")
         upper.sort_indices()
         solver.factorize(upper)
+        solver.iparm[7], solver.iparm[24] = 0, 2    # (the factorization phase resets them)
 
         def solve(b):
             solver.set_phase(33)
@@ -97,6 +99,14 @@ class Factorized:
     @staticmethod
     def _krylov(a, n_u):
         return _block_amg_minres(a, n_u), 0
+
+
+def _scaled(a: sp.spmatrix, scale: np.ndarray) -> sp.csc_matrix:
+    """S A S for S = diag(scale), in one copy of A (CSC)."""
+    a = sp.csc_matrix(a, copy=True)
+    a.data *= scale[a.indices]                                    # rows
+    a.data *= np.repeat(scale, np.diff(a.indptr))                 # columns
+    return a
 
 
 def _block_amg_minres(a, n_u):

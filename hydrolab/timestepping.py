@@ -52,10 +52,18 @@ class _Blocks:
 
     def __init__(self, s, k_sign: float = 1.0):
         zero = sp.csr_matrix((s.n_c, s.n_u))
+        self._system = s
         self.equilibrium = sp.hstack([s.K_s, s.coupling * s.M]).tocsr()
         self.capacity = sp.hstack([s.storage_coupling * s.M.T, s.X]).tocsr()
-        self.capacity_printed = sp.hstack([s.storage_coupling * s.M.T, -s.X]).tocsr()
         self.diffusion = sp.hstack([zero, k_sign * s.K_c]).tocsr()
+
+    @property
+    def capacity_printed(self):
+        """[c0 Mᵀ, −X]: the right-hand side of the printed (38), built when asked for."""
+        if not hasattr(self, "_printed"):
+            s = self._system
+            self._printed = sp.hstack([s.storage_coupling * s.M.T, -s.X]).tocsr()
+        return self._printed
 
 
 class _DirichletSolver:
@@ -84,9 +92,9 @@ class _DirichletSolver:
     def solve(self, key, build, rhs: np.ndarray, g: np.ndarray, rows=None) -> np.ndarray:
         rows = np.ones(rhs.size) if rows is None else rows
         if key not in self._factors:
-            a = (sp.diags(rows) @ build()).tocsr()[self.free]
-            a_fd = a[:, self.fixed]
-            a = a[:, self.free]
+            a = (sp.diags(rows) @ build()).tocsc()
+            a_fd = a[:, self.fixed].tocsr()[self.free]
+            a = a[:, self.free].tocsr()[self.free]
             self._factors[key] = (Factorized(a, self.solver, self.n_u_free), a_fd)
             del a                                   # only the factors are kept
             self.n_factorizations += 1
