@@ -14,7 +14,8 @@ from .timestepping import integrate
 from .verify import C_LOAD, LENGTH, THEORY_SPACE, THEORY_TIME, spatial_study, time_study
 
 
-def _save(fig, path: Path) -> Path:
+def save(fig, path: Path) -> Path:
+    """Write ``fig`` to ``path`` through a temporary file (no half-written figure), close it."""
     fig.tight_layout()
     tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
     fig.savefig(tmp, dpi=90)
@@ -39,7 +40,7 @@ def write_verification_figures(out: str | os.PathLike) -> list[Path]:
     fig, ax = plt.subplots(figsize=(5, 3.2))
     plot.profiles(ax, x, numeric, exact, keep)
     ax.set_title("concentration load, 16 linear elements, backward Euler")
-    paths = [_save(fig, out / "profiles_1d.png")]
+    paths = [save(fig, out / "profiles_1d.png")]
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.4))
     for el in THEORY_SPACE:
         s = spatial_study(el)
@@ -48,5 +49,5 @@ def write_verification_figures(out: str | os.PathLike) -> list[Path]:
     for sch in THEORY_TIME:
         s = time_study(sch)
         plot.convergence(a2, s["dt"], s["err_c"], s["rate_c"], sch, xlabel="Δt (s)")
-    paths.append(_save(fig, out / "convergence_1d.png"))
+    paths.append(save(fig, out / "convergence_1d.png"))
     return paths

@@ -6,13 +6,13 @@ table of the numbers the paper reports beside the reproduced ones.
 """
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
 
 from . import plot
+from .figures import save
 from .run import Result, run, write_npz, write_xdmf
 from .scene import Scene
 
@@ -78,15 +78,6 @@ def fig_histories(result: Result, field: str, label: str, title: str, scale=1.0,
     return fig
 
 
-def _save(fig, path: Path) -> Path:
-    fig.tight_layout()
-    tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
-    fig.savefig(tmp, dpi=90)
-    plt.close(fig)
-    os.replace(tmp, path)
-    return path
-
-
 def figures(results: dict, out: Path) -> list[Path]:
     """The paper's result figures from the four runs."""
     r1, r2, r3, r4 = (results[n] for n in EXAMPLES)
@@ -107,7 +98,7 @@ def figures(results: dict, out: Path) -> list[Path]:
                                                   1 / KMOL, c0),
         "fig14_example4_ux": fig_histories(r4, "ux", "u_x (µm)", "Example 4", 1e6),
     }
-    return [_save(f, out / f"{name}.png") for name, f in figs.items()]
+    return [save(f, out / f"{name}.png") for name, f in figs.items()]
 
 
 def summary(results: dict) -> list[tuple[str, str, str]]:
