@@ -98,7 +98,7 @@ def markdown(r: dict) -> str:
               ", ".join(f"{k} {v:.2f}" for k, v in s["exponents"].items()), ""]
     if s.get("peer"):
         lines += ["| unknowns | skfem assembly | skfem factorization | skfem 100 steps | "
-                  "assembly ratio (per element) | 100-step total ratio |", "|---|---|---|---|---|---|"]
+                  "assembly ratio (per element) | total ratio (setup to 101 steps) |", "|---|---|---|---|---|---|"]
         for row in s["peer"]:
             lines.append(f"| {row['unknowns']} | {row['assembly']:.3f} | {row['factorization']:.3f} | "
                          f"{row['steps_100']:.3f} | {row['assembly_ratio']:.2f} | {row['total_ratio']:.2f} |")

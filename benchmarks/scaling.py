@@ -144,6 +144,7 @@ def study(quick: bool, machine: dict, bench_file: str) -> dict:
         r = good_peer[-1]
         targets.append({"what": f"assembly speed per element vs scikit-fem at {r['unknowns']} (≥ 5)",
                         "value": r["assembly_ratio"], "met": r["assembly_ratio"] >= 5})
-        targets.append({"what": f"scikit-fem + SuperLU / hydrolab, 100 steps at {r['unknowns']} (≥ 3)",
+        targets.append({"what": f"scikit-fem + SuperLU / hydrolab, total of setup, assembly, "
+                                f"factorization and 101 steps at {r['unknowns']} (≥ 3)",
                         "value": r["total_ratio"], "met": r["total_ratio"] >= 3})
     return {"rows": rows, "peer": peer, "exponents": exps, "targets": targets}

@@ -64,7 +64,8 @@ def integrate_adaptive(problem, t_end: float, tol: float = 1e-4, dt0: float | No
     while t < t_end * (1 - 1e-12):
         next_stop = next(v for v in stops if v > t * (1 + 1e-12))
         dt_try = min(dt, next_stop - t)
-        y_new = _attempt(system, blocks, lin, hist, t, dt_try)
+        with np.errstate(over="ignore", invalid="ignore"):      # check_finite reports it
+            y_new = _attempt(system, blocks, lin, hist, t, dt_try)
         check_finite(y_new, n_u, counts["accepted"] + 1, t + dt_try)
         if len(hist) >= 3:
             err = _error(y_new, _extrapolate(hist, t + dt_try), n_u, *scale, tol)
@@ -73,7 +74,9 @@ def integrate_adaptive(problem, t_end: float, tol: float = 1e-4, dt0: float | No
                 counts["rejected"] += 1
                 dt = _on_ladder(dt_try * factor, dt0)
                 continue
-            dt = _on_ladder(dt_try * factor, dt0) if factor < 1 or factor > LADDER else dt
+            cut = dt_try < dt                   # shortened to land on an output time
+            if factor < 1 or (factor > LADDER and not cut):
+                dt = _on_ladder(dt_try * factor, dt0)   # else keep dt (a cut does not shrink it)
         t = next_stop if abs(t + dt_try - next_stop) <= 1e-12 * next_stop else t + dt_try
         hist = (hist + [(t, y_new)])[-3:]
         u, c = y_new[:n_u].reshape(system.u_shape), y_new[n_u:]

@@ -5,9 +5,12 @@ the reduced equation (S = 1 − χRTc0/(λ+2μ): the short-wavelength, laterally
 response).  Overshoot and negative concentrations are excluded when this matrix is an
 M-matrix, i.e. every off-diagonal S X_ij + θΔt K_ij ≤ 0.  Where X_ij > 0 and K_ij < 0 that
 needs Δt ≥ S X_ij / (θ (−K_ij)); for linear elements in 1D, X_ij = h/6 and K_ij = −D/h give
-Δt ≥ S h² / (6 θ D) (Thomée, *Galerkin FEM for Parabolic Problems*, §15; Fujii 1973).  A
-lumped X has no off-diagonal entries, so any Δt is safe.  Quadratic elements have pairs with
-X_ij > 0 and K_ij ≥ 0: no Δt makes them monotone (the bound is infinite).
+Δt ≥ S h² / (6 θ D) (Thomée, *Galerkin FEM for Parabolic Problems*, §15; Fujii 1973).  In 1D
+the exact bound, with u eliminated, is :func:`line2_bound`: a lumped X removes the h/6 but
+the coupling keeps a positive off-diagonal for "swelling", so lumping needs Δt ≥ a h²/(4θD).
+The 2D warning uses the S estimate for a consistent X only (a limitation: no 2D warning for
+lumped X).  Quadratic elements have pairs with X_ij > 0 and K_ij ≥ 0: no Δt makes them
+monotone (the bound is infinite, and no warning is given).
 """
 from __future__ import annotations
 

@@ -17,6 +17,8 @@ with partial pivoting, for matrices that are not symmetric after scaling), or "k
 """
 from __future__ import annotations
 
+import weakref
+
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
@@ -77,6 +79,8 @@ class Factorized:
         def solve(b):
             solver.set_phase(33)
             return solver._call_pardiso(upper, np.ascontiguousarray(b, dtype=float))
+        # MKL keeps the factors until told: free them when this solve function is dropped
+        weakref.finalize(solve, solver.free_memory, True)
         return solve, int(solver.iparm[17])
 
     @staticmethod

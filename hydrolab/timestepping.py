@@ -146,11 +146,11 @@ def _warn_if_not_monotone(system, dt_min: float, theta: float, capacity: str) ->
 
 def check_finite(y: np.ndarray, n_u: int, step: int, t: float) -> None:
     """Raise FloatingPointError naming the step, the time and the field if y has NaN or Inf."""
-    for name, part in (("u", y[:n_u]), ("c", y[n_u:])):
-        if not np.all(np.isfinite(part)):
-            bad = int(np.sum(~np.isfinite(part)))
-            raise FloatingPointError(f"step {step} (t = {t:.6g} s): {bad} non-finite value(s) "
-                                     f"in {name}; the scheme or the parameters are unstable")
+    bad = {name: int(np.sum(~np.isfinite(part))) for name, part in (("c", y[n_u:]), ("u", y[:n_u]))}
+    if any(bad.values()):
+        where = " and ".join(f"{n} non-finite value(s) in {f}" for f, n in bad.items() if n)
+        raise FloatingPointError(f"step {step} (t = {t:.6g} s): {where}; the scheme or the "
+                                 "parameters are unstable")
 
 
 def _check_times(times) -> np.ndarray:
@@ -205,18 +205,22 @@ def integrate(problem, times, scheme: str = "backward-euler", theta: float | Non
     y, y_prev = state.y, None
     for k in range(1, t.size):
         dt = solver.canonical(t[k] - t[k - 1])
-        if k <= startup:
-            y_new = _theta_step(system, blocks, solver, t[k - 1], dt, y, 1.0, 1.0)
-        elif scheme == "bdf2" and y_prev is not None:
-            dt_prev = solver.canonical(t[k - 1] - t[k - 2])
-            y_new = _bdf2_step(system, blocks, solver, t[k], dt, dt_prev, y, y_prev)
-        else:
-            y_new = _theta_step(system, blocks, solver, t[k - 1], dt, y, th_u, th_c,
-                                literal=scheme.startswith("paper"),
-                                printed=scheme == "paper-printed")
+        with np.errstate(over="ignore", invalid="ignore"):      # check_finite reports it
+            y_new = _step(system, blocks, solver, scheme, t, k, dt, y, y_prev, th_u, th_c, startup)
         check_finite(y_new, n_u, k, t[k])
         y_prev, y = y, y_new
         yield t[k], State(y[:n_u].reshape(system.u_shape).copy(), y[n_u:].copy())
+
+
+def _step(system, blocks, solver, scheme, t, k, dt, y, y_prev, th_u, th_c, startup):
+    """The new state y at t[k] (dt = t[k] − t[k−1]) for the chosen scheme."""
+    if k <= startup:
+        return _theta_step(system, blocks, solver, t[k - 1], dt, y, 1.0, 1.0)
+    if scheme == "bdf2" and y_prev is not None:
+        dt_prev = solver.canonical(t[k - 1] - t[k - 2])
+        return _bdf2_step(system, blocks, solver, t[k], dt, dt_prev, y, y_prev)
+    return _theta_step(system, blocks, solver, t[k - 1], dt, y, th_u, th_c,
+                       literal=scheme.startswith("paper"), printed=scheme == "paper-printed")
 
 
 
@@ -229,7 +233,7 @@ def _theta_step(s, b, solver, t0, dt, y0, th_u, th_c, literal=False, printed=Fal
     fs1, fc1 = s.loads(t0 + dt)
     fs0, fc0 = (fs1, fc1) if literal else s.loads(t0)   # literal: θ F1 + (1 − θ) F1 = F1
     cap_rhs = b.capacity_printed if printed else b.capacity
-    rhs_u = -(1 - th_u) * (b.equilibrium @ y0) + th_u * fs1 + (1 - th_u) * fs0
+    rhs_u = fs1 if th_u == 1 else -(1 - th_u) * (b.equilibrium @ y0) + th_u * fs1 + (1 - th_u) * fs0
     rhs_c = cap_rhs @ y0 - (1 - th_c) * dt * (b.diffusion @ y0) + dt * (th_c * fc1 + (1 - th_c) * fc0)
     build = lambda: sp.vstack([th_u * b.equilibrium, b.capacity + th_c * dt * b.diffusion])
     return solver.solve(("theta", th_u, th_c, dt), build, np.concatenate([rhs_u, rhs_c]),

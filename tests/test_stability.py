@@ -129,3 +129,9 @@ def test_stability_map_orders_the_schemes():
     assert c["backward-euler, consistent"][0] > 1e-3          # small Δt: consistent overshoots
     assert c["crank-nicolson, consistent"][-1] > 0.1          # large Δt: CN oscillates
     assert c["crank-nicolson +2 BE, consistent"][-1] <= 1e-12
+
+
+def test_overflowing_run_stops_with_the_guard_not_a_warning():
+    """Run the ill-posed tiny case until it overflows: the guard names the step and field."""
+    r = st.unguarded_blow_up(n_steps=2000)
+    assert r["error"].startswith("step ") and "non-finite value(s) in c" in r["error"]
