@@ -4,12 +4,12 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test bench derive notebooks clean
+.PHONY: demo test bench derive notebooks lab clean
 
 $(STAMP): pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -c constraints.txt -e '.[test,notebooks,bench]'
+	$(PY) -m pip install --quiet -c constraints.txt -e '.[test,notebooks,bench,lab]'
 	touch $(STAMP)
 
 demo: $(STAMP)            ## the 1D verification table, then the paper's four examples (out/)
@@ -21,6 +21,9 @@ test: $(STAMP)            ## unit tests, doctests and every notebook under nbval
 
 bench: $(STAMP)           ## speed against error, scaling to 1e6 unknowns (about 15 min)
 	$(PY) benchmarks/bench.py
+
+lab: $(STAMP)             ## the course in JupyterLab
+	$(VENV)/bin/jupyter lab notebooks/
 
 derive: $(STAMP)          ## regenerate hydrolab/elements/_generated.py from the sympy derivation
 	$(PY) -m hydrolab.derive

@@ -13,6 +13,14 @@ dependencies:
   - ipykernel
   - nbconvert
   - nbformat
+  - meshio
+  - tqdm
+  - ipywidgets
+  - voila
+  - jupyterlab
+  - scikit-fem
+  - pyamg
   - pip
   - pip:
+      - qdldl
       - -e .
