@@ -19,7 +19,7 @@ demo: $(STAMP)            ## the 1D verification table, then the paper's four ex
 test: $(STAMP)            ## unit tests, doctests and every notebook under nbval
 	$(PY) -m pytest -q
 
-bench: $(STAMP)           ## speed against error, scaling to 1e6 unknowns (about 15 min)
+bench: $(STAMP)           ## speed against error, scaling to 1e6 unknowns (about 7 min)
 	$(PY) benchmarks/bench.py
 
 lab: $(STAMP)             ## the course in JupyterLab

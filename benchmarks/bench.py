@@ -1,6 +1,6 @@
 """Speed against error: work–precision, scaling, machine bounds, and scikit-fem as a peer.
 
-    python benchmarks/bench.py            # full (make bench, ~15 min on 2 cores)
+    python benchmarks/bench.py            # full (make bench, ~7 min on 2 cores)
     python benchmarks/bench.py --quick    # small sizes, ~1 min (part of make test)
 
 Writes ``benchmarks/results/bench[_quick].json`` and ``.md``.  Timings are best-of-k wall

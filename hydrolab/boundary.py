@@ -170,3 +170,19 @@ class Piecewise:
 
     def __call__(self, x: np.ndarray) -> np.ndarray:
         return np.asarray(self.values, dtype=float)[np.searchsorted(self.breaks, x, side="right")]
+
+
+def check_boundaries(mesh, element, dirichlet, loads, fields, load_sets: dict) -> None:
+    """Refuse, before any assembly: cells that do not fit the element, Dirichlet fields not
+    in ``fields``, and boundary names the mesh does not have (Dirichlet conditions name node
+    sets, loads name ``load_sets``)."""
+    if mesh.cells.shape[1] != element.nen:
+        raise ValueError(f"element = {element.name!r} has {element.nen} nodes, the mesh's "
+                         f"cells have {mesh.cells.shape[1]}")
+    for d in dirichlet:
+        if d.field not in fields:
+            raise ValueError(f"field = {d.field!r} is out of range: allowed one of {fields}")
+    for bc, names in [(d, mesh.boundaries) for d in dirichlet] + [(q, load_sets) for q in loads]:
+        if bc.boundary not in names:
+            raise ValueError(f"boundary = {bc.boundary!r} is out of range: allowed one of "
+                             f"{sorted(names)}")

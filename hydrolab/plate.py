@@ -15,7 +15,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .assembly import assemble, assemble_rect, lump
-from .boundary import Dirichlet, Field, as_time_function, evaluate
+from .boundary import Dirichlet, Field, as_time_function, check_boundaries, evaluate
 from .elements import plane_matrices as pm
 from .elements.plane import PlaneElement
 from .material import Material
@@ -124,17 +124,8 @@ class PlateProblem:
         if self.plane not in PLANES:
             raise ValueError(f"plane = {self.plane!r} is out of range: allowed one of {PLANES}")
         self.material.check_well_posed(*self.well_posedness_modulus())
-        if self.mesh.cells.shape[1] != self.element.nen:
-            raise ValueError(f"element = {self.element.name!r} has {self.element.nen} nodes, "
-                             f"the mesh's cells have {self.mesh.cells.shape[1]}")
-        for d in self.dirichlet:
-            if d.field not in FIELDS_2D:
-                raise ValueError(f"field = {d.field!r} is out of range: allowed {FIELDS_2D}")
-        for bc in (*self.dirichlet, *self.tractions, *self.fluxes):
-            names = self.mesh.boundaries if isinstance(bc, Dirichlet) else self.mesh.facets
-            if bc.boundary not in names:
-                raise ValueError(f"boundary = {bc.boundary!r} is out of range: allowed one of "
-                                 f"{sorted(names)}")
+        check_boundaries(self.mesh, self.element, self.dirichlet, (*self.tractions, *self.fluxes),
+                         FIELDS_2D, self.mesh.facets)
         self._check_rigid_motion()
 
     def _check_rigid_motion(self) -> None:
@@ -317,7 +308,7 @@ def assemble_plate(problem: PlateProblem, capacity: str = "consistent") -> Plate
     mesh, el, mat = problem.mesh, problem.element, problem.material
     c_voigt, beta, cap = problem.constitutive()
     n, n_el = mesh.n_nodes, mesh.n_el
-    geo = pm.geometry(el, _distinct_cells(mesh.nodes[mesh.cells]))
+    geo = pm.geometry(el, congruent_cells(mesh.nodes[mesh.cells]))
     stack = lambda a: np.broadcast_to(a, (n_el,) + a.shape[1:])     # one cell stands for all
     udofs = np.stack([2 * mesh.cells, 2 * mesh.cells + 1], axis=-1).reshape(n_el, -1)
     X = cap * assemble(mesh.cells, stack(pm.mass(geo)), n)
@@ -343,7 +334,7 @@ def _elastic(problem: PlateProblem, geo, c_voigt: np.ndarray) -> np.ndarray:
     return pm.elastic(geo, c_voigt - lam * np.outer(m, m)) + pm.elastic(reduced, lam * np.outer(m, m))
 
 
-def _distinct_cells(coords: np.ndarray) -> np.ndarray:
+def congruent_cells(coords: np.ndarray) -> np.ndarray:
     """``coords`` (n_el, nen, 2), or its first cell alone (1, nen, 2) when every cell is a
     translate of it (uniform structured meshes): its element matrices then serve all."""
     rel = coords - coords[:, :1]

@@ -7,7 +7,7 @@ from typing import Callable
 import numpy as np
 
 from .elements import plane_matrices as pm
-from .plate import PlateProblem, PlateSystem, _distinct_cells
+from .plate import PlateProblem, PlateSystem, congruent_cells
 from .probes import locate
 
 
@@ -52,7 +52,7 @@ def ion_content(problem: PlateProblem, u: np.ndarray, c: np.ndarray) -> float:
     mesh = problem.mesh
     _, beta, capacity = problem.constitutive()
     # the cells as the assembly sees them (one cell for all on uniform meshes)
-    geo = pm.geometry(problem.element, _distinct_cells(mesh.nodes[mesh.cells]))
+    geo = pm.geometry(problem.element, congruent_cells(mesh.nodes[mesh.cells]))
     g = np.broadcast_to(geo.G, (mesh.n_el,) + geo.G.shape[1:])
     w = np.broadcast_to(geo.wdet, (mesh.n_el, geo.wdet.shape[1]))
     c_q = geo.N @ c[mesh.cells].T                               # (nq, n_el)

@@ -7,7 +7,7 @@ from typing import Callable, Union
 import numpy as np
 
 from . import mesh as meshes
-from .boundary import Dirichlet, Flux, Piecewise, Traction, constant, step
+from .boundary import Dirichlet, Flux, Piecewise, Traction, check_boundaries, constant
 from .elements.line import LineElement, get
 from .material import Material
 from .mesh import Mesh
@@ -40,16 +40,8 @@ class Problem:
 
     def __post_init__(self):
         self.material.check_well_posed(self.material.oedometric)
-        if self.mesh.cells.shape[1] != self.element.nen:
-            raise ValueError(f"element = {self.element.name!r} has {self.element.nen} nodes, "
-                             f"the mesh's cells have {self.mesh.cells.shape[1]}")
-        for d in self.dirichlet:
-            if d.field not in ("u", "c"):
-                raise ValueError(f"field = {d.field!r} is out of range: allowed 'u' or 'c' in 1D")
-        for bc in (*self.dirichlet, *self.tractions, *self.fluxes):
-            if bc.boundary not in self.mesh.boundaries:
-                raise ValueError(f"boundary = {bc.boundary!r} is out of range: allowed one of "
-                                 f"{sorted(self.mesh.boundaries)}")
+        check_boundaries(self.mesh, self.element, self.dirichlet, (*self.tractions, *self.fluxes),
+                         ("u", "c"), self.mesh.boundaries)
         if not any(bc.field == "u" for bc in self.dirichlet):
             raise ValueError("dirichlet: no displacement is prescribed, so u is defined only up "
                              "to a rigid motion; allowed: at least one Dirichlet('u', ...)")
@@ -84,4 +76,4 @@ def layer(material: Material | None = None, length: float = 1e-3, n_el: int = 16
     return Problem(mesh, el, material or Material(), tuple(dirichlet), tractions, fluxes, initial_c)
 
 
-__all__ = ["Problem", "layer", "step", "constant"]
+__all__ = ["Problem", "layer"]

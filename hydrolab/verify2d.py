@@ -21,11 +21,11 @@ from .plate import PlateProblem, flux, plane_constitutive, traction
 from .post import fit_rate
 from .post2d import l2_error
 from .timestepping import integrate
+from .verify import THEORY_TIME  # noqa: F401  (the same orders in 2D)
 
 L = 1e-3                 # m
 U_AMP, C_AMP = 1e-5, 10.0
 THEORY_SPACE = {"q4": 2.0, "t3": 2.0, "q9": 3.0, "t6": 3.0}
-THEORY_TIME = {"backward-euler": 1.0, "crank-nicolson": 2.0, "bdf2": 2.0}
 
 
 @dataclass(frozen=True)

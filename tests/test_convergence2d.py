@@ -5,17 +5,13 @@ import pytest
 from hydrolab.verify2d import THEORY_SPACE, THEORY_TIME, spatial_study, time_study
 
 
-@pytest.mark.parametrize("convention", ["swelling", "printed"])
-@pytest.mark.parametrize("element", sorted(THEORY_SPACE))
-def test_spatial_rates(element, convention):
-    s = spatial_study(element, convention)
-    assert abs(s["rate_u"] - THEORY_SPACE[element]) <= 0.15
-    assert abs(s["rate_c"] - THEORY_SPACE[element]) <= 0.15
+SPACE_CASES = ([(el, conv, "strain") for el in sorted(THEORY_SPACE) for conv in ("swelling", "printed")]
+               + [(el, "swelling", "stress") for el in ("q4", "q9")])
 
 
-@pytest.mark.parametrize("element", ["q4", "q9"])
-def test_spatial_rates_plane_stress(element):
-    s = spatial_study(element, "swelling", "stress")
+@pytest.mark.parametrize("element, convention, plane", SPACE_CASES)
+def test_spatial_rates(element, convention, plane):
+    s = spatial_study(element, convention, plane)
     assert abs(s["rate_u"] - THEORY_SPACE[element]) <= 0.15
     assert abs(s["rate_c"] - THEORY_SPACE[element]) <= 0.15
 

@@ -49,34 +49,14 @@ def physical_cell(el, a=1.5, b=1.0):
     return np.column_stack([ref[:, 0] * a, ref[:, 1] * b])[None]
 
 
-def exact_integrals(el, a, b, lam, mu):
-    """sympy integrals over the affine cell, in the same layout as the numeric kernels."""
-    n = sp.Matrix(dp.shape_functions(el.name))
-    sa, sb = sp.Rational(a).limit_denominator(), sp.Rational(b).limit_denominator()
-    if el.reference == "quad":
-        jac, dx, dy, lim = sa * sb / 4, n.diff(dp.xi) * 2 / sa, n.diff(dp.eta) * 2 / sb, \
-            [(dp.xi, -1, 1), (dp.eta, -1, 1)]
-    else:
-        jac, dx, dy, lim = sa * sb, n.diff(dp.xi) / sa, n.diff(dp.eta) / sb, \
-            [(dp.eta, 0, 1 - dp.xi), (dp.xi, 0, 1)]
-    nen = len(n)
-    bu = sp.zeros(3, 2 * nen)
-    for k in range(nen):
-        bu[0, 2 * k], bu[1, 2 * k + 1], bu[2, 2 * k], bu[2, 2 * k + 1] = dx[k], dy[k], dy[k], dx[k]
-    bv = sp.Matrix(1, 2 * nen, lambda _, k: dx[k // 2] if k % 2 == 0 else dy[k // 2])
-    cmat = sp.Matrix([[lam + 2 * mu, lam, 0], [lam, lam + 2 * mu, 0], [0, 0, mu]])
-    integ = lambda m: np.array(m.applyfunc(lambda e: sp.integrate(sp.expand(e * jac), *lim)),
-                               dtype=float)
-    return {"diffusion": integ(dx * dx.T + dy * dy.T), "mass": integ(n * n.T),
-            "coupling": integ(bv.T * n.T), "elastic": integ(bu.T * cmat * bu)}
-
-
 def test_numeric_kernels_equal_exact_integrals(el):
     lam, mu = sp.Rational(3, 10), sp.Rational(1, 2)
-    exact = exact_integrals(el, 1.5, 1.0, lam, mu)
+    c_sym = sp.Matrix([[lam + 2 * mu, lam, 0], [lam, lam + 2 * mu, 0], [0, 0, mu]])
+    exact = {k: np.array(v, dtype=float)
+             for k, v in dp.cell_integrals(el.name, sp.Rational(3, 2), 1, c_sym).items()}
     geo = pm.geometry(el, physical_cell(el))
     c = np.array([[1.3, 0.3, 0], [0.3, 1.3, 0], [0, 0, 0.5]])
-    numeric = {"diffusion": pm.diffusion(geo)[0], "mass": pm.mass(geo)[0],
+    numeric = {"stiffness": pm.diffusion(geo)[0], "mass": pm.mass(geo)[0],
                "coupling": pm.coupling(geo)[0], "elastic": pm.elastic(geo, c)[0]}
     for name, value in numeric.items():
         assert np.allclose(value, exact[name], rtol=1e-12, atol=1e-13 * np.abs(exact[name]).max())

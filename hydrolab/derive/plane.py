@@ -5,8 +5,8 @@ those of gmsh and VTK (corners counter-clockwise, then edge midpoints, then the 
 meshes read through meshio need no reordering.
 
 The element matrices of Eqs. (33)-(34) are integrals over the physical element of
-products of N, ∇N and the elasticity matrix C; :func:`rectangle_integrals` gives them in
-closed form for an a × b rectangle (the tests compare the numeric kernels with it).
+products of N, ∇N and the elasticity matrix C; :func:`cell_integrals` gives them in
+closed form on an affine cell (the tests compare the numeric kernels with it).
 """
 from __future__ import annotations
 
@@ -78,22 +78,30 @@ def elasticity_matrix(plane: str = "strain") -> sp.Matrix:
 
 
 def rectangle_integrals(name: str, a, b, plane: str = "strain") -> dict[str, sp.Matrix]:
-    """Exact element integrals on the rectangle [0, a] × [0, b] (quadrilaterals only).
+    """Exact element integrals on the rectangle [0, a] × [0, b] (quadrilaterals), with the
+    elasticity matrix of ``plane`` in symbols E, ν; see :func:`cell_integrals`."""
+    return cell_integrals(name, a, b, elasticity_matrix(plane))
+
+
+def cell_integrals(name: str, a, b, c_voigt: sp.Matrix) -> dict[str, sp.Matrix]:
+    """Exact element integrals on an affine cell: the rectangle [0, a] × [0, b] for
+    quadrilaterals, the right triangle with legs a (along x) and b (along y) for triangles.
 
     Keys: ``stiffness`` ∫ ∇N·∇N (for K_c/D), ``mass`` ∫ N Nᵀ (X), ``coupling`` ∫ B_vᵀ N (M,
     rows interleaved u_x, u_y per node), ``elastic`` ∫ B_uᵀ C B_u (K_s).
     """
     n = sp.Matrix(shape_functions(name))
-    jac = a * b / 4
-    dx = n.diff(xi) * 2 / a
-    dy = n.diff(eta) * 2 / b
+    if SHAPES[name] == "quad":
+        jac, sx, sy, limits = a * b / 4, 2 / a, 2 / b, [(xi, -1, 1), (eta, -1, 1)]
+    else:
+        jac, sx, sy, limits = a * b, 1 / a, 1 / b, [(eta, 0, 1 - xi), (xi, 0, 1)]
+    dx, dy = n.diff(xi) * sx, n.diff(eta) * sy
     nen = len(n)
     b_v = sp.Matrix(1, 2 * nen, lambda _, k: dx[k // 2] if k % 2 == 0 else dy[k // 2])
     b_u = sp.zeros(3, 2 * nen)
     for k in range(nen):
         b_u[0, 2 * k], b_u[1, 2 * k + 1] = dx[k], dy[k]
         b_u[2, 2 * k], b_u[2, 2 * k + 1] = dy[k], dx[k]
-    integ = lambda m: m.applyfunc(
-        lambda e: sp.simplify(sp.integrate(sp.expand(e * jac), (xi, -1, 1), (eta, -1, 1))))
+    integ = lambda m: m.applyfunc(lambda e: sp.simplify(sp.integrate(sp.expand(e * jac), *limits)))
     return {"stiffness": integ(dx * dx.T + dy * dy.T), "mass": integ(n * n.T),
-            "coupling": integ(b_v.T * n.T), "elastic": integ(b_u.T * elasticity_matrix(plane) * b_u)}
+            "coupling": integ(b_v.T * n.T), "elastic": integ(b_u.T * c_voigt * b_u)}
