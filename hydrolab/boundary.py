@@ -186,3 +186,61 @@ def check_boundaries(mesh, element, dirichlet, loads, fields, load_sets: dict) -
         if bc.boundary not in names:
             raise ValueError(f"boundary = {bc.boundary!r} is out of range: allowed one of "
                              f"{sorted(names)}")
+
+
+class DirichletDofs:
+    """The dofs that a tuple of :class:`Dirichlet` conditions prescribes, each counted once.
+
+    ``dof_of(field, nodes)`` maps a field name and node indices (n,) to indices into the
+    unknown vector (n,).  One rule for every dimension: a dof prescribed by two conditions
+    must receive the same value from both.  Two different time functions on one dof are
+    refused here, before any work; conditions given by a :class:`Field` are compared when
+    evaluated (:meth:`values`), and a disagreement is refused there, naming both conditions.
+    """
+
+    def __init__(self, dirichlet, boundaries: dict, points: np.ndarray, dof_of):
+        self._conditions = tuple(dirichlet)
+        self._nodes = [np.asarray(boundaries[d.boundary], dtype=int) for d in self._conditions]
+        self._points = points
+        ids = [np.asarray(dof_of(d.field, n), dtype=int) for d, n in zip(self._conditions, self._nodes)]
+        every = np.concatenate(ids) if ids else np.zeros(0, dtype=int)
+        owner = np.repeat(np.arange(len(ids)), [i.size for i in ids])
+        self.ids, first, where = np.unique(every, return_index=True, return_inverse=True)
+        self._where, self._owner = where, owner
+        again = np.flatnonzero(first[where] != np.arange(every.size))    # repeats of a dof
+        self._repeat, self._first = again, first[where[again]]
+        self._check_time_functions()
+
+    def _describe(self, k: int) -> str:
+        d = self._conditions[k]
+        return f"dirichlet[{k}] ({d.field} on {d.boundary!r})"
+
+    def _refuse(self, a: int, b: int, dof_node: int, detail: str) -> None:
+        raise ValueError(f"{self._describe(a)} and {self._describe(b)} prescribe different "
+                         f"values on the same dof (node {dof_node}{detail}); allowed: each dof "
+                         "prescribed once, or twice with the same value")
+
+    def _node(self, position: int) -> int:
+        return int(np.concatenate(self._nodes)[position])
+
+    def _check_time_functions(self) -> None:
+        for pos, first in zip(self._repeat, self._first):
+            a, b = self._owner[first], self._owner[pos]
+            va, vb = self._conditions[a].value, self._conditions[b].value
+            if not (isinstance(va, Field) or isinstance(vb, Field)) and va != vb:
+                self._refuse(a, b, self._node(pos), "")
+
+    def values(self, t: float) -> np.ndarray:
+        """Prescribed values at time t (s), (n_fixed,), in the order of :attr:`ids`."""
+        parts = [evaluate(d.value, self._points[n], t) for d, n in zip(self._conditions, self._nodes)]
+        every = np.concatenate(parts) if parts else np.zeros(0)
+        a, b = every[self._first], every[self._repeat]
+        bad = np.abs(a - b) > 1e-12 * np.maximum(np.abs(a), np.abs(b))
+        if bad.any():
+            k = int(np.argmax(bad))
+            pos = self._repeat[k]
+            self._refuse(self._owner[self._first[k]], self._owner[pos], self._node(pos),
+                         f": {a[k]:.6g} and {b[k]:.6g} at t = {t:.6g} s")
+        out = np.empty(self.ids.size)
+        out[self._where] = every            # repeats carry the same value
+        return out

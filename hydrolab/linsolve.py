@@ -17,6 +17,7 @@ with partial pivoting, for matrices that are not symmetric after scaling), or "k
 """
 from __future__ import annotations
 
+import warnings
 import weakref
 
 import numpy as np
@@ -57,6 +58,8 @@ class Factorized:
         d = np.abs(a.diagonal())
         self.scale = 1.0 / np.sqrt(np.where(d > 0, d, 1.0))
         a_s = _scaled(a, self.scale)
+        if self.kind in SYMMETRIC:
+            self.kind = _checked_symmetric(a_s, kind, self.kind)
         self._solve, self.nnz_factors = getattr(self, f"_{self.kind}")(a_s, n_u)
 
     def solve(self, b: np.ndarray) -> np.ndarray:
@@ -103,6 +106,32 @@ class Factorized:
     @staticmethod
     def _krylov(a, n_u):
         return _block_amg_minres(a, n_u), 0
+
+
+SYMMETRIC = ("pardiso", "qdldl", "superlu", "krylov")   # kinds that read one triangle or assume Aᵀ = A
+SYMMETRY_TOL = 1e-10   # of max |A| after Jacobi scaling; row-scaled step matrices meet ~1e-16
+
+
+def asymmetry(a: sp.spmatrix) -> float:
+    """max |A − Aᵀ| / max |A|: 0 for a symmetric matrix (one pass over the nonzeros)."""
+    big = abs(a).max()
+    return float(abs(a - a.T).max() / big) if big > 0 else 0.0
+
+
+def _checked_symmetric(a_s, requested: str, kind: str) -> str:
+    """``kind`` if the scaled matrix is symmetric to :data:`SYMMETRY_TOL`; else "lu" (with a
+    warning) when the choice was "auto", and a refusal when a symmetric solver was asked for."""
+    gap = asymmetry(a_s)
+    if gap <= SYMMETRY_TOL:
+        return kind
+    if requested == "auto":
+        warnings.warn(f"the step matrix is not symmetric after scaling (max |A - A^T| = "
+                      f"{gap:.3g} of max |A|): solver 'auto' uses 'lu' instead of {kind!r}",
+                      UserWarning, stacklevel=4)
+        return "lu"
+    raise ValueError(f"solver = {requested!r} assumes a symmetric matrix, but max |A - A^T| = "
+                     f"{gap:.3g} of max |A| (allowed <= {SYMMETRY_TOL:g}); allowed for this "
+                     "matrix: 'lu', or 'auto' (which falls back to it)")
 
 
 def _scaled(a: sp.spmatrix, scale: np.ndarray) -> sp.csc_matrix:

@@ -15,7 +15,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .assembly import assemble, assemble_rect, lump
-from .boundary import Dirichlet, Field, as_time_function, check_boundaries, evaluate
+from .boundary import Dirichlet, DirichletDofs, Field, as_time_function, check_boundaries, evaluate
 from .elements import plane_matrices as pm
 from .elements.plane import PlaneElement
 from .material import Material
@@ -126,6 +126,10 @@ class PlateProblem:
         self.material.check_well_posed(*self.well_posedness_modulus())
         check_boundaries(self.mesh, self.element, self.dirichlet, (*self.tractions, *self.fluxes),
                          FIELDS_2D, self.mesh.facets)
+        n = self.mesh.n_nodes                          # refuse two values on one dof now
+        offset = {"ux": lambda k: 2 * k, "uy": lambda k: 2 * k + 1, "c": lambda k: 2 * n + k}
+        DirichletDofs(self.dirichlet, self.mesh.boundaries, self.mesh.nodes,
+                      lambda field, nodes: offset[field](nodes))
         self._check_rigid_motion()
 
     def _check_rigid_motion(self) -> None:
@@ -279,23 +283,19 @@ class PlateSystem:
         geo = pm.geometry(p.element, coords, 2 * p.element.order + 2)
         return geo, np.einsum("qa,eai->eqi", geo.N, coords)
 
-    def _dirichlet(self, t: float | None):
-        bnd, xy = self.problem.mesh.boundaries, self.problem.mesh.nodes
+    @cached_property
+    def _dirichlet(self) -> DirichletDofs:
         offset = {"ux": lambda k: 2 * k, "uy": lambda k: 2 * k + 1, "c": lambda k: self.n_u + k}
-        ids = np.concatenate([offset[d.field](bnd[d.boundary]) for d in self.problem.dirichlet])
-        vals = np.concatenate([np.zeros(bnd[d.boundary].size) if t is None
-                               else evaluate(d.value, xy[bnd[d.boundary]], t)
-                               for d in self.problem.dirichlet])
-        uniq, last = np.unique(ids[::-1], return_index=True)      # a later condition wins
-        return uniq.astype(int), vals[::-1][last]
+        return DirichletDofs(self.problem.dirichlet, self.problem.mesh.boundaries,
+                             self.problem.mesh.nodes, lambda field, nodes: offset[field](nodes))
 
     def fixed(self) -> np.ndarray:
-        """Indices into y = [u, c] of the Dirichlet dofs (sorted, unique)."""
-        return self._dirichlet(None)[0]
+        """Indices into y = [u, c] of the Dirichlet dofs (sorted, each once)."""
+        return self._dirichlet.ids
 
     def fixed_values(self, t: float) -> np.ndarray:
         """Dirichlet values at time t, in the order of :meth:`fixed`."""
-        return self._dirichlet(t)[1]
+        return self._dirichlet.values(t)
 
 
 def assemble_plate(problem: PlateProblem, capacity: str = "consistent") -> PlateSystem:

@@ -7,7 +7,7 @@ from typing import Callable, Union
 import numpy as np
 
 from . import mesh as meshes
-from .boundary import Dirichlet, Flux, Piecewise, Traction, check_boundaries, constant
+from .boundary import Dirichlet, DirichletDofs, Field, Flux, Piecewise, Traction, check_boundaries, constant
 from .elements.line import LineElement, get
 from .material import Material
 from .mesh import Mesh
@@ -28,6 +28,10 @@ class Problem:
     initial_c : initial concentration increment (mol/m³): a number, :class:`Piecewise`,
         or a callable of node coordinates (n_nodes,).  The initial displacement is the one in
         equilibrium with it.
+    body_force : :class:`Field` of the body force f (N/m³) of Eq. (19), ``fn(points, t)``
+        with points (n, 1); or None.
+    source : :class:`Field` of an ion source (mol/(m³ s)) added to the right of Eq. (20) (not
+        in the paper; used by manufactured solutions); or None.
     """
 
     mesh: Mesh
@@ -37,11 +41,16 @@ class Problem:
     tractions: tuple = ()
     fluxes: tuple = ()
     initial_c: InitialC = 0.0
+    body_force: Field | None = None
+    source: Field | None = None
 
     def __post_init__(self):
         self.material.check_well_posed(self.material.oedometric)
         check_boundaries(self.mesh, self.element, self.dirichlet, (*self.tractions, *self.fluxes),
                          ("u", "c"), self.mesh.boundaries)
+        offset = {"u": 0, "c": self.mesh.n_nodes}      # refuse two values on one dof now
+        DirichletDofs(self.dirichlet, self.mesh.boundaries, self.mesh.nodes,
+                      lambda field, nodes: nodes + offset[field])
         if not any(bc.field == "u" for bc in self.dirichlet):
             raise ValueError("dirichlet: no displacement is prescribed, so u is defined only up "
                              "to a rigid motion; allowed: at least one Dirichlet('u', ...)")

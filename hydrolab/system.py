@@ -10,13 +10,15 @@ K_c carries the sign derived in ``03_weak_form``; the printed (33) has the oppos
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import scipy.sparse as sp
 
 from .assembly import assemble, lump
-from .boundary import evaluate
+from .boundary import DirichletDofs, evaluate
 from .problem import Problem
+from .quadrature import gauss_line
 
 CAPACITIES = ("consistent", "lumped")
 
@@ -57,25 +59,46 @@ class System:
     def loads(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """F_s (N/m²) and F_c (mol/(m² s)) at time t, each (n_nodes,); Eq. (35)."""
         f_s, f_c = np.zeros(self.n), np.zeros(self.n)
-        bnd = self.problem.mesh.boundaries
+        bnd, x = self.problem.mesh.boundaries, self.problem.mesh.nodes
         for tr in self.problem.tractions:
-            np.add.at(f_s, bnd[tr.boundary], tr.value(t))
+            np.add.at(f_s, bnd[tr.boundary], evaluate(tr.value, x[bnd[tr.boundary]], t))
         for fl in self.problem.fluxes:
-            np.add.at(f_c, bnd[fl.boundary], -fl.value(t))
+            np.add.at(f_c, bnd[fl.boundary], -evaluate(fl.value, x[bnd[fl.boundary]], t))
+        for field, f in ((self.problem.body_force, f_s), (self.problem.source, f_c)):
+            if field is not None:
+                np.add.at(f, self.problem.mesh.cells, self._volume_integral(field, t))
         return f_s, f_c
 
-    def fixed(self) -> np.ndarray:
-        """Indices into y of the Dirichlet dofs, (n_fixed,), in the order of :meth:`fixed_values`."""
-        bnd = self.problem.mesh.boundaries
+    @cached_property
+    def _quadrature(self):
+        """Points (n_el·nq, 1) in m, shape functions (nq, nen) and weights·h/2 (n_el, nq) of a
+        Gauss rule exact to degree 2p + 3 (polynomial loads of degree p + 3 exactly)."""
+        mesh, el = self.problem.mesh, self.problem.element
+        xi, w = gauss_line(el.order + 2)
+        x = mesh.nodes[:, 0]
+        xa, xb = x[mesh.cells[:, 0]], x[mesh.cells[:, 1]]
+        points = xa[:, None] + (1 + xi[None, :]) * ((xb - xa) / 2)[:, None]
+        return points.reshape(-1, 1), el.shape(xi), w[None, :] * ((xb - xa) / 2)[:, None]
+
+    def _volume_integral(self, field, t: float) -> np.ndarray:
+        """∫ N v dx over each element, (n_el, nen), for a :class:`Field` v."""
+        points, n, wj = self._quadrature
+        v = field.at(points, t).reshape(wj.shape)
+        return (wj * v) @ n
+
+    @cached_property
+    def _dirichlet(self) -> DirichletDofs:
         offset = {"u": 0, "c": self.n}
-        parts = [bnd[d.boundary] + offset[d.field] for d in self.problem.dirichlet]
-        return np.concatenate(parts).astype(int)
+        return DirichletDofs(self.problem.dirichlet, self.problem.mesh.boundaries,
+                             self.problem.mesh.nodes, lambda field, nodes: nodes + offset[field])
+
+    def fixed(self) -> np.ndarray:
+        """Indices into y of the Dirichlet dofs (sorted, each once), (n_fixed,)."""
+        return self._dirichlet.ids
 
     def fixed_values(self, t: float) -> np.ndarray:
-        """Dirichlet values at time t, (n_fixed,)."""
-        bnd, x = self.problem.mesh.boundaries, self.problem.mesh.nodes
-        return np.concatenate([evaluate(d.value, x[bnd[d.boundary]], t)
-                               for d in self.problem.dirichlet])
+        """Dirichlet values at time t, (n_fixed,), in the order of :meth:`fixed`."""
+        return self._dirichlet.values(t)
 
 
 def assemble_system(problem, capacity: str = "consistent"):

@@ -57,3 +57,24 @@ def test_scaled_step_matrix_is_symmetric_and_of_the_expected_inertia(convention,
 def test_unknown_solver_is_refused():
     with pytest.raises(ValueError, match="^solver = 'cholmod' is out of range"):
         Factorized(sp.eye(3).tocsc(), "cholmod")
+
+
+def unsymmetric():
+    """A well-conditioned matrix whose upper triangle alone describes another matrix."""
+    a = sp.diags([[1.0] * 5, [4.0] * 6, [-2.0] * 5], [-1, 0, 1]).tocsc()
+    return a, a @ np.arange(1.0, 7.0)
+
+
+@pytest.mark.parametrize("kind", ["qdldl", "superlu", "pardiso", "krylov"])
+def test_a_symmetric_solver_refuses_an_unsymmetric_matrix(kind):
+    a, _ = unsymmetric()
+    with pytest.raises(ValueError, match=f"^solver = '{kind}' assumes a symmetric matrix"):
+        Factorized(a, kind)
+
+
+def test_auto_falls_back_to_lu_for_an_unsymmetric_matrix():
+    a, b = unsymmetric()
+    with pytest.warns(UserWarning, match="not symmetric.*'lu'"):
+        f = Factorized(a, "auto")
+    assert f.kind == "lu"
+    assert np.max(np.abs(f.solve(b) - np.arange(1.0, 7.0))) <= 1e-13 * 6
