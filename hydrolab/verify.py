@@ -15,10 +15,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import _generated_mms_line as mms_line
 from . import analytic
-from .boundary import constant
+from .boundary import Dirichlet, Field, Flux, Traction, constant
 from .bounds import MonotonicityWarning
+from .elements import line as line_elements
 from .material import Material
+from .mesh import line
 from .post import fit_rate, l2_error, l2_norm
 from .problem import Problem, layer
 from .timestepping import integrate
@@ -96,6 +99,42 @@ def time_study(scheme: str, name: str = "concentration", convention: str = "swel
     for n in n_steps:
         dt.append((case.t2 - case.t1) / n), ec.append(errors(case, n, scheme)[0])
     return {"dt": dt, "err_c": ec, "rate_c": fit_rate(dt, ec)}
+
+
+def manufactured(element: str = "line3", n_el: int = 4, convention: str = "swelling",
+                 smooth: bool = True, material: Material | None = None) -> tuple[Problem, dict]:
+    """The 1D manufactured problem (``hydrolab/derive/manufactured_line.py``) on ``n_el``
+    elements, and its parameters.  Its fields lie in the element's space at every time, so
+    the error is the time scheme's alone; ``smooth=False`` makes them linear in t (every
+    scheme then reproduces them to round-off).  T = 0.05 L²/D, so Δt D/h² spans 0.1–1."""
+    m = material or Material(convention=convention)
+    el = line_elements.get(element)
+    prm = dict(L=LENGTH, T=0.05 * LENGTH**2 / m.D, U=1e-6, C=C_LOAD, K=1.0 if smooth else 0.0,
+               Q=1.0 if el.order == 2 else 0.0, E=m.E, nu=m.nu, c0=m.c0, RT=m.RT, chi=m.chi, D=m.D)
+    field = lambda name: Field(lambda p, t: getattr(mms_line, name)(p[:, 0], t, **prm))
+    p = Problem(line(LENGTH, n_el, el.order), el, m,
+                dirichlet=(Dirichlet("u", "left", 0.0), Dirichlet("c", "right", field("c"))),
+                tractions=(Traction("right", field("traction")),),
+                fluxes=(Flux("left", field("left_flux")),),
+                initial_c=lambda x: mms_line.c(x, 0.0, **prm),
+                body_force=field("body_force"), source=field("source"))
+    return p, prm
+
+
+def manufactured_errors(problem: Problem, prm: dict, times, scheme: str, at: str = "all",
+                        **options) -> tuple[float, float]:
+    """Nodal error of u and of c, each relative to the field's largest value, for
+    ``integrate(problem, times, scheme, **options)``: the largest over ``times`` (``at="all"``)
+    or at the last time (``at="end"``, the global error whose order the schemes promise)."""
+    x = problem.mesh.nodes[:, 0]
+    eu = ec = 0.0
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", MonotonicityWarning)
+        for t, s in integrate(problem, times, scheme, **options):
+            u, c = mms_line.u(x, t, **prm), mms_line.c(x, t, **prm)
+            now = (np.abs(s.u - u).max() / np.abs(u).max(), np.abs(s.c - c).max() / np.abs(c).max())
+            eu, ec = (max(eu, now[0]), max(ec, now[1])) if at == "all" else now
+    return eu, ec
 
 
 THEORY_SPACE = {"line2": 2.0, "line3": 3.0}

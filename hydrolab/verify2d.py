@@ -2,7 +2,9 @@
 
 The manufactured solution (``hydrolab/derive/manufactured.py``, generated into
 ``hydrolab/_generated_mms.py``) is run from its exact state at t = 0 to T_END on a square of
-side L; errors are relative L2 norms at T_END.
+side L; errors are relative L2 norms at T_END.  Its data are derived from the 3D law and the
+material's own constants (E, ν, c0, RT, χ, D) alone, independently of the plane models of
+:mod:`hydrolab.plate` (λ*, β, the capacity factor), which the rates therefore test too.
 """
 from __future__ import annotations
 
@@ -17,7 +19,7 @@ from .bounds import MonotonicityWarning
 from .elements.plane import get
 from .material import Material
 from .mesh2d import rectangle
-from .plate import PlateProblem, flux, plane_constitutive, traction
+from .plate import PLANES, PlateProblem, flux, traction
 from .post import fit_rate
 from .post2d import l2_error
 from .timestepping import integrate
@@ -44,20 +46,24 @@ class Manufactured:
         return lambda p: fn(p[:, 0], p[:, 1], t, **self.params)
 
 
-def _params(m: Material, plane: str, problem_constitutive) -> dict:
-    c_voigt, beta, capacity = problem_constitutive
-    scale = L**2 / m.D
-    return dict(L=L, T=0.05 * scale, U=U_AMP, C=C_AMP, lam=c_voigt[0, 1], mu=c_voigt[2, 2],
-                chi_rt_beta=m.chi * m.RT * beta, c0_beta=m.c0 * beta, capacity=capacity, D=m.D)
+def _params(m: Material) -> dict:
+    """Keyword arguments of the generated functions: the solution's scales and the
+    material's own constants, nothing derived by the code under test."""
+    return dict(L=L, T=0.05 * L**2 / m.D, U=U_AMP, C=C_AMP,
+                E=m.E, nu=m.nu, c0=m.c0, RT=m.R * m.T, chi=m.chi, D=m.D)
 
 
 def manufactured(element: str = "q4", n: int = 8, convention: str = "swelling",
                  plane: str = "strain") -> Manufactured:
-    """The manufactured problem on an n × n mesh of ``element``."""
+    """The manufactured problem on an n × n mesh of ``element``, plane ``plane``."""
+    if plane not in PLANES:
+        raise ValueError(f"plane = {plane!r} is out of range: allowed one of {PLANES}")
     m = Material(convention=convention)
     mesh = rectangle(L, L, n, n, element)
-    prm = _params(m, plane, plane_constitutive(m, plane))
-    field = lambda name: Field(lambda p, t: getattr(mms, name)(p[:, 0], p[:, 1], t, **prm))
+    prm = _params(m)
+    # the exact fields are those of both plane models; the loads are per model
+    fn = lambda name: getattr(mms, name if name in ("ux", "uy", "c") else f"{name}_{plane}")
+    field = lambda name: Field(lambda p, t: fn(name)(p[:, 0], p[:, 1], t, **prm))
     dirichlet = tuple(Dirichlet(f, side, field(f)) for side in ("left", "bottom")
                       for f in ("ux", "uy", "c"))
     dirichlet += (Dirichlet("c", "top", field("c")), Dirichlet("ux", "right", field("ux")),
@@ -67,7 +73,7 @@ def manufactured(element: str = "q4", n: int = 8, convention: str = "swelling",
                      fluxes=(flux("right", field("right_flux")),),
                      initial_c=lambda xy: mms.c(xy[:, 0], xy[:, 1], 0.0, **prm), plane=plane,
                      body_force=Field(lambda p, t: np.column_stack(
-                         [mms.fx(p[:, 0], p[:, 1], t, **prm), mms.fy(p[:, 0], p[:, 1], t, **prm)])),
+                         [fn("fx")(p[:, 0], p[:, 1], t, **prm), fn("fy")(p[:, 0], p[:, 1], t, **prm)])),
                      source=field("source"))
     return Manufactured(p, prm, prm["T"])
 
@@ -101,9 +107,9 @@ def spatial_study(element: str, convention: str = "swelling", plane: str = "stra
 
 
 def time_study(scheme: str, convention: str = "swelling", n_steps=(4, 8, 16, 32),
-               element: str = "q9", n: int = 16) -> dict:
+               element: str = "q9", n: int = 16, plane: str = "strain") -> dict:
     """Errors and fitted rate over time-step refinement on a fine Q9 mesh."""
-    case = manufactured(element, n, convention)
+    case = manufactured(element, n, convention, plane)
     dt, eu, ec = [], [], []
     for k in n_steps:
         e = mms_errors(case, k, scheme)

@@ -10,6 +10,7 @@ def test_generated_kernels_match_the_sympy_derivation():
     assert Path(codegen.TARGET).read_text() == codegen.render()
     assert Path(codegen.TARGET_PLANE).read_text() == codegen.render_plane()
     assert Path(codegen.TARGET_MMS).read_text() == codegen.render_mms()
+    assert Path(codegen.TARGET_MMS_LINE).read_text() == codegen.render_mms_line()
 
 
 def test_runtime_does_not_import_sympy():

@@ -6,11 +6,23 @@ Exact fields on [0, L]² (L in m, T in s, U in m, C in mol/m³):
     u_y = U sin(πx/(2L)) cos(πy/L) e^{−t/T}
     c   = C (1 + sin(πx/L) cos(πy/(2L))) e^{−t/T}
 
-The body force f = −∇·σ and the ion source s = ∂_t(S c + c0 β ∇·u) − D ∇²c make them
-solve (19)-(20) with σ = C:ε + χRTβ c I (plane strain: λ* = λ, β = 1, S = 1; plane stress:
-see :mod:`hydrolab.plate`).  The top edge carries the traction σ·n, the right edge the
-outward flux −D ∂c/∂x; the other edges are Dirichlet.  Material symbols enter as arguments,
-so one generated function serves both conventions and both plane models.
+The data that make them solve the 2D problem are derived here from first principles, with
+only the material's own constants as parameters: E, ν, c0, RT, the sign χ = ±1 of the
+chemical term and D.  Nothing of the package's plane models (λ*, β, the capacity factor) is
+used: the 3D law is written out and reduced to the plane by sympy, so the rates measured
+with these data test that reduction as well.
+
+* 3D isotropic law, Eq. (14) with H_ij = χ RT δ_ij:
+  σ = λ tr(ε) I + 2μ ε + χ RT c I, λ = Eν/((1+ν)(1−2ν)), μ = E/(2(1+ν)).
+* Plane strain: ε_zz = 0.  Plane stress: σ_zz = 0, solved for ε_zz (static condensation of
+  the out-of-plane strain; Hughes, *The Finite Element Method*, §2.7).
+* Equilibrium, Eq. (17) without inertia: f = −∇·σ over the in-plane components.
+* Conservation of ions, Eq. (20) with a source: s = ∂_t(c + c0 ε_v) − D ∇²c, where
+  ε_v = ε_xx + ε_yy + ε_zz is the 3D volume strain.
+
+The top edge (n = +y) carries the total traction σ·n, the right edge the outward flux
+−D ∂c/∂x; the other edges are Dirichlet.  :func:`data` returns the fields once and the
+loads per plane model, named ``<load>_strain`` and ``<load>_stress``.
 """
 from __future__ import annotations
 
@@ -18,9 +30,15 @@ import sympy as sp
 
 x, y, t = sp.symbols("x y t", real=True)
 L, T, U, C = sp.symbols("L T U C", positive=True)
-lam, mu, D, c0_beta, capacity = sp.symbols("lam mu D c0_beta capacity", positive=True)
-chi_rt_beta = sp.Symbol("chi_rt_beta", real=True)
-PARAMS = (L, T, U, C, lam, mu, chi_rt_beta, c0_beta, capacity, D)
+E, c0, RT, D = sp.symbols("E c0 RT D", positive=True)
+nu = sp.Symbol("nu", real=True)            # -1 < ν < 1/2
+chi = sp.Symbol("chi", real=True)          # ±1: σ = C:ε + χ RT c I
+PARAMS = (L, T, U, C, E, nu, c0, RT, chi, D)
+PLANES = ("strain", "stress")
+
+#: Lamé's constants from E and ν (isotropic elasticity).
+LAM = E * nu / ((1 + nu) * (1 - 2 * nu))
+MU = E / (2 * (1 + nu))
 
 
 def fields() -> dict[str, sp.Expr]:
@@ -32,23 +50,46 @@ def fields() -> dict[str, sp.Expr]:
             "c": C * (1 + sp.sin(pi * x / L) * sp.cos(pi * y / (2 * L))) * decay}
 
 
-def stress(f: dict) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
-    """Total (σ_xx, σ_yy, σ_xy)."""
+def stress_3d(eps: sp.Matrix, c: sp.Expr) -> sp.Matrix:
+    """σ = λ tr(ε) I + 2μ ε + χ RT c I (3 × 3), Eq. (14) with H_ij = χ RT δ_ij."""
+    eye = sp.eye(3)
+    return LAM * eps.trace() * eye + 2 * MU * eps + chi * RT * c * eye
+
+
+def strain_3d(f: dict, plane: str) -> sp.Matrix:
+    """The 3D strain of the in-plane fields, ε_zz from the plane model's condition."""
+    if plane not in PLANES:
+        raise ValueError(f"plane = {plane!r} is out of range: allowed one of {PLANES}")
     exx, eyy = sp.diff(f["ux"], x), sp.diff(f["uy"], y)
-    gxy = sp.diff(f["ux"], y) + sp.diff(f["uy"], x)
-    p = chi_rt_beta * f["c"]
-    return (lam * (exx + eyy) + 2 * mu * exx + p, lam * (exx + eyy) + 2 * mu * eyy + p, mu * gxy)
+    exy = (sp.diff(f["ux"], y) + sp.diff(f["uy"], x)) / 2
+    ezz = sp.Symbol("epsilon_zz")
+    eps = sp.Matrix([[exx, exy, 0], [exy, eyy, 0], [0, 0, ezz]])
+    if plane == "strain":                                # ε_zz = 0
+        value = sp.Integer(0)
+    else:                                                # σ_zz = 0 (Hughes, §2.7)
+        value, = sp.solve(sp.Eq(stress_3d(eps, f["c"])[2, 2], 0), ezz)
+    return eps.subs(ezz, value)
+
+
+def loads(f: dict, plane: str) -> dict[str, sp.Expr]:
+    """Body force, ion source, top traction and right-edge flux of one plane model."""
+    eps = strain_3d(f, plane)
+    sig = stress_3d(eps, f["c"])
+    eps_v = eps.trace()                                  # 3D volume strain of Eq. (20)
+    laplace_c = sp.diff(f["c"], x, 2) + sp.diff(f["c"], y, 2)
+    return {"fx": -(sp.diff(sig[0, 0], x) + sp.diff(sig[0, 1], y)),
+            "fy": -(sp.diff(sig[1, 0], x) + sp.diff(sig[1, 1], y)),
+            "source": sp.diff(f["c"] + c0 * eps_v, t) - D * laplace_c,
+            "top_tx": sig[0, 1], "top_ty": sig[1, 1],
+            "right_flux": -D * sp.diff(f["c"], x)}
 
 
 def data() -> dict[str, sp.Expr]:
-    """Exact fields with the body force, source, top traction and right-edge flux."""
+    """The exact fields (``ux``, ``uy``, ``c``) and, per plane model, ``fx``, ``fy``,
+    ``source``, ``top_tx``, ``top_ty``, ``right_flux`` with the suffix ``_strain`` or
+    ``_stress``."""
     f = fields()
-    sxx, syy, sxy = stress(f)
-    div_u = sp.diff(f["ux"], x) + sp.diff(f["uy"], y)
-    laplace_c = sp.diff(f["c"], x, 2) + sp.diff(f["c"], y, 2)
-    return {**f,
-            "fx": -(sp.diff(sxx, x) + sp.diff(sxy, y)),
-            "fy": -(sp.diff(sxy, x) + sp.diff(syy, y)),
-            "source": sp.diff(capacity * f["c"] + c0_beta * div_u, t) - D * laplace_c,
-            "top_tx": sxy, "top_ty": syy,
-            "right_flux": -D * sp.diff(f["c"], x)}
+    out = dict(f)
+    for plane in PLANES:
+        out.update({f"{name}_{plane}": expr for name, expr in loads(f, plane).items()})
+    return out
