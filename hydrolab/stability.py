@@ -84,19 +84,34 @@ def lumping_cost(n_el: int = 20, n_steps: int = 100) -> dict:
 
 
 def printed_near_bound(fractions=(0.5, 0.9, 0.99, 0.999), n_el: int = 8) -> dict:
-    """"printed" with RT c0 = f·(λ+2μ): storage S → 0, condition number of the scaled step
-    matrix, and the refusal beyond the bound."""
+    """"printed" with RT c0 = f·(λ+2μ): the discrete storage (:func:`discrete_storage`) → 0,
+    condition number of the scaled step matrix, and the refusal beyond the bound."""
     rows = []
     for f in fractions:
         m = Material(convention="printed", c0=f * M.oedometric / M.RT)
         s = assemble_system(layer(m, L, n_el, c_b=1.0))
-        rows.append({"fraction": f, "storage": m.storage(m.oedometric), "cond": _step_cond(s, 1.0)})
+        rows.append({"fraction": f, "storage": discrete_storage(s), "cond": _step_cond(s, 1.0)})
     try:
         layer(Material(convention="printed", c0=1.01 * M.oedometric / M.RT), L, n_el, c_b=1.0)
         refused = ""
     except ValueError as err:
         refused = str(err)
     return {"rows": rows, "refused": refused}
+
+
+def discrete_storage(system) -> float:
+    """Smallest generalised eigenvalue of (X − χRT c0 Mᵀ K_s⁻¹ M, X) with the displacement
+    conditions applied: the storage of the assembled conservation row once equilibrium has
+    eliminated u.  A uniform c is an eigenvector (its strain is uniform), with eigenvalue
+    S = 1 − χRTc0/(λ+2μ) in the 1D layer; "printed" makes S the smallest."""
+    n = system.n_u
+    fixed_u = system.fixed()[system.fixed() < n]
+    free = np.setdiff1d(np.arange(n), fixed_u)
+    k = system.K_s.toarray()[np.ix_(free, free)]
+    m = system.M.toarray()[free]
+    x = system.X.toarray()
+    schur = x + system.storage_coupling * m.T @ np.linalg.solve(k, -system.coupling * m)
+    return float(np.min(np.real(np.linalg.eigvals(np.linalg.solve(x, schur)))))
 
 
 def _step_cond(system, dt):

@@ -49,3 +49,48 @@ def test_discrete_energy_never_increases(scheme, capacity):
                                                                   capacity=capacity)])
     assert np.all(np.diff(e) <= 1e-12 * e[0])      # never increases (to round-off) ...
     assert e[-1] < 0.9 * e[0]                        # ... and the diffusion does dissipate
+
+
+def loaded_layer(element, convention, traction):
+    """A layer closed to ions (no flux, no prescribed c anywhere) under a time-varying total
+    traction: the load squeezes volume, so ions and volume strain exchange (∫c and ∫ε each
+    change) while their sum ∫(c + c0 ε) must not."""
+    el = get(element)
+    return Problem(line(L, 12, el.order), el, Material(convention=convention),
+                   dirichlet=(Dirichlet("u", "left", 0.0),),
+                   tractions=(Traction("right", traction),),
+                   initial_c=Piecewise(breaks=(0.5 * L,), values=(5.0, 0.0)))
+
+
+GRIDS = {"uniform": lambda t_end: np.linspace(0.0, t_end, 81),
+         "geometric": lambda t_end: np.concatenate([[0.0], np.geomspace(1e-3 * t_end, t_end, 60)])}
+LOADED = [("line2", "backward-euler", "consistent", "uniform"),
+          ("line2", "crank-nicolson", "lumped", "uniform"),
+          ("line2", "bdf2", "lumped", "geometric"),
+          ("line3", "backward-euler", "consistent", "geometric"),
+          ("line3", "crank-nicolson", "consistent", "geometric"),
+          ("line3", "bdf2", "consistent", "uniform"),
+          ("line3", "bdf2", "consistent", "geometric")]
+
+
+@pytest.mark.filterwarnings("ignore::hydrolab.bounds.MonotonicityWarning")
+@pytest.mark.parametrize("element, scheme, capacity, grid", LOADED)
+@pytest.mark.parametrize("convention", ["swelling", "printed"])
+def test_loaded_closed_layer_exchanges_ions_and_volume_but_conserves_their_sum(
+        convention, element, scheme, capacity, grid):
+    from hydrolab.boundary import table
+    p0 = loaded_layer(element, convention, 0.0)
+    t_end = 0.5 * L**2 / p0.material.effective_diffusivity()
+    load = table([0.0, 0.3 * t_end, t_end], [0.0, -2e4, 5e3])     # squeeze, then pull
+    p = loaded_layer(element, convention, load)
+    ions, volume = [], []
+    c0 = p.material.c0
+    for _, s in integrate(p, GRIDS[grid](t_end), scheme, capacity=capacity):
+        ions.append(ion_content(p.mesh, p.element, 0 * s.u, s.c, c0))          # ∫c
+        volume.append(ion_content(p.mesh, p.element, s.u, 0 * s.c, c0))        # c0 ∫ε
+    ions, volume = np.array(ions), np.array(volume)
+    total = ions + volume
+    # the coupling is active: each part changes by more than a tenth of the total ...
+    assert np.ptp(ions) > 0.1 * abs(total[0]) and np.ptp(volume) > 0.1 * abs(total[0])
+    # ... and the sum is conserved to round-off: ~eps (1 + Δt D/h²) a step, Δt D/h² ≲ 10 here
+    assert np.max(np.abs(total - total[0])) <= 1e-11 * abs(total[0])

@@ -5,6 +5,7 @@ matplotlib.use("Agg")
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
+from hydrolab import analytic  # noqa: E402
 from hydrolab import interactive as ia  # noqa: E402
 from hydrolab.material import Material  # noqa: E402
 
@@ -46,3 +47,33 @@ def test_results_are_cached(figure):
 def test_unknown_slider_is_refused():
     with pytest.raises(TypeError):
         ia.settings(colour=1.0)
+
+
+@pytest.mark.parametrize("values", [{}, {"convention": "printed"}, {"E": 3e6, "nu": 0.3},
+                                    {"c_b": 50.0, "dt": 500.0, "n": 12}, {"D": 2e-9, "c0": 100.0}])
+def test_layer_callback_follows_the_exact_series(values):
+    """The slider's 1D layer (backward Euler, lumped capacity, n linear elements over the
+    half thickness) against the exact series at the same settings.
+
+    Surface displacement u(L, t) = −χRT ∫c dx/(λ+2μ): its deviation from the steady value is
+    carried by the cosine modes of c, the slowest with weight A0 = 8/π² and rate λ0 = (π/2L)² D/S.
+    Backward Euler damps a mode by (1 + λΔt)^(−N) after N steps instead of exp(−λNΔt); lumped
+    linear elements shift λ0 by (k h)²/12 (k = π/2L), a relative amplitude error ≤ (kh)²/(12e);
+    the second mode (weight A0/9, rate 9λ0) is below A0/9 (1 + 9λ0Δt)^(−5) after five steps."""
+    s = ia.settings(**values)
+    one = ia.layer_run(s)
+    m = Material(E=s.E, nu=s.nu, D=s.D, c0=s.c0, convention=s.convention)
+    length = ia.THICKNESS / 2
+    assert one["times"][-1] == s.t_end and np.allclose(one["x"], np.linspace(0, length, s.n + 1))
+    c, u = analytic.concentration_load(one["x"], one["times"], m, length, s.c_b)
+    u_ss = -m.chi * m.RT * s.c_b * length / m.oedometric
+    # steady at t_end (λ0 t_end ≥ 20): c = c_b and u linear are in the space: exact to 1e-6
+    assert np.max(np.abs(one["c"][-1] - s.c_b)) <= 1e-6 * s.c_b
+    assert abs(one["u"][-1, -1] - u_ss) <= 1e-6 * abs(u_ss)
+    dt, lam0 = s.times()[1], (np.pi / (2 * length)) ** 2 * m.effective_diffusivity()
+    n = np.arange(5, one["times"].size)
+    a0, kh = 8 / np.pi**2, np.pi / (2 * s.n)
+    bound = (a0 * np.max((1 + lam0 * dt) ** -n - np.exp(-lam0 * dt * n)) + a0 * kh**2 / (12 * np.e)
+             + a0 / 9 * (1 + 9 * lam0 * dt) ** -5)
+    dev = np.abs(one["u"][5:, -1] - u[-1, 5:]) / abs(u_ss)
+    assert dev.max() <= bound

@@ -6,26 +6,22 @@ from hydrolab import Material
 from hydrolab.problem import layer
 
 
-def test_table1_defaults_and_derived_moduli():
+def test_derived_moduli_invert_to_table1():
+    """λ and μ recover Table 1's E and ν through the inverse relations E = μ(3λ+2μ)/(λ+μ),
+    ν = λ/(2(λ+μ)), and the bulk and constrained moduli satisfy K = E/(3(1−2ν)),
+    λ+2μ = 2μ(1−ν)/(1−2ν) (any elasticity text, e.g. Sadd, Elasticity, Table 4.1)."""
     m = Material()
-    E, nu = 1.08e6, 0.1
-    assert m.lam == pytest.approx(E * nu / ((1 + nu) * (1 - 2 * nu)), rel=1e-15)
-    assert m.mu == pytest.approx(E / (2 * (1 + nu)), rel=1e-15)
-    assert m.oedometric == pytest.approx(E * (1 - nu) / ((1 + nu) * (1 - 2 * nu)), rel=1e-14)
-    assert m.RTc0 == pytest.approx(8.314 * 298 * 159, rel=1e-15)
+    lam, mu = m.lam, m.mu
+    assert mu * (3 * lam + 2 * mu) / (lam + mu) == pytest.approx(1.08e6, rel=1e-14)
+    assert lam / (2 * (lam + mu)) == pytest.approx(0.1, rel=1e-14)
+    assert m.bulk == pytest.approx(1.08e6 / (3 * (1 - 2 * 0.1)), rel=1e-14)
+    assert m.oedometric == pytest.approx(2 * mu * (1 - 0.1) / (1 - 2 * 0.1), rel=1e-14)
     # MODEL.md: RT c0 ≈ 0.394 MPa, rounded to the digits given there
     assert abs(m.RTc0 / 1e6 - 0.394) < 5e-4
 
 
 def test_default_convention_swells():
     assert Material().convention == "swelling" and Material().chi == -1.0
-
-
-@pytest.mark.parametrize("conv, sign", [("swelling", -1), ("printed", +1)])
-def test_effective_diffusivity(conv, sign):
-    m = Material(convention=conv)
-    s = 1 - sign * m.RTc0 / m.oedometric
-    assert m.effective_diffusivity() == pytest.approx(m.D / s, rel=1e-15)
 
 
 @pytest.mark.parametrize("name, value, allowed", [

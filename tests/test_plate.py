@@ -149,3 +149,77 @@ def test_initial_concentration_per_region_and_lumping_guard():
 def test_rigid_motions_left_free_are_refused(bcs, rank):
     with pytest.raises(ValueError, match=f"^dirichlet: the displacement conditions fix {rank} of"):
         PlateProblem(rectangle(2 * L, L, 4, 2), get("q4"), MAT, dirichlet=bcs)
+
+
+def ions_and_volume(p, u, c):
+    """∫c dA and c0 ∫ε_v dA (per unit thickness) from the fields, with the 3D volume strain
+    ε_v = tr ε + ε_zz; in plane stress σ_zz = 0 gives ε_zz = −(λ tr ε + χRT c)/(λ+2μ), written
+    here from E and ν (not taken from hydrolab.plate)."""
+    from hydrolab.elements import plane_matrices as pm
+    m = p.material
+    lam, mu = m.E * m.nu / ((1 + m.nu) * (1 - 2 * m.nu)), m.E / (2 * (1 + m.nu))
+    cells = p.mesh.cells
+    geo = pm.geometry(p.element, p.mesh.nodes[cells])
+    c_q = c[cells] @ geo.N.T                                     # (n_el, nq)
+    tr = np.einsum("eai,eqai->eq", u[cells], geo.G)
+    if p.plane == "stress":
+        ezz = -(lam * tr + m.chi * m.RT * c_q) / (lam + 2 * mu)
+        return np.sum(geo.wdet * c_q) + m.c0 * np.sum(geo.wdet * ezz), m.c0 * np.sum(geo.wdet * tr)
+    return np.sum(geo.wdet * c_q), m.c0 * np.sum(geo.wdet * tr)
+
+
+LOADED = [("q4", "strain", "backward-euler", "consistent"), ("t3", "strain", "bdf2", "lumped"),
+          ("q9", "stress", "crank-nicolson", "consistent"), ("q4", "stress", "bdf2", "lumped"),
+          ("t6", "stress", "bdf2", "consistent")]
+
+
+@pytest.mark.filterwarnings("ignore::hydrolab.bounds.MonotonicityWarning")
+@pytest.mark.parametrize("convention", ["swelling", "printed"])
+@pytest.mark.parametrize("element, plane, scheme, capacity", LOADED)
+def test_loaded_closed_plate_exchanges_ions_and_volume_but_conserves_their_sum(
+        element, plane, scheme, capacity, convention):
+    """Closed to ions, on rollers, pressed then pulled on its top: the mean stress is not
+    zero, so ions and volume strain exchange; the sum of the two must not change."""
+    from hydrolab.boundary import table
+    m = Material(convention=convention)
+    t_end = 0.5 * SCALE
+    load = table([0.0, 0.3 * t_end, t_end], [0.0, -2e4, 5e3])
+    p = PlateProblem(rectangle(2 * L, L, 6, 3, element), get(element), m,
+                     dirichlet=rollers("left", "bottom"), tractions=(traction("top", 3e3, load),),
+                     initial_c=lambda xy: 5.0 * (xy[:, 0] < L), plane=plane)
+    times = np.concatenate([[0.0], np.geomspace(1e-3 * t_end, t_end, 50)])
+    states = [s for _, s in integrate(p, times, scheme, capacity=capacity)]
+    parts = np.array([ions_and_volume(p, s.u, s.c) for s in states])
+    total = parts.sum(axis=1)
+    assert np.ptp(parts[:, 0]) > 0.1 * abs(total[0]) and np.ptp(parts[:, 1]) > 0.1 * abs(total[0])
+    # round-off: ~eps (1 + Δt D/h²) a step over 50 steps with Δt D/h² ≲ 30
+    assert np.max(np.abs(total - total[0])) <= 1e-11 * abs(total[0])
+    # post2d.ion_content measures the same quantity
+    assert ion_content(p, states[-1].u, states[-1].c) == pytest.approx(total[-1], rel=1e-12)
+
+
+@pytest.mark.parametrize("plane", ["strain", "stress"])
+@pytest.mark.parametrize("convention", ["swelling", "printed"])
+def test_total_stress_carries_the_load_and_the_chemical_term(convention, plane):
+    """Rollers column under a top traction, with c = c_b everywhere after three huge steps:
+    equilibrium makes σ_yy the applied traction at every point, and the lateral rollers
+    give ε_xx = 0, so σ_xx = λ' ε_yy + χRTβ c_b with ε_yy = (t̄ − χRTβ c_b)/(λ'+2μ)
+    (λ', β: λ, 1 in plane strain; 2λμ/(λ+2μ), 2μ/(λ+2μ) in plane stress; here from E, ν)."""
+    from hydrolab.post2d import stress
+    m = Material(convention=convention)
+    lam, mu = m.E * m.nu / ((1 + m.nu) * (1 - 2 * m.nu)), m.E / (2 * (1 + m.nu))
+    lam_p, beta = (lam, 1.0) if plane == "strain" else (2 * lam * mu / (lam + 2 * mu), 2 * mu / (lam + 2 * mu))
+    c_b, t_top = 10.0, -3e3
+    p = PlateProblem(rectangle(0.3 * L, L, 2, 4, "q9"), get("q9"), m, plane=plane,
+                     dirichlet=rollers("left", "right", "bottom") + (Dirichlet("c", "top", c_b),),
+                     tractions=(traction("top", 0.0, t_top),))
+    # each step of 1e3 L²/D_eff leaves 1/(1 + π²/4·1e3) ≈ 4e-4 of the slowest mode: 6e-11 after
+    # three; the step matrix's conditioning (~Δt D/h² ≈ 2e4) costs ~1e4 ulps of round-off
+    *_, (_, s) = integrate(p, [0.0, 1e3 * SCALE, 2e3 * SCALE, 3e3 * SCALE], "backward-euler")
+    points = np.array([[0.1 * L, 0.2 * L], [0.25 * L, 0.9 * L], [0.15 * L, 0.5 * L]])
+    sig = stress(p, s.u, s.c, points)
+    eyy = (t_top - m.chi * m.RT * beta * c_b) / (lam_p + 2 * mu)
+    scale = m.RT * c_b
+    assert np.max(np.abs(sig[:, 1] - t_top)) <= 1e-9 * scale
+    assert np.max(np.abs(sig[:, 0] - (lam_p * eyy + m.chi * m.RT * beta * c_b))) <= 1e-9 * scale
+    assert np.max(np.abs(sig[:, 2])) <= 1e-9 * scale

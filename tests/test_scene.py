@@ -57,3 +57,43 @@ def test_printed_convention_past_its_bound_is_refused_on_load():
     d["material"].update(convention="printed", c0=300.0)
     with pytest.raises(ValueError, match="ill-posed"):
         Scene(d, "scene")
+
+
+def layer_scene(n_el=16, **material):
+    """A 1D layer under a boundary concentration, every material constant given in SI."""
+    return {"name": "layer", "geometry": {"kind": "line", "length": 1e-3, "n_el": n_el, "element": "line3"},
+            "material": {"E": 2.0e6, "nu": 0.2, "D": 1.0e-9, "c0": 100.0, "T": 310.0, **material},
+            "dirichlet": [{"field": "u", "boundary": "left", "value": 0.0},
+                          {"field": "c", "boundary": "right", "value": 10.0}],
+            "traction": [{"boundary": "right", "value": 0.0}],
+            "time": {"t_end": 150.0, "n_steps": 60, "capacity": "lumped", "grid": "geometric", "first_step": 0.01,
+                     "scheme": "bdf2"}}
+
+
+def test_a_scene_means_what_its_si_values_say():
+    """The scene's run against the exact series for the same constants (not Table 1's): the
+    relative L2 error of c at t_end falls at BDF2's second order when the steps are refined
+    four times, to well below 1 % (the spatial error of 8 quadratic elements is ~1e-4)."""
+    from hydrolab import Material, analytic
+    from hydrolab.post import l2_error, l2_norm
+    from hydrolab.run import run
+    m = Material(E=2.0e6, nu=0.2, D=1.0e-9, c0=100.0, T=310.0)
+    errors = []
+    for n_steps in (60, 240):
+        d = layer_scene(8)
+        d["time"]["n_steps"] = n_steps
+        scene = Scene(d)
+        r = run(scene)
+        assert r.times[-1] == 150.0 and np.isclose(r.times[1], 0.01, rtol=1e-12)
+        p = scene.problem
+        exact = lambda x: analytic.concentration_load(np.ravel(x), [150.0], m, 1e-3, 10.0)[0].reshape(np.shape(x))
+        errors.append(l2_error(p.mesh, p.element, r.c[-1], exact) / l2_norm(p.mesh, p.element, exact))
+    # four times the steps: 16x for second order; at least 8x (order ≥ 1.5) allowed
+    assert errors[1] < errors[0] / 8 and errors[1] < 1e-3
+
+
+def test_ramps_in_scenes_start_and_last_as_written():
+    d = layer_scene()
+    d["traction"][0]["value"] = {"kind": "ramp", "value": -4e3, "duration": 20.0, "start": 10.0}
+    load = Scene(d).problem.tractions[0].value
+    assert [load(t) for t in (0.0, 10.0, 20.0, 30.0, 100.0)] == [0.0, 0.0, -2e3, -4e3, -4e3]

@@ -34,6 +34,34 @@ def test_consistent_capacity_threshold_equals_the_derived_bound():
 M_A = -Material().chi * Material().RTc0 / Material().oedometric
 
 
+@pytest.mark.parametrize("convention", ["swelling", "printed"])
+@pytest.mark.parametrize("element", ["line2", "line3"])
+def test_slowest_discrete_mode_decays_at_the_effective_diffusivity(element, convention):
+    """The layer's slowest mode, from the assembled matrices with u eliminated: rate
+    (π/2L)² D/S, S = 1 + a with a = −χRTc0/(λ+2μ).  Linear elements: equilibrium makes each
+    element's strain follow its mean c, so the storage is X + a·(h/4)[[1, 1], [1, 1]] per
+    element; with θ = kh the Fourier symbols give the relative eigenvalue error
+    θ²[(1/6 + a/4)/(1 + a) − 1/12] + O(θ⁴) (a = 0: the classical (kh)²/12).  Quadratic
+    elements: O(θ⁴), below 1e-6 here."""
+    import scipy.linalg as sla
+    from hydrolab.system import assemble_system
+    m = Material(convention=convention)
+    s = assemble_system(layer(m, 1e-3, 32, element, c_b=0.0))
+    n = s.n_u
+    fixed = s.fixed()
+    free_u, free_c = np.setdiff1d(np.arange(n), fixed[fixed < n]), np.setdiff1d(np.arange(n), fixed[fixed >= n] - n)
+    k = s.K_s.toarray()[np.ix_(free_u, free_u)]
+    mm = s.M.toarray()[np.ix_(free_u, free_c)]
+    storage = s.X.toarray()[np.ix_(free_c, free_c)] + s.storage_coupling * mm.T @ np.linalg.solve(k, -s.coupling * mm)
+    rate = sla.eigh(s.K_c.toarray()[np.ix_(free_c, free_c)], storage, eigvals_only=True)[0]
+    lam, mu = m.E * m.nu / ((1 + m.nu) * (1 - 2 * m.nu)), m.E / (2 * (1 + m.nu))
+    expected = (np.pi / 2e-3) ** 2 * m.D / (1 - m.chi * m.RT * m.c0 / (lam + 2 * mu))
+    if element == "line2":
+        a, theta = -m.chi * m.RT * m.c0 / (lam + 2 * mu), np.pi / 64
+        expected *= 1 + theta**2 * ((1 / 6 + a / 4) / (1 + a) - 1 / 12)
+    assert rate == pytest.approx(expected, rel=1e-6)          # the O(θ⁴) rest: ~1e-7
+
+
 def test_lumping_is_monotone_and_what_it_costs():
     naive = st.discontinuous_initial("consistent")
     remedy = st.discontinuous_initial("lumped")
@@ -61,7 +89,9 @@ def test_printed_convention_near_its_bound():
     r = st.printed_near_bound()
     storages = [row["storage"] for row in r["rows"]]
     conds = [row["cond"] for row in r["rows"]]
-    assert storages == pytest.approx([0.5, 0.1, 0.01, 0.001], rel=1e-9)
+    # the assembled storage (u eliminated) has the continuum S = 1 − f as its smallest
+    # eigenvalue: a uniform c is an exact discrete mode; ~1e3 ulps of round-off per 1/S
+    assert storages == pytest.approx([0.5, 0.1, 0.01, 0.001], abs=1e-12)
     assert all(b > a for a, b in zip(conds, conds[1:]))                  # conditioning worsens
     assert conds[-1] > 50 * conds[0]
     assert r["refused"].startswith("ill-posed")                          # beyond: refused
