@@ -1,18 +1,48 @@
-"""What the paper reports about its examples, tested on the reproduction (Section 4)."""
+"""What the paper reports about its examples, tested on the reproduction (Section 4).
+
+Example 4's scene was fitted to two of the paper's numbers (its loaded width to the balance,
+S2's position to the peak), so the tests of those two only guard the calibration.  The tests
+named ``..._is_predicted`` check what the fit did not fix, against values derived from Table 1
+(see ``hydrolab.reproduce.example4_predictions``); they fail when D, E or ν is wrong.
+
+``HYDROLAB_EX4_SCENE=path/to/copy.toml`` runs the Example 4 tests on another scene file (for
+instance a copy with a different material, to see which predictions catch it).
+"""
+import copy
+import os
+
 import numpy as np
 import pytest
+from scipy.special import erf, erfinv
+from scipy.optimize import minimize_scalar
 
 from hydrolab.post2d import ion_content
-from hydrolab.reproduce import EXAMPLES, KMOL, load
+from hydrolab.reproduce import (EX4_TOLERANCE, EXAMPLES, KMOL, TABLE1, _bdf2_gains,
+                                example4_measured, example4_predictions, half_time, load,
+                                peak_time, strip_reference, within)
 from hydrolab.run import run
+from hydrolab.scene import Scene
 
 EPS = np.finfo(float).eps
 C0 = 159.0
+EX4 = "example4_symmetric_load"
+
+
+def scene4() -> Scene:
+    path = os.environ.get("HYDROLAB_EX4_SCENE")
+    return Scene.from_toml(path) if path else load(EX4)
 
 
 @pytest.fixture(scope="module")
 def results():
-    return {name: run(load(name)) for name in EXAMPLES + ("example2_reduced_1d",)}
+    out = {name: run(load(name)) for name in EXAMPLES + ("example2_reduced_1d",) if name != EX4}
+    out[EX4] = run(scene4())
+    return out
+
+
+@pytest.fixture(scope="module")
+def predicted():
+    return example4_predictions(scene4())
 
 
 def mirror_pairs(nodes, centre_x):
@@ -43,23 +73,110 @@ def test_example2_equals_the_1d_model(results):
     assert np.max(np.abs(uy - r1.u)) <= 1e3 * EPS * np.abs(r1.u).max()
 
 
-def test_example4_reaches_the_reported_balance(results):
-    r = results["example4_symmetric_load"]
+def test_example4_calibrated_width_gives_the_reported_balance(results):
+    """Calibration, not evidence: the loaded width was chosen to give 0.17 (two digits, so
+    ±0.005); this guards the fit and the uniform end state."""
+    r = results[EX4]
     final = (r.c[-1] + C0) / KMOL
-    # the paper gives 0.17: two digits, so ±0.005; the field is uniform at the end
     assert abs(final.mean() - 0.17) <= 0.005
     assert np.ptp(final) <= 1e-4 * final.mean()
 
 
-def test_example4_s2_peaks_near_0275_then_falls(results):
-    r = results["example4_symmetric_load"]
+def test_example4_calibrated_s2_peaks_near_0275_then_falls(results):
+    """Calibration, not evidence: S2 was placed where the computed peak is nearest the
+    paper's 0.275 (read off its Fig. 13, ±0.01); the rest are the initial values and the
+    balance."""
+    r = results[EX4]
     s2 = (r.probe("S2") + C0) / KMOL
     k = int(np.argmax(s2))
-    assert abs(s2[k] - 0.275) <= 0.01                   # the paper's value, read off its Fig. 13
+    assert abs(s2[k] - 0.275) <= 0.01
     assert 0 < k < s2.size - 1 and s2[-1] < s2[k] - 0.09
     s1, s3 = ((r.probe(n) + C0) / KMOL for n in ("S1", "S3"))
     assert s1[0] == pytest.approx(0.6) and s3[0] == pytest.approx(0.159)
     assert abs(s1[-1] - 0.17) <= 0.005 and abs(s3[-1] - 0.17) <= 0.005
+
+
+def _check_prediction(results, predicted, key):
+    value = example4_measured(results[EX4], predicted)[key]
+    (low, high), margin = predicted[key], EX4_TOLERANCE[key]
+    assert within(value, (low, high), margin), (
+        f"{key} = {value:.6g} s, predicted from Table 1 between {low:.6g} and {high:.6g} s "
+        f"(±{margin:.1%})")
+
+
+def test_example4_s1_half_decay_time_is_predicted(results, predicted):
+    """S1 falls to half its initial increment between the times of the 1D strip reference
+    with D/S_conf and D/S_free (Table 1; 191.8 and 232.0 s on this mesh and grid)."""
+    _check_prediction(results, predicted, "s1_half_time")
+
+
+def test_example4_s2_peak_time_is_predicted(results, predicted):
+    """S2 peaks between the peak times of the 1D strip reference with D/S_conf and D/S_free
+    (Table 1; 323.4 and 391.1 s on this mesh and grid)."""
+    _check_prediction(results, predicted, "s2_peak_time")
+
+
+def test_example4_late_decay_time_is_predicted(results, predicted):
+    """S1 − S3 decays with the slowest symmetric mode, whose decay time lies between
+    S_strip/(D κ) and S_free/(D κ) (min–max principle; Table 1: 41045 and 41061 s)."""
+    _check_prediction(results, predicted, "decay_time")
+
+
+def test_strip_reference_tends_to_the_image_solution():
+    """On a fine row of nodes (h = w/10), exactly in time, the 1D reference is the image
+    solution of a strip of width w at a closed end (Carslaw & Jaeger §2.2; Crank Eq. (2.15)):
+    c(0, t) = c_i erf(w/(2√(Dt))) halves at t = w²/(4 D erfinv(1/2)²), and
+    c(2w, t) = (c_i/2)[erf(3w/(2√(Dt))) − erf(w/(2√(Dt)))] peaks where its t-derivative
+    vanishes.  Two effects of the mesh make both times earlier: the border nodes carry the
+    mean 220.5, a ramp over w ± h, which is the step smoothed by a kernel of variance h²/3,
+    i.e. a time advance h²/(6D) (0.15 % of the half time, 0.09 % of the peak time); and the
+    consistent-mass dispersion, eigenvalues high by (kh)²/12, i.e. about (h/√(Dt))²/12
+    (0.08 %, 0.05 %).  Hence 0.5 %, twice their sum (both shrink as h²: with h = w/5 the
+    measured shifts are four times larger)."""
+    data = copy.deepcopy(load(EX4).data)
+    data["geometry"].update(nx=800, ny=1)
+    fine = Scene(data)
+    w, ci, d = 0.275e-3, 441.0, 4.9e-10 / 1.5
+    times = np.concatenate([[0.0], np.geomspace(1.0, 1e4, 400)])
+    c = strip_reference(fine, d, [0.0, 2 * w], times=times, exact=True)
+    t_half = w**2 / (4 * d * erfinv(0.5) ** 2)
+    image = lambda t: ci / 2 * (erf(3 * w / (2 * np.sqrt(d * t))) - erf(w / (2 * np.sqrt(d * t))))
+    t_peak = np.exp(minimize_scalar(lambda s: -image(np.exp(s)), bounds=(0, 10),
+                                    method="bounded", options={"xatol": 1e-10}).x)
+    assert half_time(times, c[:, 0]) == pytest.approx(t_half, rel=0.005)
+    assert peak_time(times, c[:, 1]) == pytest.approx(t_peak, rel=0.005)
+
+
+def test_example4_balance_on_a_refined_mesh_follows_from_the_loaded_area():
+    """On twice the cells in each direction with the same region boxes, conservation of ∫c
+    (a free closed plate: the linear virtual displacements (x − 11 mm, 0) and (0, y) are
+    admissible, so ∫σ = 0 and ∫ε_v is a multiple of ∫c) gives the balance from the loaded
+    area alone: c0 + 441 × 0.55/22 = 170.025 mol/m³, whatever mesh resolves the boxes (the
+    area-weighted border values keep ∫c).  ∫c uses the trapezoid weights (the row sums of the
+    Q4 mass).  Tolerances: the round-off of conservation, 10 eps Σ(1 + Δt D/h²) of the
+    content (as in ``test_example4_conserves_its_ions``); and the spread left after 20 steps
+    of 10⁵ s: the slowest symmetric mode, amplitude ≤ 2 × 441 × 0.55/11 mol/m³, times its
+    BDF2 gain with the late decay time's predicted bracket (below 2e-9); faster modes are
+    damped more."""
+    data = copy.deepcopy(scene4().data)
+    data["geometry"].update(nx=160, ny=16)
+    data["time"] = {"t_end": 2e6, "n_steps": 20, "scheme": "bdf2"}
+    data["probe"] = []
+    scene = Scene(data)
+    r = run(scene)
+    g = data["geometry"]
+    hx, hy = g["lx"] / g["nx"], g["ly"] / g["ny"]
+    ix, iy = np.rint(r.nodes[:, 0] / hx).astype(int), np.rint(r.nodes[:, 1] / hy).astype(int)
+    edge = lambda i, n: np.where((i == 0) | (i == n), 0.5, 1.0)
+    weight = edge(ix, g["nx"]) * edge(iy, g["ny"])
+    balance = C0 + 441.0 * 0.55 / 22
+    mean = np.sum(weight * r.c[-1]) / weight.sum() + C0
+    roundoff = 10 * EPS * np.sum(1 + np.diff(r.times) * scene.problem.material.D / hx**2)
+    assert abs(mean - balance) <= roundoff * balance
+    tau_low = example4_predictions(load(EX4))["decay_time"][0]
+    gain = abs(_bdf2_gains(np.array([1 / tau_low]), r.times)[-1, 0])
+    assert gain <= 2e-9
+    assert np.ptp(r.c[-1]) <= 2 * (2 * 441.0 * 0.55 / 11) * gain
 
 
 def test_example4_conserves_its_ions(results):
@@ -67,8 +184,8 @@ def test_example4_conserves_its_ions(results):
     about eps (1 + Δt D/h²) of the content, so 60 steps up to Δt = 4e5 s allow
     10 eps Σ (1 + Δt D/h²) ≈ 3e-11 relative (the closed layer and plate tests, with
     Δt D/h² ≲ 1, meet 1e-12 over 1000 steps)."""
-    r = results["example4_symmetric_load"]
-    p = load("example4_symmetric_load").problem
+    r = results[EX4]
+    p = scene4().problem
     content = np.array([ion_content(p, u, c) for u, c in zip(r.u, r.c)])
     h = 22e-3 / 80
     bound = 10 * EPS * np.sum(1 + np.diff(r.times) * p.material.D / h**2)
@@ -87,8 +204,9 @@ def test_symmetric_scenes_give_symmetric_fields(results, name):
     assert np.max(np.abs(r.u[..., 1] - r.u[:, pair, 1])) <= 1e4 * EPS * scale_u
 
 
-def test_example1_swells_most_at_the_ends(results):
-    """Fig. 2: 'a great deformation in left and right ends, but small change at the centre'."""
+def test_example1_swells_and_its_ends_move_outwards(results):
+    """Fig. 2 in kind: the top rises everywhere, its ends move outwards and its centre stays
+    on the symmetry line (signs only: no magnitudes of the ends against the centre)."""
     r = results["example1_free_swelling"]
     top = np.isclose(r.nodes[:, 1], 4e-3)
     x = r.nodes[top, 0]
