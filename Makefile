@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test bench derive notebooks lab clean
+.PHONY: demo test fast mutate bench derive notebooks lab clean
 
 $(STAMP): pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
@@ -18,6 +18,12 @@ demo: $(STAMP)            ## the 1D verification table, then the paper's four ex
 
 test: $(STAMP)            ## unit tests, doctests and every notebook under nbval
 	$(PY) -m pytest -q
+
+fast: $(STAMP)            ## the fast suite: unit tests and doctests, no notebooks
+	$(PY) -m pytest -q hydrolab tests --ignore=tests/test_browser.py --ignore=tests/test_bench.py
+
+mutate: $(STAMP)          ## break the physics on purpose: every mutation must fail the fast suite
+	$(PY) tests/mutation/mutate.py
 
 bench: $(STAMP)           ## speed against error, scaling to 1e6 unknowns (about 7 min)
 	$(PY) benchmarks/bench.py

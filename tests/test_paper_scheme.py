@@ -1,5 +1,6 @@
 """The literal Eq. (38): as printed it fails; the corrected scheme passes the same case."""
 import numpy as np
+import pytest
 
 from hydrolab import Material, analytic
 from hydrolab.boundary import step
@@ -42,3 +43,41 @@ def test_theta_on_the_equilibrium_row_never_recovers_from_a_sudden_load():
     assert np.all(paper > 0.5 * 1e4)
     ours = equilibrium_residuals("crank-nicolson")
     assert np.all(ours < 1e-9 * 1e4)
+
+
+def literal_step(system, y0, t1, dt, theta, printed):
+    """Eq. (38), typed from the paper: [[θK_s, θχRT M], [c0 Mᵀ, X + θΔt K_c]] y1 =
+    [[(θ−1)K_s, (θ−1)χRT M], [c0 Mᵀ, ∓X + (θ−1)Δt K_c]] y0 + {F_s; Δt F_c} at t1, with the
+    printed K_c = −∫ B_cᵀ D B_c and −X (``printed``), or the derived +K_c and +X."""
+    ks, m, x = system.K_s.toarray(), system.M.toarray(), system.X.toarray()
+    kc = -system.K_c.toarray() if printed else system.K_c.toarray()
+    rt = system.coupling
+    c0 = system.problem.material.c0
+    a = np.block([[theta * ks, theta * rt * m], [c0 * m.T, x + theta * dt * kc]])
+    b = np.block([[(theta - 1) * ks, (theta - 1) * rt * m],
+                  [c0 * m.T, (-x if printed else x) + (theta - 1) * dt * kc]])
+    f_s, f_c = system.loads(t1)
+    rhs = b @ y0 + np.concatenate([f_s, dt * f_c])
+    fixed, g = system.fixed(), system.fixed_values(t1)
+    free = np.setdiff1d(np.arange(rhs.size), fixed)
+    y1 = np.empty(rhs.size)
+    y1[fixed] = g
+    y1[free] = np.linalg.solve(a[np.ix_(free, free)], rhs[free] - a[np.ix_(free, fixed)] @ g)
+    return y1
+
+
+@pytest.mark.parametrize("theta", [0.5, 0.8])
+@pytest.mark.parametrize("scheme", ["paper-printed", "paper-corrected"])
+def test_literal_schemes_are_eq_38(scheme, theta):
+    """One step of each literal scheme from a non-trivial state (a traction and a boundary
+    concentration that change during the step) is the solve of (38) as printed or corrected."""
+    from hydrolab.boundary import ramp
+    p = layer(Material(convention="printed"), L, 6, "line3", c_b=ramp(C_B, 50.0),
+              traction=ramp(-1e4, 80.0), initial_c=lambda x: 3.0 * x / L)
+    dt = 40.0
+    (_, s0), (_, s1) = integrate(p, [0.0, dt], scheme, theta=theta)
+    expected = literal_step(assemble_system(p), s0.y, dt, dt, theta, scheme == "paper-printed")
+    got = s1.y
+    n = p.mesh.n_nodes
+    for part in (slice(0, n), slice(n, 2 * n)):       # u and c, each to round-off of its size
+        assert np.max(np.abs(got[part] - expected[part])) <= 1e-10 * np.abs(expected[part]).max()

@@ -1,5 +1,7 @@
 """Patch tests: linear displacement and concentration fields reproduced to round-off on a
-distorted mesh, for every element type, with a traction on the total stress."""
+distorted mesh, for every element type, with a traction on the total stress (linear along
+the loaded edge, whose nodes are unevenly spaced) and the body force the chemical gradient
+needs.  The elastic and chemical stresses are written here from E and ν."""
 import numpy as np
 import pytest
 
@@ -8,7 +10,7 @@ from hydrolab.boundary import Dirichlet, Field
 from hydrolab.elements.plane import get
 from hydrolab.mesh import Mesh
 from hydrolab.mesh2d import rectangle
-from hydrolab.plate import PlateProblem, plane_constitutive, traction
+from hydrolab.plate import PlateProblem, traction
 from hydrolab.timestepping import integrate
 
 GRAD_U = np.array([[2e-3, -1e-3], [5e-4, 3e-3]])      # du_i/dx_j
@@ -21,6 +23,10 @@ def distorted(element):
     vertices = rectangle(2e-3, 1e-3, 4, 3, "q4").nodes
     inner = (vertices[:, 0] > 0) & (vertices[:, 0] < 2e-3) & (vertices[:, 1] > 0) & (vertices[:, 1] < 1e-3)
     moved = vertices + inner[:, None] * rng.uniform(-0.15e-3, 0.15e-3, vertices.shape)
+    # the loaded top edge stays straight but its nodes are unevenly spaced, so that a linear
+    # traction needs the edge rule's full degree (with even spacing the errors would cancel)
+    top = np.isclose(vertices[:, 1], 1e-3) & (vertices[:, 0] > 0) & (vertices[:, 0] < 2e-3)
+    moved[top, 0] += rng.uniform(-0.2e-3, 0.2e-3, top.sum())
     if get(element).order == 1:
         mesh = Mesh(moved, m.cells, m.boundaries, m.facets, "q4")
     else:                    # vertices moved, edge and centre nodes at midpoints (straight edges)
@@ -45,7 +51,9 @@ def test_linear_fields_are_reproduced(element, convention):
     u = lambda p: (p - 0.5e-3) @ GRAD_U.T + [1e-6, -2e-6]
     c = lambda p: 5.0 + (p - 0.5e-3) @ G_C
     eps = np.array([GRAD_U[0, 0], GRAD_U[1, 1], GRAD_U[0, 1] + GRAD_U[1, 0]])
-    c_voigt, beta, _ = plane_constitutive(mat, "strain")
+    # plane strain from E and ν (written here, not taken from hydrolab.plate): β = 1
+    lam, mu = mat.E * mat.nu / ((1 + mat.nu) * (1 - 2 * mat.nu)), mat.E / (2 * (1 + mat.nu))
+    c_voigt, beta = np.array([[lam + 2 * mu, lam, 0], [lam, lam + 2 * mu, 0], [0, 0, mu]]), 1.0
     sig = c_voigt @ eps                                 # elastic part, uniform
     p_chem = lambda p: mat.chi * mat.RT * beta * c(p)
     dirichlet = tuple(Dirichlet(f, side, Field(lambda p, t, k=k: u(p)[:, k]))

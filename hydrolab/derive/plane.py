@@ -83,6 +83,21 @@ def rectangle_integrals(name: str, a, b, plane: str = "strain") -> dict[str, sp.
     return cell_integrals(name, a, b, elasticity_matrix(plane))
 
 
+def _reference_integral(expr: sp.Expr, shape: str) -> sp.Expr:
+    """Exact integral of a polynomial in ξ, η over the reference element, term by term:
+    ∫∫ ξ^i η^j = (2/(i+1))(2/(j+1)) for even i, j (else 0) on [−1, 1]², and i! j!/(i+j+2)!
+    on the triangle (the Dirichlet integral; Stroud, *Approximate Calculation of Multiple
+    Integrals*, 1971, §2.7)."""
+    total = sp.Integer(0)
+    for (i, j), coeff in sp.Poly(sp.expand(expr), xi, eta).terms():
+        if shape == "quad":
+            if i % 2 == 0 and j % 2 == 0:
+                total += coeff * sp.Rational(2, i + 1) * sp.Rational(2, j + 1)
+        else:
+            total += coeff * sp.factorial(i) * sp.factorial(j) / sp.factorial(i + j + 2)
+    return total
+
+
 def cell_integrals(name: str, a, b, c_voigt: sp.Matrix) -> dict[str, sp.Matrix]:
     """Exact element integrals on an affine cell: the rectangle [0, a] × [0, b] for
     quadrilaterals, the right triangle with legs a (along x) and b (along y) for triangles.
@@ -92,9 +107,9 @@ def cell_integrals(name: str, a, b, c_voigt: sp.Matrix) -> dict[str, sp.Matrix]:
     """
     n = sp.Matrix(shape_functions(name))
     if SHAPES[name] == "quad":
-        jac, sx, sy, limits = a * b / 4, 2 / a, 2 / b, [(xi, -1, 1), (eta, -1, 1)]
+        jac, sx, sy = a * b / 4, 2 / a, 2 / b
     else:
-        jac, sx, sy, limits = a * b, 1 / a, 1 / b, [(eta, 0, 1 - xi), (xi, 0, 1)]
+        jac, sx, sy = a * b, 1 / a, 1 / b
     dx, dy = n.diff(xi) * sx, n.diff(eta) * sy
     nen = len(n)
     b_v = sp.Matrix(1, 2 * nen, lambda _, k: dx[k // 2] if k % 2 == 0 else dy[k // 2])
@@ -102,6 +117,6 @@ def cell_integrals(name: str, a, b, c_voigt: sp.Matrix) -> dict[str, sp.Matrix]:
     for k in range(nen):
         b_u[0, 2 * k], b_u[1, 2 * k + 1] = dx[k], dy[k]
         b_u[2, 2 * k], b_u[2, 2 * k + 1] = dy[k], dx[k]
-    integ = lambda m: m.applyfunc(lambda e: sp.simplify(sp.integrate(sp.expand(e * jac), *limits)))
+    integ = lambda m: m.applyfunc(lambda e: sp.cancel(jac * _reference_integral(e, SHAPES[name])))
     return {"stiffness": integ(dx * dx.T + dy * dy.T), "mass": integ(n * n.T),
             "coupling": integ(b_v.T * n.T), "elastic": integ(b_u.T * c_voigt * b_u)}
