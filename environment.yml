@@ -23,4 +23,6 @@ dependencies:
   - pip
   - pip:
       - qdldl
+      - pypardiso
+      - playwright
       - -e .

@@ -1,4 +1,5 @@
-"""``hydrolab run SCENE.toml [--out DIR]`` and ``hydrolab reproduce [--out DIR]``."""
+"""``hydrolab run SCENE.toml [--out DIR]``, ``hydrolab reproduce [--out DIR]`` and
+``hydrolab verify [--out DIR]``."""
 from __future__ import annotations
 
 import argparse
@@ -7,8 +8,7 @@ from pathlib import Path
 
 
 def _run(args) -> int:
-    from .run import run, write_npz, write_xdmf
-    from .scene import Scene
+    from .io import Scene, run, write_npz, write_xdmf
     scene = Scene.from_toml(args.scene)
     result = run(scene, progress=not args.quiet)
     out = Path(args.out)
@@ -21,11 +21,23 @@ def _run(args) -> int:
 
 
 def _reproduce(args) -> int:
-    from .reproduce import format_summary, reproduce
+    from .course.examples import format_summary, reproduce
     _, rows = reproduce(args.out, progress=not args.quiet)
     print(format_summary(rows))
     print(f"figures and results in {args.out}/")
     return 0
+
+
+def _verify(args) -> int:
+    from .course.figures import write_verification_figures
+    from .verify.studies import format_table, table
+    rows = table()
+    print(format_table(rows))
+    for path in write_verification_figures(args.out):
+        print(f"wrote {path}")
+    bad = [r for r in rows if abs(r[4] - r[5]) > 0.15]
+    print(f"{len(rows) - len(bad)} of {len(rows)} rates within 0.15 of theory")
+    return 1 if bad else 0
 
 
 def main(argv=None) -> int:
@@ -42,6 +54,9 @@ def main(argv=None) -> int:
     p_rep.add_argument("--out", default="out/examples", help="output folder")
     p_rep.add_argument("--quiet", action="store_true", help="no progress bar")
     p_rep.set_defaults(func=_reproduce)
+    p_ver = sub.add_parser("verify", help="the 1D verification table and its figures")
+    p_ver.add_argument("--out", default="out", help="folder for the figures (created)")
+    p_ver.set_defaults(func=_verify)
     args = parser.parse_args(argv)
     try:
         return args.func(args)

@@ -3,14 +3,15 @@ steps give; conservation holds with variable steps."""
 import numpy as np
 import pytest
 
-from hydrolab import Material, analytic
-from hydrolab.adaptive import integrate_adaptive
-from hydrolab.boundary import Dirichlet, Piecewise, Traction
-from hydrolab.elements.line import get
+from hydrolab import Material
+from hydrolab.verify import analytic
+from hydrolab.solve import integrate_adaptive
+from hydrolab.problem import Dirichlet, Piecewise, Traction
+from hydrolab.fem.elements import get
 from hydrolab.mesh import line
 from hydrolab.post import ion_content, l2_error, l2_norm
 from hydrolab.problem import Problem, layer
-from hydrolab.timestepping import integrate
+from hydrolab.solve import integrate
 
 M = Material()
 L, CB, T_END = 2e-3, 10.0, 1e5          # the paper's half thickness and its t = 100,000 s
@@ -20,7 +21,7 @@ P = layer(M, L, 32, "line3", c_b=CB)
 
 def max_error(run):
     ex = lambda t: (lambda x: analytic.concentration_load(np.ravel(x), [t], M, L, CB)[0].reshape(np.shape(x)))
-    errs = [l2_error(P.mesh, P.element, s.c, ex(t)) / l2_norm(P.mesh, P.element, ex(t))
+    errs = [l2_error(P, s.c, ex(t)) / l2_norm(P, ex(t))
             for t, s in run if np.any(np.isclose(t, OUTS, rtol=1e-9))]
     assert len(errs) == len(OUTS)
     return max(errs)
@@ -47,7 +48,7 @@ def test_closed_layer_conserves_ions_with_variable_steps():
     p = Problem(line(L, 20, 1), el, M, dirichlet=(Dirichlet("u", "left", 0.0),),
                 tractions=(Traction("right", 0.0),),
                 initial_c=Piecewise(breaks=(0.6 * L,), values=(0.0, 20.0)))
-    q = [ion_content(p.mesh, el, s.u, s.c, M.c0) for _, s in integrate_adaptive(p, T_END, tol=1e-4)]
+    q = [ion_content(p, s.u, s.c) for _, s in integrate_adaptive(p, T_END, tol=1e-4)]
     assert len(q) > 20 and np.max(np.abs(np.array(q) - q[0])) <= 1e-12 * abs(q[0])
 
 

@@ -2,8 +2,9 @@
 import numpy as np
 import pytest
 
-from hydrolab import Material, analytic
-from hydrolab.analytic import SHORT_TIME, _cosine_series, _image_series
+from hydrolab import Material
+from hydrolab.verify import analytic
+from hydrolab.verify.analytic import SHORT_TIME, cosine_series, image_series
 
 L = 1e-3
 
@@ -51,8 +52,8 @@ def test_image_and_cosine_series_agree(tau):
     d = m.effective_diffusivity()
     x = np.linspace(0, L, 11)
     t = np.array([tau * L**2 / d])
-    f_i, big_i = _image_series(x, t, L, d)
-    f_c, big_c = _cosine_series(x, t, L, d, terms=4000)
+    f_i, big_i = image_series(x, t, L, d)
+    f_c, big_c = cosine_series(x, t, L, d, terms=4000)
     assert np.max(np.abs(f_i - f_c)) < 1e-12
     assert np.max(np.abs(big_i - big_c)) < 1e-12 * L
 

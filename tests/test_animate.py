@@ -4,10 +4,10 @@ import copy
 import numpy as np
 from PIL import Image
 
-from hydrolab.animate import concentration_front, swelling, writer_for
-from hydrolab.reproduce import load
-from hydrolab.run import run
-from hydrolab.scene import Scene
+from hydrolab.course.animate import concentration_front, swelling, writer_for
+from hydrolab.course.examples import load
+from hydrolab.io import run
+from hydrolab.io import Scene
 
 
 def short(name, n_steps):

@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
 
-from hydrolab.boundary import Dirichlet, Piecewise, constant, ramp, step, table
-from hydrolab.timestepping import integrate
+from hydrolab.problem import Dirichlet, Piecewise, constant, ramp, step, table
+from hydrolab.solve import integrate
 from hydrolab.problem import layer
 
 

@@ -3,13 +3,13 @@ import numpy as np
 import pytest
 
 from hydrolab import Material
-from hydrolab.boundary import Dirichlet, Piecewise, Traction
-from hydrolab.elements.line import get
+from hydrolab.problem import Dirichlet, Piecewise, Traction
+from hydrolab.fem.elements import get
 from hydrolab.mesh import line
 from hydrolab.post import energy, ion_content
 from hydrolab.problem import Problem
-from hydrolab.system import assemble_system
-from hydrolab.timestepping import integrate
+from hydrolab.problem import assemble_system
+from hydrolab.solve import integrate
 
 L = 1e-3
 
@@ -33,7 +33,7 @@ def steps(p, n=1000):
 @pytest.mark.parametrize("convention", ["swelling", "printed"])
 def test_ion_content_constant_over_1000_steps(element, scheme, capacity, convention):
     p = closed_layer(element, convention)
-    content = [ion_content(p.mesh, p.element, s.u, s.c, p.material.c0)
+    content = [ion_content(p, s.u, s.c)
                for _, s in integrate(p, steps(p), scheme, capacity=capacity)]
     content = np.array(content)
     assert content.size == 1001
@@ -73,12 +73,12 @@ LOADED = [("line2", "backward-euler", "consistent", "uniform"),
           ("line3", "bdf2", "consistent", "geometric")]
 
 
-@pytest.mark.filterwarnings("ignore::hydrolab.bounds.MonotonicityWarning")
+@pytest.mark.filterwarnings("ignore::hydrolab.solve.bounds.MonotonicityWarning")
 @pytest.mark.parametrize("element, scheme, capacity, grid", LOADED)
 @pytest.mark.parametrize("convention", ["swelling", "printed"])
 def test_loaded_closed_layer_exchanges_ions_and_volume_but_conserves_their_sum(
         convention, element, scheme, capacity, grid):
-    from hydrolab.boundary import table
+    from hydrolab.problem import table
     p0 = loaded_layer(element, convention, 0.0)
     t_end = 0.5 * L**2 / p0.material.effective_diffusivity()
     load = table([0.0, 0.3 * t_end, t_end], [0.0, -2e4, 5e3])     # squeeze, then pull
@@ -86,8 +86,8 @@ def test_loaded_closed_layer_exchanges_ions_and_volume_but_conserves_their_sum(
     ions, volume = [], []
     c0 = p.material.c0
     for _, s in integrate(p, GRIDS[grid](t_end), scheme, capacity=capacity):
-        ions.append(ion_content(p.mesh, p.element, 0 * s.u, s.c, c0))          # ∫c
-        volume.append(ion_content(p.mesh, p.element, s.u, 0 * s.c, c0))        # c0 ∫ε
+        ions.append(ion_content(p, 0 * s.u, s.c))          # ∫c
+        volume.append(ion_content(p, s.u, 0 * s.c))        # c0 ∫ε
     ions, volume = np.array(ions), np.array(volume)
     total = ions + volume
     # the coupling is active: each part changes by more than a tenth of the total ...

@@ -2,16 +2,18 @@
 from log–log fits over 3 (space) and 4 (time) refinements.
 
 The manufactured data are derived from the 3D law and the material's constants alone, so the
-plane-stress cases also test the plane-stress reduction of :mod:`hydrolab.plate` (λ*, β and
+plane-stress cases also test the plane-stress reduction of :mod:`hydrolab.model.constitutive` (λ*, β and
 the capacity factor): a wrong coefficient there leaves an O(1) modelling error that stops the
 convergence.
 """
 import pytest
 
-from hydrolab.verify2d import THEORY_SPACE, THEORY_TIME, spatial_study, time_study
+from hydrolab.verify import THEORY_TIME, plane_spatial_study, plane_time_study, theory_space
+
+ELEMENTS = ("q4", "q9", "t3", "t6")
 
 
-SPACE_CASES = ([(el, conv, "strain") for el in sorted(THEORY_SPACE) for conv in ("swelling", "printed")]
+SPACE_CASES = ([(el, conv, "strain") for el in ELEMENTS for conv in ("swelling", "printed")]
                + [(el, "swelling", "stress") for el in ("q4", "q9")] + [("q4", "printed", "stress")])
 # both conventions in plane strain, plane stress once ("printed" in plane stress fits BDF2 at
 # 2.14 over these steps, too near the bound of 0.15 to be a robust test; the space cases have it)
@@ -20,14 +22,14 @@ TIME_CASES = [("swelling", "strain"), ("printed", "strain"), ("swelling", "stres
 
 @pytest.mark.parametrize("element, convention, plane", SPACE_CASES)
 def test_spatial_rates(element, convention, plane):
-    s = spatial_study(element, convention, plane)
-    assert abs(s["rate_u"] - THEORY_SPACE[element]) <= 0.15
-    assert abs(s["rate_c"] - THEORY_SPACE[element]) <= 0.15
+    s = plane_spatial_study(element, convention, plane)
+    assert abs(s["rate_u"] - theory_space(element)) <= 0.15
+    assert abs(s["rate_c"] - theory_space(element)) <= 0.15
 
 
 @pytest.mark.parametrize("convention, plane", TIME_CASES)
 @pytest.mark.parametrize("scheme", sorted(THEORY_TIME))
 def test_time_rates(scheme, convention, plane):
-    s = time_study(scheme, convention, plane=plane)
+    s = plane_time_study(scheme, convention, plane=plane)
     assert abs(s["rate_u"] - THEORY_TIME[scheme]) <= 0.15
     assert abs(s["rate_c"] - THEORY_TIME[scheme]) <= 0.15

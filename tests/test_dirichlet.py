@@ -4,14 +4,14 @@ import numpy as np
 import pytest
 
 from hydrolab import Material
-from hydrolab.boundary import Dirichlet, Field, Traction, constant
-from hydrolab.elements.line import get as line_element
-from hydrolab.elements.plane import get as plane_element
+from hydrolab.problem import Dirichlet, Field, Traction, constant
+from hydrolab.fem.elements import get as line_element
+from hydrolab.fem.elements import get as plane_element
 from hydrolab.mesh import line
-from hydrolab.mesh2d import rectangle
-from hydrolab.plate import PlateProblem, rollers
+from hydrolab.mesh import rectangle
+from hydrolab.problem import Problem, rollers
 from hydrolab.problem import Problem
-from hydrolab.timestepping import integrate
+from hydrolab.solve import integrate
 
 L = 1e-3
 TIMES = np.linspace(0.0, 2e3, 5)
@@ -25,7 +25,7 @@ def column(*concentrations):
 
 
 def plate(*concentrations):
-    return PlateProblem(rectangle(2 * L, L, 4, 2), plane_element("q4"), Material(),
+    return Problem(rectangle(2 * L, L, 4, 2), plane_element("q4"), Material(),
                         dirichlet=rollers("left", "bottom")
                         + tuple(Dirichlet("c", "top", v) for v in concentrations))
 

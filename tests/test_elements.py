@@ -1,32 +1,45 @@
-"""Element invariants, per element type."""
+"""1D element invariants, and the quadrature kernels against sympy's closed forms."""
 import numpy as np
 import pytest
 
-from hydrolab.elements.line import ELEMENTS
-from hydrolab.quadrature import gauss_line
+from hydrolab.derive import line as dl
+from hydrolab.fem import kernels as pk
+from hydrolab.fem.elements import ELEMENTS
+from hydrolab.fem.elements import generated_line as gen
+from hydrolab.fem.geometry import geometry
 
 H = np.array([0.3, 1.0, 2.5e-4])
 EPS = np.finfo(float).eps
 
 
-@pytest.fixture(params=sorted(ELEMENTS))
+@pytest.fixture(params=["line2", "line3"])
 def el(request):
     return ELEMENTS[request.param]
 
 
 def ref_nodes(el):
-    return np.array([-1.0, 1.0] if el.order == 1 else [-1.0, 1.0, 0.0])
+    return np.array(el.nodes)
+
+
+def cells(el):
+    """One cell [0, h] per h of H, (n_el, nen, 1)."""
+    return (ref_nodes(el)[None, :, :] + 1) * H[:, None, None] / 2
+
+
+def matrices(el):
+    geo = geometry(el, cells(el))
+    return pk.diffusion(geo), pk.mass(geo), pk.coupling(geo, (1.0,))
 
 
 def test_shape_functions_are_nodal_and_a_partition_of_unity(el):
     assert np.allclose(el.shape(ref_nodes(el)), np.eye(el.nen), atol=1e-15)
-    xi = np.linspace(-1, 1, 7)
+    xi = np.linspace(-1, 1, 7)[:, None]
     assert np.allclose(el.shape(xi).sum(axis=1), 1.0, atol=1e-15)
     assert np.allclose(el.dshape(xi).sum(axis=1), 0.0, atol=1e-15)
 
 
 def test_symmetry_and_definiteness(el):
-    k, m = el.stiffness(H), el.mass(H)
+    k, m, _ = matrices(el)
     assert np.allclose(k, k.transpose(0, 2, 1), rtol=0, atol=1e-15 / H.min())
     assert np.allclose(m, m.transpose(0, 2, 1), rtol=0, atol=1e-15 * H.max())
     kev, mev = np.linalg.eigvalsh(k), np.linalg.eigvalsh(m)
@@ -38,8 +51,8 @@ def test_symmetry_and_definiteness(el):
 
 def test_null_spaces(el):
     ones = np.ones(el.nen)
-    x_local = (ref_nodes(el)[None, :] + 1) * H[:, None] / 2      # nodal x in each element
-    k, m, g = el.stiffness(H), el.mass(H), el.coupling(H)
+    x_local = cells(el)[..., 0]                               # nodal x in each element
+    k, m, g = matrices(el)
     assert np.allclose(k @ ones, 0, atol=100 * EPS / H.min())   # constants cost nothing
     # a rigid translation gives no volume strain: Mᵀ·1 = 0
     assert np.allclose(np.einsum("eij,i->ej", g, ones), 0, atol=100 * EPS)
@@ -47,13 +60,15 @@ def test_null_spaces(el):
     assert np.allclose(np.einsum("eij,ei->ej", g, x_local), m.sum(axis=2), rtol=1e-13)
 
 
-def test_kernels_agree_with_gauss_quadrature(el):
-    xi, w = gauss_line(el.order + 1)           # exact for the degree-2p integrands
-    n, dn = el.shape(xi), el.dshape(xi)
-    for h in H:
-        dx = dn * 2 / h
-        jac = h / 2
-        assert np.allclose(el.stiffness(h), np.einsum("q,qi,qj->ij", w * jac, dx, dx), rtol=1e-14)
-        assert np.allclose(el.mass(h), np.einsum("q,qi,qj->ij", w * jac, n, n), rtol=1e-14)
-        assert np.allclose(el.coupling(h), np.einsum("q,qi,qj->ij", w * jac, dx, n), rtol=1e-14,
-                           atol=1e-15)
+def test_quadrature_kernels_equal_the_sympy_closed_forms(el):
+    """The numeric code integrates sympy's shape functions by Gauss quadrature; the
+    generated closed forms (``hydrolab/derive/line.py``) must agree to round-off, and the
+    generated file must be sympy's result evaluated (checked at h = 0.3)."""
+    k, m, g = matrices(el)
+    closed = {"stiffness": k, "mass": m, "coupling": g}
+    for kind, value in closed.items():
+        assert np.allclose(getattr(gen, f"{el.name}_{kind}")(H), value, rtol=1e-13, atol=1e-15 / H.min())
+    exact = dl.element_integrals(el.name)
+    for kind, mat in exact.items():
+        ref = np.array(mat.subs(dl.h, 0.3).evalf(), dtype=float)
+        assert np.allclose(getattr(gen, f"{el.name}_{kind}")(np.array([0.3]))[0], ref, rtol=1e-14)

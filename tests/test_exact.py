@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 
 from hydrolab import Material
-from hydrolab.boundary import Dirichlet, Flux, Traction, table
-from hydrolab.elements.line import get
+from hydrolab.problem import Dirichlet, Flux, Traction, table
+from hydrolab.fem.elements import get
 from hydrolab.mesh import line
 from hydrolab.problem import Problem
-from hydrolab.timestepping import integrate
+from hydrolab.solve import integrate
 
 L, ALPHA, T_END = 1e-3, 1e-3, 2e3
 

@@ -3,7 +3,7 @@
 Example 4's scene was fitted to two of the paper's numbers (its loaded width to the balance,
 S2's position to the peak), so the tests of those two only guard the calibration.  The tests
 named ``..._is_predicted`` check what the fit did not fix, against values derived from Table 1
-(see ``hydrolab.reproduce.example4_predictions``); they fail when D, E or ν is wrong.
+(see ``hydrolab.course.example4.example4_predictions``); they fail when D, E or ν is wrong.
 
 ``HYDROLAB_EX4_SCENE=path/to/copy.toml`` runs the Example 4 tests on another scene file (for
 instance a copy with a different material, to see which predictions catch it).
@@ -16,12 +16,12 @@ import pytest
 from scipy.special import erf, erfinv
 from scipy.optimize import minimize_scalar
 
-from hydrolab.post2d import ion_content
-from hydrolab.reproduce import (EX4_TOLERANCE, EXAMPLES, KMOL, TABLE1, _bdf2_gains,
-                                example4_measured, example4_predictions, half_time, load,
-                                peak_time, strip_reference, within)
-from hydrolab.run import run
-from hydrolab.scene import Scene
+from hydrolab.course.example4 import (EX4_TOLERANCE, TABLE1, bdf2_gains, example4_measured,
+                                      example4_predictions, half_time, peak_time,
+                                      strip_reference, within)
+from hydrolab.course.examples import EXAMPLES, KMOL, load
+from hydrolab.io import Scene, run
+from hydrolab.post import ion_content
 
 EPS = np.finfo(float).eps
 C0 = 159.0
@@ -174,7 +174,7 @@ def test_example4_balance_on_a_refined_mesh_follows_from_the_loaded_area():
     roundoff = 10 * EPS * np.sum(1 + np.diff(r.times) * scene.problem.material.D / hx**2)
     assert abs(mean - balance) <= roundoff * balance
     tau_low = example4_predictions(load(EX4))["decay_time"][0]
-    gain = abs(_bdf2_gains(np.array([1 / tau_low]), r.times)[-1, 0])
+    gain = abs(bdf2_gains(np.array([1 / tau_low]), r.times)[-1, 0])
     assert gain <= 2e-9
     assert np.ptp(r.c[-1]) <= 2 * (2 * 441.0 * 0.55 / 11) * gain
 
@@ -223,3 +223,15 @@ def test_example3_relaxes_towards_a_new_balance(results):
     for name in ("S1", "S2", "S3"):
         c = r.probe(name)
         assert c.max() > 0 and abs(c[-1]) < 0.05 * c.max()
+
+
+def test_summary_labels_calibrated_numbers_as_calibrated(results):
+    """What `hydrolab reproduce` prints: the two fitted numbers say so, the predictions say
+    whether they fall inside their brackets."""
+    from hydrolab.course.examples import format_summary, summary
+    rows = {r[0]: r for r in summary(results)}
+    assert rows["Ex. 4: balance concentration (kmol/m³)"][4].startswith("calibrated")
+    assert rows["Ex. 4: peak at S2 (kmol/m³)"][4].startswith("calibrated")
+    for key in ("S1 half-decay time", "S2 peak time", "slowest symmetric decay time"):
+        assert rows[f"Ex. 4: {key} (s)"][4] == "predicted (inside)"
+    assert "calibrated" in format_summary(list(rows.values()))

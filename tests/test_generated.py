@@ -14,7 +14,11 @@ def test_generated_kernels_match_the_sympy_derivation():
 
 
 def test_runtime_does_not_import_sympy():
-    code = ("import sys, hydrolab, hydrolab.timestepping, hydrolab.verify, hydrolab.post, "
-            "hydrolab.analytic; print('sympy' in sys.modules)")
+    """Every module outside hydrolab/derive imports without sympy."""
+    code = ("import importlib, pkgutil, sys, hydrolab\n"
+            "for m in pkgutil.walk_packages(hydrolab.__path__, 'hydrolab.'):\n"
+            "    if not m.name.startswith('hydrolab.derive'):\n"
+            "        importlib.import_module(m.name)\n"
+            "print('sympy' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"

@@ -5,9 +5,9 @@ matplotlib.use("Agg")
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from hydrolab import analytic  # noqa: E402
-from hydrolab import interactive as ia  # noqa: E402
-from hydrolab.material import Material  # noqa: E402
+from hydrolab.verify import analytic  # noqa: E402
+from hydrolab.course import interactive as ia  # noqa: E402
+from hydrolab.model import Material  # noqa: E402
 
 
 @pytest.fixture(scope="module")

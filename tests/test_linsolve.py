@@ -4,18 +4,18 @@ import pytest
 import scipy.sparse as sp
 
 from hydrolab import Material
-from hydrolab.boundary import Dirichlet
-from hydrolab.elements.plane import get
-from hydrolab.linsolve import Factorized
-from hydrolab.mesh2d import rectangle
-from hydrolab.plate import PlateProblem, rollers
-from hydrolab.timestepping import integrate
+from hydrolab.problem import Dirichlet
+from hydrolab.fem.elements import get
+from hydrolab.solve.linsolve import Factorized
+from hydrolab.mesh import rectangle
+from hydrolab.problem import Problem, rollers
+from hydrolab.solve import integrate
 
 L = 1e-3
 
 
 def plate(convention):
-    return PlateProblem(rectangle(2 * L, L, 12, 6, "q9"), get("q9"), Material(convention=convention),
+    return Problem(rectangle(2 * L, L, 12, 6, "q9"), get("q9"), Material(convention=convention),
                         dirichlet=rollers("left", "bottom") + (Dirichlet("c", "top", 10.0),))
 
 
@@ -36,13 +36,13 @@ def test_all_solvers_give_the_same_states(convention, scheme):
 
 @pytest.mark.parametrize("convention, negative", [("printed", 0), ("swelling", None)])
 def test_scaled_step_matrix_is_symmetric_and_of_the_expected_inertia(convention, negative):
-    from hydrolab.system import assemble_system
-    from hydrolab.timestepping import _Blocks, _rows
+    from hydrolab.problem import assemble_system
+    from hydrolab.solve.stepping import Operators
     s = assemble_system(plate(convention))
-    b = _Blocks(s)
+    ops = Operators(s)
     dt = 10.0
-    a = sp.vstack([b.equilibrium, b.capacity + dt * b.diffusion]).tocsr()
-    a = (sp.diags(_rows(s, 1.0, 1.0)) @ a).toarray()
+    a = sp.vstack([ops.equilibrium, ops.capacity + dt * ops.diffusion]).tocsr()
+    a = (sp.diags(ops.rows()) @ a).toarray()
     free = np.setdiff1d(np.arange(a.shape[0]), s.fixed())
     a = a[np.ix_(free, free)]
     assert np.abs(a - a.T).max() <= 1e-12 * np.abs(a).max()

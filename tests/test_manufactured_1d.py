@@ -1,5 +1,5 @@
 """The coupled 1D system against a manufactured solution in which every term of both
-equations is active (hydrolab/derive/manufactured_line.py): body force, coupling, capacity,
+equations is active (``hydrolab/derive/manufactured_line.py``): body force, coupling, capacity,
 the c0 ε̇ storage, diffusion, a traction and a flux that vary in time.
 
 Its fields lie in the element's space, so the error is the time scheme's alone: linear in t
@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from hydrolab.post import fit_rate
-from hydrolab.verify import manufactured, manufactured_errors
+from hydrolab.verify import line_case, nodal_errors
 
 EPS = np.finfo(float).eps
 SCHEMES = [("backward-euler", {}), ("crank-nicolson", {}), ("theta", {"theta": 0.75}),
@@ -21,9 +21,9 @@ SCHEMES = [("backward-euler", {}), ("crank-nicolson", {}), ("theta", {"theta": 0
 @pytest.mark.parametrize("convention", ["swelling", "printed"])
 @pytest.mark.parametrize("element", ["line2", "line3"])
 def test_linear_in_time_is_reproduced_to_round_off(element, convention, scheme, options):
-    p, prm = manufactured(element, 6, convention, smooth=False)
-    times = prm["T"] * np.array([0.0, 0.1, 0.25, 0.3, 0.6, 1.0])     # steps of three sizes
-    eu, ec = manufactured_errors(p, prm, times, scheme, **options)
+    case = line_case(element, 6, convention, smooth=False)
+    times = case.t2 * np.array([0.0, 0.1, 0.25, 0.3, 0.6, 1.0])     # steps of three sizes
+    eu, ec = nodal_errors(case, times, scheme, **options)
     # ~10 solves of a system with condition number ~1e3 (Jacobi-scaled): 1e5 ulps
     assert eu <= 1e5 * EPS and ec <= 1e5 * EPS
 
@@ -33,10 +33,9 @@ ORDERS = [("backward-euler", {}, 1), ("crank-nicolson", {}, 2), ("theta", {"thet
 
 
 def rates(scheme, options, convention, grid):
-    p, prm = manufactured("line3", 4, convention)
+    case = line_case("line3", 4, convention)
     ns = (8, 16, 32, 64)
-    errs = [manufactured_errors(p, prm, prm["T"] * grid(np.linspace(0, 1, n + 1)), scheme, "end",
-                               **options)
+    errs = [nodal_errors(case, case.t2 * grid(np.linspace(0, 1, n + 1)), scheme, "end", **options)
             for n in ns]
     dts = [1.0 / n for n in ns]
     return fit_rate(dts, [e[0] for e in errs]), fit_rate(dts, [e[1] for e in errs])

@@ -1,9 +1,9 @@
 import numpy as np
 import pytest
 
-from hydrolab.elements.plane import get
-from hydrolab.mesh2d import from_meshio, graded_coordinates, rectangle
-from hydrolab.probes import interpolate, locate
+from hydrolab.fem.elements import get
+from hydrolab.mesh import from_meshio, graded_coordinates, rectangle
+from hydrolab.post import interpolate, locate
 
 GMSH = """$MeshFormat
 2.2 0 8
@@ -34,7 +34,7 @@ $EndElements
 @pytest.mark.parametrize("element", ["q4", "q9", "t3", "t6"])
 def test_rectangle_covers_the_domain_with_named_sides(element):
     m = rectangle(2.0, 1.0, 4, 3, element, grading={"top": 3.0, "left": 2.0})
-    from hydrolab.elements import plane_matrices as pm
+    from hydrolab.fem import geometry as pm, kernels as pk
     geo = pm.geometry(get(element), m.nodes[m.cells])
     assert geo.wdet.sum() == pytest.approx(2.0, rel=1e-14)          # area, all cells valid
     assert np.allclose(m.nodes[m.boundaries["top"], 1], 1.0)
@@ -89,12 +89,12 @@ def test_quadratic_triangles_through_meshio():
                     cell_sets={"bottom": [np.array([], int), np.array([0])]})
     mesh = from_meshio(m)
     assert mesh.element == "t6" and mesh.facets["bottom"].tolist() == [[0, 1, 3]]
-    from hydrolab.elements import plane_matrices as pm
+    from hydrolab.fem import geometry as pm, kernels as pk
     assert pm.geometry(get("t6"), mesh.nodes[mesh.cells]).wdet.sum() == pytest.approx(0.5)
 
 
 def test_named_node_sets_and_regions():
-    from hydrolab.mesh2d import with_node_set, with_region
+    from hydrolab.mesh import with_node_set, with_region
     m = with_region(rectangle(2.0, 1.0, 4, 2), "left_half", lambda c: c[:, 0] < 1.0)
     assert m.regions["left_half"].size == 4
     m = with_node_set(m, "probe", [3])

@@ -2,11 +2,12 @@
 import numpy as np
 import pytest
 
-from hydrolab import Material, analytic
-from hydrolab.boundary import step
+from hydrolab import Material
+from hydrolab.verify import analytic
+from hydrolab.problem import step
 from hydrolab.problem import layer
-from hydrolab.system import assemble_system
-from hydrolab.timestepping import integrate
+from hydrolab.problem import assemble_system
+from hydrolab.solve import integrate
 
 L, C_B = 1e-3, 10.0
 M = Material()
@@ -71,7 +72,7 @@ def literal_step(system, y0, t1, dt, theta, printed):
 def test_literal_schemes_are_eq_38(scheme, theta):
     """One step of each literal scheme from a non-trivial state (a traction and a boundary
     concentration that change during the step) is the solve of (38) as printed or corrected."""
-    from hydrolab.boundary import ramp
+    from hydrolab.problem import ramp
     p = layer(Material(convention="printed"), L, 6, "line3", c_b=ramp(C_B, 50.0),
               traction=ramp(-1e4, 80.0), initial_c=lambda x: 3.0 * x / L)
     dt = 40.0

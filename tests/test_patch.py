@@ -6,12 +6,12 @@ import numpy as np
 import pytest
 
 from hydrolab import Material
-from hydrolab.boundary import Dirichlet, Field
-from hydrolab.elements.plane import get
+from hydrolab.problem import Dirichlet, Field
+from hydrolab.fem.elements import get
 from hydrolab.mesh import Mesh
-from hydrolab.mesh2d import rectangle
-from hydrolab.plate import PlateProblem, traction
-from hydrolab.timestepping import integrate
+from hydrolab.mesh import rectangle
+from hydrolab.problem import Problem, traction
+from hydrolab.solve import integrate
 
 GRAD_U = np.array([[2e-3, -1e-3], [5e-4, 3e-3]])      # du_i/dx_j
 G_C = np.array([4e3, -2e3])                            # ∇c, mol/m⁴
@@ -37,8 +37,7 @@ def distorted(element):
         nodes[m.cells[:, 8]] = nodes[m.cells[:, :4]].mean(axis=1)
         mesh = Mesh(nodes, m.cells, m.boundaries, m.facets, "q9")
     if element in ("t3", "t6"):
-        from hydrolab.mesh2d import _SPLIT
-        cells = np.concatenate([mesh.cells[:, list(h)] for h in _SPLIT[element]])
+        cells = np.concatenate([mesh.cells[:, list(h)] for h in get(element).split[1]])
         mesh = Mesh(mesh.nodes, cells, mesh.boundaries, mesh.facets, element)
     return mesh
 
@@ -51,7 +50,7 @@ def test_linear_fields_are_reproduced(element, convention):
     u = lambda p: (p - 0.5e-3) @ GRAD_U.T + [1e-6, -2e-6]
     c = lambda p: 5.0 + (p - 0.5e-3) @ G_C
     eps = np.array([GRAD_U[0, 0], GRAD_U[1, 1], GRAD_U[0, 1] + GRAD_U[1, 0]])
-    # plane strain from E and ν (written here, not taken from hydrolab.plate): β = 1
+    # plane strain from E and ν (written here, not taken from hydrolab.model): β = 1
     lam, mu = mat.E * mat.nu / ((1 + mat.nu) * (1 - 2 * mat.nu)), mat.E / (2 * (1 + mat.nu))
     c_voigt, beta = np.array([[lam + 2 * mu, lam, 0], [lam, lam + 2 * mu, 0], [0, 0, mu]]), 1.0
     sig = c_voigt @ eps                                 # elastic part, uniform
@@ -62,7 +61,7 @@ def test_linear_fields_are_reproduced(element, convention):
     body = Field(lambda p, t: np.tile(-mat.chi * mat.RT * beta * G_C, (p.shape[0], 1)))
     top = traction("top", Field(lambda p, t: sig[2] + 0 * p[:, 0]),
                    Field(lambda p, t: sig[1] + p_chem(p)))
-    prob = PlateProblem(mesh, get(element), mat, dirichlet=dirichlet, tractions=(top,),
+    prob = Problem(mesh, get(element), mat, dirichlet=dirichlet, tractions=(top,),
                         initial_c=c, body_force=body)
     for t, s in integrate(prob, [0.0, 10.0, 20.0], "backward-euler"):
         assert np.max(np.abs(s.u - u(mesh.nodes))) < 1e3 * np.finfo(float).eps * np.abs(u(mesh.nodes)).max()

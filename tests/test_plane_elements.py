@@ -4,14 +4,14 @@ import pytest
 import sympy as sp
 
 from hydrolab.derive import plane as dp
-from hydrolab.elements import plane_matrices as pm
-from hydrolab.elements.plane import ELEMENTS
+from hydrolab.fem import geometry as pm, kernels as pk
+from hydrolab.fem.elements import CELLS, ELEMENTS
 
 EPS = np.finfo(float).eps
 RNG = np.random.default_rng(7)
 
 
-@pytest.fixture(params=sorted(ELEMENTS))
+@pytest.fixture(params=CELLS[2])
 def el(request):
     return ELEMENTS[request.param]
 
@@ -28,17 +28,17 @@ def test_generated_shape_functions_equal_sympy(el):
     funcs = dp.shape_functions(el.name)
     n_sym = sp.lambdify((dp.xi, dp.eta), funcs)
     d_sym = sp.lambdify((dp.xi, dp.eta), [[sp.diff(f, v) for v in (dp.xi, dp.eta)] for f in funcs])
-    for (a, b), n_num, d_num in zip(pts, el.shape(pts[:, 0], pts[:, 1]), el.dshape(pts[:, 0], pts[:, 1])):
+    for (a, b), n_num, d_num in zip(pts, el.shape(pts), el.dshape(pts)):
         assert np.allclose(n_num, n_sym(a, b), rtol=0, atol=1e-14)
         assert np.allclose(d_num, np.array(d_sym(a, b), dtype=float), rtol=0, atol=1e-14)
 
 
 def test_nodal_and_partition_of_unity(el):
     nodes = np.array(dp.NODES[el.name], dtype=float)
-    assert np.allclose(el.shape(nodes[:, 0], nodes[:, 1]), np.eye(el.nen), atol=1e-15)
+    assert np.allclose(el.shape(nodes), np.eye(el.nen), atol=1e-15)
     pts = ref_points(el)
-    assert np.allclose(el.shape(pts[:, 0], pts[:, 1]).sum(axis=1), 1, atol=1e-15)
-    assert np.allclose(el.dshape(pts[:, 0], pts[:, 1]).sum(axis=1), 0, atol=1e-14)
+    assert np.allclose(el.shape(pts).sum(axis=1), 1, atol=1e-15)
+    assert np.allclose(el.dshape(pts).sum(axis=1), 0, atol=1e-14)
 
 
 def physical_cell(el, a=1.5, b=1.0):
@@ -56,8 +56,8 @@ def test_numeric_kernels_equal_exact_integrals(el):
              for k, v in dp.cell_integrals(el.name, sp.Rational(3, 2), 1, c_sym).items()}
     geo = pm.geometry(el, physical_cell(el))
     c = np.array([[1.3, 0.3, 0], [0.3, 1.3, 0], [0, 0, 0.5]])
-    numeric = {"stiffness": pm.diffusion(geo)[0], "mass": pm.mass(geo)[0],
-               "coupling": pm.coupling(geo)[0], "elastic": pm.elastic(geo, c)[0]}
+    numeric = {"stiffness": pk.diffusion(geo)[0], "mass": pk.mass(geo)[0],
+               "coupling": pk.coupling(geo, (1.0, 1.0, 0.0))[0], "elastic": pk.elastic(geo, c)[0]}
     for name, value in numeric.items():
         assert np.allclose(value, exact[name], rtol=1e-12, atol=1e-13 * np.abs(exact[name]).max())
 
@@ -66,7 +66,7 @@ def test_symmetry_definiteness_null_spaces(el):
     coords = physical_cell(el) + RNG.uniform(-0.05, 0.05, physical_cell(el).shape)
     geo = pm.geometry(el, coords)
     c = np.array([[1.3, 0.3, 0], [0.3, 1.3, 0], [0, 0, 0.5]])
-    k_s, k_c, x, m = pm.elastic(geo, c)[0], pm.diffusion(geo)[0], pm.mass(geo)[0], pm.coupling(geo)[0]
+    k_s, k_c, x, m = pk.elastic(geo, c)[0], pk.diffusion(geo)[0], pk.mass(geo)[0], pk.coupling(geo, (1.0, 1.0, 0.0))[0]
     for a in (k_s, k_c, x):
         assert np.allclose(a, a.T, rtol=0, atol=1e3 * EPS * np.abs(a).max())
     ev_s, ev_c = np.linalg.eigvalsh(k_s), np.linalg.eigvalsh(k_c)

@@ -5,15 +5,16 @@ import dataclasses
 import numpy as np
 import pytest
 
-from hydrolab import Material, analytic
-from hydrolab.boundary import Dirichlet, step
-from hydrolab.elements.plane import get
-from hydrolab.mesh2d import rectangle
-from hydrolab.plate import PlateProblem, assemble_plate, rollers, traction
+from hydrolab import Material
+from hydrolab.verify import analytic
+from hydrolab.problem import Dirichlet, step
+from hydrolab.fem.elements import get
+from hydrolab.mesh import rectangle
+from hydrolab.problem import Problem, assemble_system, rollers, traction
 from hydrolab.post import fit_rate
-from hydrolab.post2d import ion_content, l2_error, reaction
+from hydrolab.post import ion_content, l2_error, reaction
 from hydrolab.problem import layer
-from hydrolab.timestepping import integrate
+from hydrolab.solve import integrate
 
 L = 1e-3
 MAT = Material()
@@ -23,7 +24,7 @@ EPS = np.finfo(float).eps
 
 def rollers_column(element, n, material=MAT, c_b=10.0, start=0.0):
     mesh = rectangle(0.3 * L, L, 1, n, element)
-    return PlateProblem(mesh, get(element), material, initial_c=start,
+    return Problem(mesh, get(element), material, initial_c=start,
                         dirichlet=rollers("left", "right", "bottom") + (Dirichlet("c", "top", c_b),))
 
 
@@ -60,7 +61,7 @@ def symmetric_plate(element):
     mesh = dataclasses.replace(mesh, boundaries={**mesh.boundaries, "centre": centre})
     bcs = (Dirichlet("uy", "bottom", 0.0), Dirichlet("ux", "centre", 0.0),
            Dirichlet("c", "left", 10.0), Dirichlet("c", "right", 10.0))
-    return PlateProblem(mesh, get(element), MAT, dirichlet=bcs,
+    return Problem(mesh, get(element), MAT, dirichlet=bcs,
                         tractions=(traction("top", 0.0, step(-2e3)),))
 
 
@@ -88,7 +89,7 @@ CLOSED = [("q4", "strain", "consistent"), ("q4", "strain", "lumped"), ("t6", "st
 def test_closed_plate_conserves_its_ions_over_1000_steps(element, plane, scheme, capacity):
     mesh = rectangle(2 * L, L, 6, 3, element)
     blob = lambda xy: 20.0 * np.exp(-((xy[:, 0] - 0.5 * L)**2 + (xy[:, 1] - 0.7 * L)**2) / (0.2 * L)**2)
-    p = PlateProblem(mesh, get(element), MAT, dirichlet=rollers("left", "bottom"),
+    p = Problem(mesh, get(element), MAT, dirichlet=rollers("left", "bottom"),
                      initial_c=blob, plane=plane)
     content = np.array([ion_content(p, s.u, s.c) for _, s in
                         integrate(p, np.linspace(0, SCALE, 1001), scheme, capacity=capacity)])
@@ -96,26 +97,62 @@ def test_closed_plate_conserves_its_ions_over_1000_steps(element, plane, scheme,
     assert np.max(np.abs(content - content[0])) <= 1e-12 * abs(content[0])
 
 
-def test_printed_convention_bound_depends_on_the_scene():
+def free_plate(material, plane="strain", element="q4"):
+    """A plate free in its plane (symmetry rollers on two sides only)."""
+    return Problem(rectangle(2 * L, L, 4, 2, element), get(element), material, plane=plane,
+                   dirichlet=rollers("left", "bottom") + (Dirichlet("c", "top", 1.0),))
+
+
+def discrete_storage(p):
+    from hydrolab.problem.wellposed import discrete_storage as s_h
+    return s_h(p.blocks, p.fixed_displacement_dofs(), p.material.RTc0, p.case.factors(p.material)[2])
+
+
+def test_printed_convention_is_judged_on_the_scenes_own_constraints():
+    """With λ+μ < RT c0 < λ+2μ the laterally confined column (1D, and the rollers column in
+    2D) is well posed and the free plate is not: the guard reads the discrete storage of the
+    scene itself, not a modulus chosen by dimension."""
     m0 = Material(convention="printed")
     c0 = (m0.plane_strain_bulk + 0.5 * (m0.oedometric - m0.plane_strain_bulk)) / m0.RT
-    m = Material(convention="printed", c0=c0)          # λ+μ < RT c0 < λ+2μ
-    layer(m, L, 4, c_b=1.0)                              # the confined column is well posed
-    with pytest.raises(ValueError, match="ill-posed.*plane-strain"):
-        rollers_column("q4", 4, m)
+    m = Material(convention="printed", c0=c0)
+    layer(m, L, 4, c_b=1.0)
+    rollers_column("q4", 4, m)
+    with pytest.raises(ValueError, match=r"ill-posed.*s_h = -.*plane-strain, λ\+μ"):
+        free_plate(m)
     m = Material(convention="printed", c0=1.01 * m0.bulk / m0.RT)
     with pytest.raises(ValueError, match="ill-posed.*plane-stress"):
-        PlateProblem(rectangle(L, L, 2, 2), get("q4"), m, plane="stress")
+        free_plate(m, "stress")
     with pytest.raises(ValueError, match="^plane"):
-        PlateProblem(rectangle(L, L, 2, 2), get("q4"), MAT, plane="shell")
+        Problem(rectangle(L, L, 2, 2), get("q4"), MAT, plane="shell")
+
+
+@pytest.mark.parametrize("element", ["q4", "t6"])
+def test_discrete_storage_lies_between_the_uniform_mode_and_the_free_bound(element):
+    """Cε:ε ≥ (λ+μ)(tr ε)² for every plane strain (a body free of constraints: bulk modulus K
+    in plane stress), so s_h ≥ 1 − RT c0/(λ+μ) (resp. K) whatever the constraints; a uniform
+    c is an exact discrete mode of the free plate (uniform swelling), which attains that
+    bound, and of the rollers column (uniaxial strain, λ+2μ), whose s_h it bounds from above.
+    One column of Q4 cells on rollers carries no lateral motion at all: s_h equals the
+    uniaxial value; T6's interior nodes let the column bulge at its free top, below it."""
+    m = Material(convention="printed", c0=50.0)
+    rt_c0 = m.RTc0
+    lam, mu = m.E * m.nu / ((1 + m.nu) * (1 - 2 * m.nu)), m.E / (2 * (1 + m.nu))
+    free, confined, bulk = 1 - rt_c0 / (lam + mu), 1 - rt_c0 / (lam + 2 * mu), 1 - rt_c0 / (lam + 2 * mu / 3)
+    assert discrete_storage(free_plate(m, "strain", element)) == pytest.approx(free, abs=1e-12)
+    assert discrete_storage(free_plate(m, "stress", element)) == pytest.approx(bulk, abs=1e-12)
+    column = discrete_storage(rollers_column(element, 4, m))
+    if element == "q4":
+        assert column == pytest.approx(confined, abs=1e-12)
+    else:
+        assert free - 1e-12 <= column < confined - 1e-3
 
 
 @pytest.mark.parametrize("element", ["q4", "q9", "t3", "t6"])
 def test_reaction_balances_the_applied_traction(element):
     mesh = rectangle(0.5 * L, L, 2, 4, element)
-    p = PlateProblem(mesh, get(element), MAT, dirichlet=rollers("left", "bottom"),
+    p = Problem(mesh, get(element), MAT, dirichlet=rollers("left", "bottom"),
                      tractions=(traction("top", 1e3, -1e4),))
-    system = assemble_plate(p)
+    system = assemble_system(p)
     *_, (t, s) = integrate(p, [0.0, 100.0, 200.0])
     r_bottom = reaction(system, s.u, s.c, "bottom", t)
     r_left = reaction(system, s.u, s.c, "left", t)
@@ -126,9 +163,9 @@ def test_reaction_balances_the_applied_traction(element):
 
 
 def test_initial_concentration_per_region_and_lumping_guard():
-    from hydrolab.mesh2d import with_region
+    from hydrolab.mesh import with_region
     mesh = with_region(rectangle(2 * L, L, 4, 2), "ends", lambda c: np.abs(c[:, 0] - L) > 0.5 * L)
-    p = PlateProblem(mesh, get("q4"), MAT, dirichlet=rollers("left", "bottom"),
+    p = Problem(mesh, get("q4"), MAT, dirichlet=rollers("left", "bottom"),
                      initial_c={"ends": 441.0})
     c = p.initial_concentration()
     x = mesh.nodes[:, 0]
@@ -137,25 +174,25 @@ def test_initial_concentration_per_region_and_lumping_guard():
     # on a uniform mesh the interpolated field carries the piecewise-constant field's ions
     assert ion_content(p, 0 * mesh.nodes, c) == pytest.approx(441.0 * L * L, rel=1e-13)
     with pytest.raises(ValueError, match="initial_c: region"):
-        PlateProblem(mesh, get("q4"), MAT, dirichlet=rollers("left", "bottom"),
+        Problem(mesh, get("q4"), MAT, dirichlet=rollers("left", "bottom"),
                      initial_c={"middle": 1.0}).initial_concentration()
-    t6 = PlateProblem(rectangle(L, L, 2, 2, "t6"), get("t6"), MAT, dirichlet=rollers("left", "bottom"))
+    t6 = Problem(rectangle(L, L, 2, 2, "t6"), get("t6"), MAT, dirichlet=rollers("left", "bottom"))
     with pytest.raises(ValueError, match="^capacity = 'lumped' is out of range for element t6"):
-        assemble_plate(t6, "lumped")
+        assemble_system(t6, "lumped")
 
 
 @pytest.mark.parametrize("bcs, rank", [((), 0), ((Dirichlet("c", "top", 1.0),), 0),
                                        (rollers("left"), 2), (rollers("left", "right"), 2)])
 def test_rigid_motions_left_free_are_refused(bcs, rank):
     with pytest.raises(ValueError, match=f"^dirichlet: the displacement conditions fix {rank} of"):
-        PlateProblem(rectangle(2 * L, L, 4, 2), get("q4"), MAT, dirichlet=bcs)
+        Problem(rectangle(2 * L, L, 4, 2), get("q4"), MAT, dirichlet=bcs)
 
 
 def ions_and_volume(p, u, c):
     """∫c dA and c0 ∫ε_v dA (per unit thickness) from the fields, with the 3D volume strain
     ε_v = tr ε + ε_zz; in plane stress σ_zz = 0 gives ε_zz = −(λ tr ε + χRT c)/(λ+2μ), written
-    here from E and ν (not taken from hydrolab.plate)."""
-    from hydrolab.elements import plane_matrices as pm
+    here from E and ν (not taken from hydrolab.model)."""
+    from hydrolab.fem import geometry as pm, kernels as pk
     m = p.material
     lam, mu = m.E * m.nu / ((1 + m.nu) * (1 - 2 * m.nu)), m.E / (2 * (1 + m.nu))
     cells = p.mesh.cells
@@ -173,18 +210,18 @@ LOADED = [("q4", "strain", "backward-euler", "consistent"), ("t3", "strain", "bd
           ("t6", "stress", "bdf2", "consistent")]
 
 
-@pytest.mark.filterwarnings("ignore::hydrolab.bounds.MonotonicityWarning")
+@pytest.mark.filterwarnings("ignore::hydrolab.solve.bounds.MonotonicityWarning")
 @pytest.mark.parametrize("convention", ["swelling", "printed"])
 @pytest.mark.parametrize("element, plane, scheme, capacity", LOADED)
 def test_loaded_closed_plate_exchanges_ions_and_volume_but_conserves_their_sum(
         element, plane, scheme, capacity, convention):
     """Closed to ions, on rollers, pressed then pulled on its top: the mean stress is not
     zero, so ions and volume strain exchange; the sum of the two must not change."""
-    from hydrolab.boundary import table
+    from hydrolab.problem import table
     m = Material(convention=convention)
     t_end = 0.5 * SCALE
     load = table([0.0, 0.3 * t_end, t_end], [0.0, -2e4, 5e3])
-    p = PlateProblem(rectangle(2 * L, L, 6, 3, element), get(element), m,
+    p = Problem(rectangle(2 * L, L, 6, 3, element), get(element), m,
                      dirichlet=rollers("left", "bottom"), tractions=(traction("top", 3e3, load),),
                      initial_c=lambda xy: 5.0 * (xy[:, 0] < L), plane=plane)
     times = np.concatenate([[0.0], np.geomspace(1e-3 * t_end, t_end, 50)])
@@ -205,12 +242,12 @@ def test_total_stress_carries_the_load_and_the_chemical_term(convention, plane):
     equilibrium makes σ_yy the applied traction at every point, and the lateral rollers
     give ε_xx = 0, so σ_xx = λ' ε_yy + χRTβ c_b with ε_yy = (t̄ − χRTβ c_b)/(λ'+2μ)
     (λ', β: λ, 1 in plane strain; 2λμ/(λ+2μ), 2μ/(λ+2μ) in plane stress; here from E, ν)."""
-    from hydrolab.post2d import stress
+    from hydrolab.post import stress
     m = Material(convention=convention)
     lam, mu = m.E * m.nu / ((1 + m.nu) * (1 - 2 * m.nu)), m.E / (2 * (1 + m.nu))
     lam_p, beta = (lam, 1.0) if plane == "strain" else (2 * lam * mu / (lam + 2 * mu), 2 * mu / (lam + 2 * mu))
     c_b, t_top = 10.0, -3e3
-    p = PlateProblem(rectangle(0.3 * L, L, 2, 4, "q9"), get("q9"), m, plane=plane,
+    p = Problem(rectangle(0.3 * L, L, 2, 4, "q9"), get("q9"), m, plane=plane,
                      dirichlet=rollers("left", "right", "bottom") + (Dirichlet("c", "top", c_b),),
                      tractions=(traction("top", 0.0, t_top),))
     # each step of 1e3 L²/D_eff leaves 1/(1 + π²/4·1e3) ≈ 4e-4 of the slowest mode: 6e-11 after

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from hydrolab import cli
-from hydrolab.run import run, write_npz, write_xdmf
-from hydrolab.reproduce import SCENES, load
+from hydrolab.io import run, write_npz, write_xdmf
+from hydrolab.course.examples import SCENES, load
 
 
 @pytest.fixture(scope="module")
@@ -44,13 +44,13 @@ def test_xdmf_reads_back_equal_to_the_result(result, tmp_path, which):
 def test_interrupted_write_leaves_nothing(result, tmp_path):
     class Boom(Exception):
         pass
-    from hydrolab import run as run_module
+    from hydrolab.io import write_atomic
 
     def failing(tmp):
         tmp.write_text("half")
         raise Boom
     with pytest.raises(Boom):
-        run_module._atomic(tmp_path / "x.npz", failing)
+        write_atomic(tmp_path / "x.npz", failing)
     assert list(tmp_path.iterdir()) == []
 
 

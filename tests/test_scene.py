@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from hydrolab.scene import Scene
+from hydrolab.io import Scene
 
 SCENES = Path(__file__).resolve().parent.parent / "scenes"
 
@@ -74,9 +74,10 @@ def test_a_scene_means_what_its_si_values_say():
     """The scene's run against the exact series for the same constants (not Table 1's): the
     relative L2 error of c at t_end falls at BDF2's second order when the steps are refined
     four times, to well below 1 % (the spatial error of 8 quadratic elements is ~1e-4)."""
-    from hydrolab import Material, analytic
+    from hydrolab import Material
+    from hydrolab.verify import analytic
     from hydrolab.post import l2_error, l2_norm
-    from hydrolab.run import run
+    from hydrolab.io import run
     m = Material(E=2.0e6, nu=0.2, D=1.0e-9, c0=100.0, T=310.0)
     errors = []
     for n_steps in (60, 240):
@@ -87,7 +88,7 @@ def test_a_scene_means_what_its_si_values_say():
         assert r.times[-1] == 150.0 and np.isclose(r.times[1], 0.01, rtol=1e-12)
         p = scene.problem
         exact = lambda x: analytic.concentration_load(np.ravel(x), [150.0], m, 1e-3, 10.0)[0].reshape(np.shape(x))
-        errors.append(l2_error(p.mesh, p.element, r.c[-1], exact) / l2_norm(p.mesh, p.element, exact))
+        errors.append(l2_error(p, r.c[-1], exact) / l2_norm(p, exact))
     # four times the steps: 16x for second order; at least 8x (order ≥ 1.5) allowed
     assert errors[1] < errors[0] / 8 and errors[1] < 1e-3
 

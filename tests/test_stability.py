@@ -1,15 +1,15 @@
 """The atlas of hard cases: each test asserts the measured failure of the naive choice and the
-bound met by the remedy (numbers from hydrolab.stability)."""
+bound met by the remedy (numbers from hydrolab.verify.stability)."""
 import warnings
 
 import numpy as np
 import pytest
 
 from hydrolab import Material
-from hydrolab import stability as st
-from hydrolab.bounds import MonotonicityWarning, line2_bound
+from hydrolab.verify import stability as st
+from hydrolab.solve.bounds import MonotonicityWarning, line2_bound
 from hydrolab.problem import layer
-from hydrolab.timestepping import integrate
+from hydrolab.solve import integrate
 
 EPS = np.finfo(float).eps
 
@@ -44,7 +44,7 @@ def test_slowest_discrete_mode_decays_at_the_effective_diffusivity(element, conv
     θ²[(1/6 + a/4)/(1 + a) − 1/12] + O(θ⁴) (a = 0: the classical (kh)²/12).  Quadratic
     elements: O(θ⁴), below 1e-6 here."""
     import scipy.linalg as sla
-    from hydrolab.system import assemble_system
+    from hydrolab.problem import assemble_system
     m = Material(convention=convention)
     s = assemble_system(layer(m, 1e-3, 32, element, c_b=0.0))
     n = s.n_u
@@ -100,7 +100,7 @@ def test_printed_convention_near_its_bound():
 
 
 def test_nan_in_a_step_is_named():
-    from hydrolab.timestepping import check_finite
+    from hydrolab.solve import check_finite
     y = np.zeros(6)
     y[4] = np.nan
     with pytest.raises(FloatingPointError, match=r"^step 7 \(t = 3.5 s\): 1 non-finite value\(s\) in c"):

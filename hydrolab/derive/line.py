@@ -20,7 +20,7 @@ NODES = {"line2": [-1, 1], "line3": [-1, 1, 0]}
 
 def shape_functions(name: str) -> list[sp.Expr]:
     """Lagrange polynomials through the element's reference nodes."""
-    nodes = [sp.Integer(v) for v in NODES[name]]
+    nodes = NODES[name]
     out = []
     for i, xi_i in enumerate(nodes):
         expr = sp.Integer(1)

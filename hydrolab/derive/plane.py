@@ -12,25 +12,17 @@ from __future__ import annotations
 
 import sympy as sp
 
+from ..fem.elements import q4, q9, t3, t6
+
 xi, eta = sp.symbols("xi eta", real=True)
 E, nu = sp.symbols("E nu", positive=True)
 
-NODES = {
-    "q4": [(-1, -1), (1, -1), (1, 1), (-1, 1)],
-    "q9": [(-1, -1), (1, -1), (1, 1), (-1, 1), (0, -1), (1, 0), (0, 1), (-1, 0), (0, 0)],
-    "t3": [(0, 0), (1, 0), (0, 1)],
-    "t6": [(0, 0), (1, 0), (0, 1), (sp.Rational(1, 2), 0), (sp.Rational(1, 2), sp.Rational(1, 2)),
-           (0, sp.Rational(1, 2))],
-}
-#: reference shape of each element: "quad" or "triangle"
-SHAPES = {"q4": "quad", "q9": "quad", "t3": "triangle", "t6": "triangle"}
-#: local node indices of each edge (end, end[, middle]), counter-clockwise
-EDGES = {
-    "q4": [(0, 1), (1, 2), (2, 3), (3, 0)],
-    "q9": [(0, 1, 4), (1, 2, 5), (2, 3, 6), (3, 0, 7)],
-    "t3": [(0, 1), (1, 2), (2, 0)],
-    "t6": [(0, 1, 3), (1, 2, 4), (2, 0, 5)],
-}
+#: reference node coordinates, reference shape and edges of each element, read from the
+#: element's own file (``hydrolab/fem/elements/<name>.py``)
+_FILES = {m.ELEMENT.name: m for m in (q4, q9, t3, t6)}
+NODES = {name: [tuple(sp.nsimplify(v) for v in p) for p in m.NODES] for name, m in _FILES.items()}
+SHAPES = {name: m.ELEMENT.reference for name, m in _FILES.items()}
+EDGES = {name: list(m.EDGES) for name, m in _FILES.items()}
 
 
 def _lagrange_1d(s, nodes, i):

@@ -1,0 +1,105 @@
+"""Structured meshes of a rectangle: Q4 or Q9 cells, optionally graded, or each square cut
+into two T3 or T6 triangles."""
+from __future__ import annotations
+
+import numpy as np
+
+from ..fem.elements import get
+from .mesh import Mesh
+
+SIDES = ("left", "right", "bottom", "top")
+
+
+def graded_coordinates(length: float, n: int, ratio_start: float = 1.0,
+                       ratio_end: float = 1.0) -> np.ndarray:
+    """n + 1 coordinates on [0, length]; element sizes shrink geometrically towards an end by
+    the given ratio (largest/smallest element); both ends graded: each half towards its end.
+
+    >>> graded_coordinates(1.0, 2).tolist()
+    [0.0, 0.5, 1.0]
+    >>> x = graded_coordinates(1.0, 4, ratio_end=8.0); bool(np.isclose((x[1]-x[0])/(x[4]-x[3]), 8.0))
+    True
+    """
+    for name, r in (("ratio_start", ratio_start), ("ratio_end", ratio_end)):
+        if not (np.isfinite(r) and r >= 1.0):
+            raise ValueError(f"{name} = {r!r} is out of range: allowed a finite number >= 1")
+
+    def towards_end(n_el, ratio):
+        q = ratio ** (1.0 / max(n_el - 1, 1)) if n_el > 1 else 1.0
+        sizes = q ** -np.arange(n_el, dtype=float)
+        return np.concatenate([[0.0], np.cumsum(sizes) / sizes.sum()])
+
+    if ratio_start > 1.0 and ratio_end > 1.0:
+        half = n // 2
+        left = towards_end(half, ratio_start)[::-1]
+        right = towards_end(n - half, ratio_end)
+        return length * np.concatenate([(1 - left) / 2, 0.5 + right[1:] / 2])
+    if ratio_start > 1.0:
+        return length * (1 - towards_end(n, ratio_start)[::-1])
+    return length * towards_end(n, ratio_end)
+
+
+def _check(lx, ly, nx, ny, grading):
+    for name, v in (("lx", lx), ("ly", ly)):
+        if not (np.isfinite(v) and v > 0):
+            raise ValueError(f"{name} = {v!r} is out of range: allowed a finite number > 0")
+    for name, v in (("nx", nx), ("ny", ny)):
+        if not (isinstance(v, (int, np.integer)) and v >= 1):
+            raise ValueError(f"{name} = {v!r} is out of range: allowed an integer >= 1")
+    unknown = set(grading) - set(SIDES)
+    if unknown:
+        raise ValueError(f"grading: sides {sorted(unknown)} out of range: allowed {SIDES}")
+
+
+def rectangle(lx: float, ly: float, nx: int, ny: int, element: str = "q4",
+              grading: dict | None = None) -> Mesh:
+    """Structured mesh of [0, lx] × [0, ly] with nx × ny Q4 or Q9 cells, or each of those
+    squares cut along its diagonal into two T3 or T6 triangles (the element's ``split``).
+
+    ``grading`` maps side names to size ratios (>= 1), refining towards those sides, e.g.
+    ``{"top": 4.0}``.  Boundaries and facets are named left, right, bottom, top.
+
+    >>> m = rectangle(2.0, 1.0, 2, 1)
+    >>> m.nodes.shape, m.cells.tolist(), m.facets["bottom"].tolist()
+    ((6, 2), [[0, 1, 4, 3], [1, 2, 5, 4]], [[0, 1], [1, 2]])
+    """
+    el = get(element, dim=2)
+    grading = dict(grading or {})
+    _check(lx, ly, nx, ny, grading)
+    x = graded_coordinates(lx, nx, grading.get("left", 1.0), grading.get("right", 1.0))
+    y = graded_coordinates(ly, ny, grading.get("bottom", 1.0), grading.get("top", 1.0))
+    if el.order == 2:                               # straight edges, midside nodes at midpoints
+        x = np.insert(x, np.arange(1, x.size), (x[:-1] + x[1:]) / 2)
+        y = np.insert(y, np.arange(1, y.size), (y[:-1] + y[1:]) / 2)
+    mesh = _structured(x, y, el.order, "q4" if el.order == 1 else "q9")
+    if el.split is None:
+        return mesh
+    cells = np.concatenate([mesh.cells[:, list(half)] for half in el.split[1]])
+    return Mesh(mesh.nodes, cells, mesh.boundaries, mesh.facets, el.name)
+
+
+def _edges(on_line: np.ndarray, p: int) -> np.ndarray:
+    """Edges (end, end[, middle]) along a line of nodes, (n_f, p + 1)."""
+    cols = [on_line[:-p:p], on_line[p::p]] + ([on_line[1::p]] if p == 2 else [])
+    return np.column_stack(cols)
+
+
+def _structured(x, y, p, element):
+    nxn = x.size
+    xx, yy = np.meshgrid(x, y)                         # node (i, j) has index j * nxn + i
+    nodes = np.column_stack([xx.ravel(), yy.ravel()])
+    idx = lambda i, j: j * nxn + i
+    i, j = np.meshgrid(p * np.arange((x.size - 1) // p), p * np.arange((y.size - 1) // p))
+    i, j = i.ravel(), j.ravel()
+    corners = [idx(i, j), idx(i + p, j), idx(i + p, j + p), idx(i, j + p)]
+    if p == 1:
+        cells = np.column_stack(corners)
+    else:
+        mids = [idx(i + 1, j), idx(i + 2, j + 1), idx(i + 1, j + 2), idx(i, j + 1), idx(i + 1, j + 1)]
+        cells = np.column_stack(corners + mids)
+    line_x, line_y = np.arange(nxn), np.arange(y.size)
+    sides = {"bottom": idx(line_x, 0), "top": idx(line_x, y.size - 1),
+             "left": idx(0, line_y), "right": idx(nxn - 1, line_y)}
+    facets = {name: _edges(nodes_on, p) for name, nodes_on in sides.items()}
+    return Mesh(nodes, cells, {k: v.astype(int) for k, v in sides.items()},
+                {k: v.astype(int) for k, v in facets.items()}, element)

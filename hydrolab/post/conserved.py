@@ -1,0 +1,40 @@
+"""Conserved and balanced quantities: the ion content, the dissipated energy, reactions."""
+from __future__ import annotations
+
+import numpy as np
+
+from ..fem.geometry import congruent_cells, geometry
+
+
+def ion_content(problem, u: np.ndarray, c: np.ndarray) -> float:
+    """∫ (c + c0 ε_v) (mol per m² in 1D, per m of thickness in 2D): the conserved quantity
+    of Eq. (20), ε_v the 3D volume strain (in plane stress it includes ε_zz, so the integrand
+    is capacity·c + c0 β tr ε; see :mod:`hydrolab.model.constitutive`).  Quadrature as the
+    assembly's (one cell for all on uniform meshes)."""
+    mesh = problem.mesh
+    _, beta, capacity = problem.case.factors(problem.material)
+    geo = geometry(problem.element, congruent_cells(mesh.nodes[mesh.cells]))
+    g = np.broadcast_to(geo.G, (mesh.n_el,) + geo.G.shape[1:])
+    w = np.broadcast_to(geo.wdet, (mesh.n_el, geo.wdet.shape[1]))
+    c_q = c[mesh.cells] @ geo.N.T                                       # (n_el, nq)
+    ue = np.asarray(u).reshape(mesh.n_nodes, -1)[mesh.cells]            # (n_el, nen, dim)
+    div = np.einsum("eai,eqai->eq", ue, g)                              # ∇·u
+    return float(np.sum(w * (capacity * c_q + problem.material.c0 * beta * div)))
+
+
+def energy(system, u: np.ndarray, c: np.ndarray) -> float:
+    """½ uᵀK_s u + ½ (RT/c0) cᵀX c: the energy the "swelling" convention dissipates (J/m² in
+    1D, J/m per unit thickness in 2D); u is (n_nodes,) or (n_nodes, dim)."""
+    mat = system.problem.material
+    u = np.ravel(u)
+    return 0.5 * float(u @ (system.K_s @ u)) + 0.5 * mat.RT / mat.c0 * float(c @ (system.X @ c))
+
+
+def reaction(system, u: np.ndarray, c: np.ndarray, boundary: str, t: float) -> np.ndarray:
+    """Total force (dim,) that the supports of ``boundary`` exert (N/m² in 1D, N/m per unit
+    thickness in 2D): the residual K_s u + χRTβ M c − F_s of (31) summed over its nodes."""
+    f_s, _ = system.loads(t)
+    r = system.K_s @ np.ravel(u) + system.coupling * (system.M @ c) - f_s
+    dim = system.problem.mesh.dim
+    nodes = system.problem.mesh.boundaries[boundary]
+    return np.array([r[dim * nodes + k].sum() for k in range(dim)])

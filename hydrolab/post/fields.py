@@ -1,0 +1,42 @@
+"""Fields at points: strains, total stress and ion flux from nodal u and c."""
+from __future__ import annotations
+
+import numpy as np
+
+from .probes import locate
+
+
+def _gradients_at(problem, points):
+    """Cells (n_p,), shape functions (n_p, nen) and gradients (n_p, nen, dim) at points."""
+    mesh, el = problem.mesh, problem.element
+    cells, ref = locate(mesh, el, points)
+    n, dn = el.shape(ref), el.dshape(ref)
+    jac = np.einsum("pai,pak->pik", mesh.nodes[mesh.cells[cells]], dn)
+    return cells, n, np.einsum("pak,pki->pai", dn, np.linalg.inv(jac))
+
+
+def strain(problem, u: np.ndarray, points) -> np.ndarray:
+    """Voigt strains at points: (n_p, 1) (ε_xx) in 1D, (n_p, 3) (ε_xx, ε_yy, 2ε_xy) in 2D;
+    u is (n_nodes,) in 1D or (n_nodes, 2)."""
+    cells, _, g = _gradients_at(problem, points)
+    ue = np.asarray(u).reshape(problem.mesh.n_nodes, -1)[problem.mesh.cells[cells]]
+    du = np.einsum("pai,paj->pij", ue, g)                      # du_i/dx_j
+    if problem.mesh.dim == 1:
+        return du[:, 0, :1]
+    return np.column_stack([du[:, 0, 0], du[:, 1, 1], du[:, 0, 1] + du[:, 1, 0]])
+
+
+def stress(problem, u: np.ndarray, c: np.ndarray, points) -> np.ndarray:
+    """Total stress σ = C ε + χ RT β c m at points (Voigt, Pa): (n_p, 1) or (n_p, 3)."""
+    c_voigt, beta, _ = problem.case.factors(problem.material)
+    m = problem.material
+    cells, n, _ = _gradients_at(problem, points)
+    c_p = np.einsum("pa,pa->p", n, c[problem.mesh.cells[cells]])
+    chem = m.chi * m.RT * beta * c_p[:, None] * np.asarray(problem.case.trace)
+    return strain(problem, u, points) @ c_voigt.T + chem
+
+
+def ion_flux(problem, c: np.ndarray, points) -> np.ndarray:
+    """J = −D ∇c at points: (n_p, dim) in mol/(m² s)."""
+    cells, _, g = _gradients_at(problem, points)
+    return -problem.material.D * np.einsum("pa,pai->pi", c[problem.mesh.cells[cells]], g)

@@ -1,0 +1,141 @@
+"""Boundary conditions on named boundaries: prescribed values (Dirichlet), tractions on the
+total stress and ion fluxes.
+
+Values are SI: displacement (m), concentration increment (mol/m³), traction σ·n (Pa),
+outward ion flux q̄ = J·n (mol/(m² s)); each a number, a time function or a :class:`Field`.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .timefunctions import Field, as_time_function, evaluate
+
+#: the fields a condition can prescribe: "u" (1D, = "ux"), "ux", "uy", and "c"
+FIELDS = ("u", "ux", "uy", "c")
+COMPONENT = {"u": 0, "ux": 0, "uy": 1}
+
+
+@dataclass(frozen=True)
+class Dirichlet:
+    """Prescribed ``field`` ("u", "ux", "uy" or "c") on the nodes of ``boundary``."""
+
+    field: str
+    boundary: str
+    value: object
+
+    def __post_init__(self):
+        if self.field not in FIELDS:
+            raise ValueError(f"field = {self.field!r} is out of range: allowed one of {FIELDS}")
+        object.__setattr__(self, "value", as_time_function(self.value))
+
+
+@dataclass(frozen=True)
+class Traction:
+    """Traction t̄ = σ·n on the total stress (Pa) at the facets of ``boundary``, Eq. (26):
+    one value in 1D, a pair (t_x, t_y) in 2D."""
+
+    boundary: str
+    value: object
+
+    def components(self) -> tuple:
+        v = self.value if isinstance(self.value, (tuple, list)) else (self.value,)
+        return tuple(as_time_function(c) for c in v)
+
+
+@dataclass(frozen=True)
+class Flux:
+    """Outward ion flux q̄ = J·n (mol/(m² s)) at the facets of ``boundary``; Eq. (35) gives
+    F_c = −∫ N q̄."""
+
+    boundary: str
+    value: object
+
+    def __post_init__(self):
+        object.__setattr__(self, "value", as_time_function(self.value))
+
+
+def traction(boundary: str, tx=0.0, ty=0.0) -> Traction:
+    """Traction (t_x, t_y) in Pa on ``boundary`` of a 2D mesh; numbers or time functions."""
+    return Traction(boundary, (tx, ty))
+
+
+def flux(boundary: str, q) -> Flux:
+    """Outward ion flux q̄ = J·n in mol/(m² s) on ``boundary``."""
+    return Flux(boundary, q)
+
+
+def rollers(*boundaries: str) -> tuple:
+    """Symmetry planes: zero normal displacement on the named sides of a rectangle."""
+    normal = {"left": "ux", "right": "ux", "bottom": "uy", "top": "uy"}
+    bad = [b for b in boundaries if b not in normal]
+    if bad:
+        raise ValueError(f"boundaries {bad} out of range: allowed {sorted(normal)}")
+    return tuple(Dirichlet(normal[b], b, 0.0) for b in boundaries)
+
+
+def dof_map(dim: int, n_nodes: int):
+    """``dof(field, nodes)`` -> indices into y = [u (dim·n_nodes, interleaved), c (n_nodes)]."""
+    def dof(field: str, nodes: np.ndarray) -> np.ndarray:
+        if field == "c":
+            return dim * n_nodes + nodes
+        return dim * nodes + COMPONENT[field]
+    return dof
+
+
+class DirichletDofs:
+    """The dofs that a tuple of :class:`Dirichlet` conditions prescribes, each counted once.
+
+    ``dof_of(field, nodes)`` maps a field name and node indices (n,) to indices into the
+    unknown vector (n,).  One rule for every dimension: a dof prescribed by two conditions
+    must receive the same value from both.  Two different time functions on one dof are
+    refused here, before any work; conditions given by a :class:`Field` are compared when
+    evaluated (:meth:`values`), and a disagreement is refused there, naming both conditions.
+    """
+
+    def __init__(self, dirichlet, boundaries: dict, points: np.ndarray, dof_of):
+        self._conditions = tuple(dirichlet)
+        self._nodes = [np.asarray(boundaries[d.boundary], dtype=int) for d in self._conditions]
+        self._points = points
+        ids = [np.asarray(dof_of(d.field, n), dtype=int) for d, n in zip(self._conditions, self._nodes)]
+        every = np.concatenate(ids) if ids else np.zeros(0, dtype=int)
+        self._owner = np.repeat(np.arange(len(ids)), [i.size for i in ids])
+        self.ids, first, self._where = np.unique(every, return_index=True, return_inverse=True)
+        again = np.flatnonzero(first[self._where] != np.arange(every.size))   # repeats of a dof
+        self._repeat, self._first = again, first[self._where[again]]
+        self._check_time_functions()
+
+    def _describe(self, k: int) -> str:
+        d = self._conditions[k]
+        return f"dirichlet[{k}] ({d.field} on {d.boundary!r})"
+
+    def _refuse(self, a: int, b: int, node: int, detail: str) -> None:
+        raise ValueError(f"{self._describe(a)} and {self._describe(b)} prescribe different "
+                         f"values on the same dof (node {node}{detail}); allowed: each dof "
+                         "prescribed once, or twice with the same value")
+
+    def _node(self, position: int) -> int:
+        return int(np.concatenate(self._nodes)[position])
+
+    def _check_time_functions(self) -> None:
+        for pos, first in zip(self._repeat, self._first):
+            a, b = self._owner[first], self._owner[pos]
+            va, vb = self._conditions[a].value, self._conditions[b].value
+            if not (isinstance(va, Field) or isinstance(vb, Field)) and va != vb:
+                self._refuse(a, b, self._node(pos), "")
+
+    def values(self, t: float) -> np.ndarray:
+        """Prescribed values at time t (s), (n_fixed,), in the order of :attr:`ids`."""
+        parts = [evaluate(d.value, self._points[n], t) for d, n in zip(self._conditions, self._nodes)]
+        every = np.concatenate(parts) if parts else np.zeros(0)
+        a, b = every[self._first], every[self._repeat]
+        bad = np.abs(a - b) > 1e-12 * np.maximum(np.abs(a), np.abs(b))
+        if bad.any():
+            k = int(np.argmax(bad))
+            pos = self._repeat[k]
+            self._refuse(self._owner[self._first[k]], self._owner[pos], self._node(pos),
+                         f": {a[k]:.6g} and {b[k]:.6g} at t = {t:.6g} s")
+        out = np.empty(self.ids.size)
+        out[self._where] = every            # repeats carry the same value
+        return out

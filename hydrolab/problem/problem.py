@@ -1,0 +1,166 @@
+"""The statement of a coupled problem on a mesh of any dimension: element, material,
+constitutive case, boundary conditions, initial concentration, volume loads."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Callable, Union
+
+import numpy as np
+
+from ..fem.elements import Element
+from ..fem.geometry import geometry
+from ..mesh import Mesh
+from ..model import Material, case_for
+from .conditions import COMPONENT, DirichletDofs, dof_map
+from .system import assemble_blocks
+from .timefunctions import Field
+from .wellposed import check_well_posed
+
+InitialC = Union[float, dict, Callable[[np.ndarray], np.ndarray]]
+INTEGRATIONS = ("full", "selective")
+
+
+@dataclass(frozen=True)
+class Problem:
+    """A coupled problem, Eqs. (19)-(20), on a 1D or 2D mesh.
+
+    Attributes
+    ----------
+    mesh, element : the mesh and the :class:`~hydrolab.fem.elements.Element` of its cells.
+    material : the :class:`~hydrolab.model.Material` (its convention sets the coupling sign).
+    dirichlet : tuple of :class:`Dirichlet` ("u" in 1D; "ux", "uy" in 2D; "c").
+    tractions, fluxes : tuples of :class:`Traction` and :class:`Flux` on named facet sets.
+    initial_c : mol/m³: a number; a callable of node coordinates (x (n,) in 1D, (n, 2) in
+        2D), e.g. :class:`Piecewise`; or {region name: value} (cells in no region start at
+        0; a node takes the measure-weighted mean of its cells' values, so with linear
+        elements ∫c is exactly that of the piecewise-constant field).  The initial
+        displacement is the one in equilibrium with it.
+    plane : None in 1D (uniaxial strain); "strain" (default) or "stress" in 2D.
+    body_force : :class:`Field` of the body force f of Eq. (19), ``fn(points, t)`` ->
+        (n,) in 1D or (n, 2) in N/m³; or None.
+    source : :class:`Field` of an ion source in mol/(m³ s) added to the right of (20) (not in
+        the paper; used by manufactured solutions); or None.
+    integration : "full" or "selective" (the volumetric part λ (tr ε)² of K_s with the
+        reduced rule, the cure for volumetric locking of Q4/Q9 as ν → 1/2).
+
+    The problem is validated when built: cells that do not fit the element, unknown fields
+    or boundaries, a dof given two values, rigid motions left free, and the "printed"
+    convention where this scene's discrete storage is not positive are refused.
+    """
+
+    mesh: Mesh
+    element: Element
+    material: Material
+    dirichlet: tuple = ()
+    tractions: tuple = ()
+    fluxes: tuple = ()
+    initial_c: InitialC = 0.0
+    plane: str | None = None
+    body_force: Field | None = None
+    source: Field | None = None
+    integration: str = "full"
+
+    def __post_init__(self):
+        object.__setattr__(self, "plane", None if self.mesh.dim == 1 else (self.plane or "strain"))
+        case_for(self.mesh.dim, self.plane)
+        self._check_integration()
+        self._check_conditions()
+        DirichletDofs(self.dirichlet, self.mesh.boundaries, self.mesh.nodes,   # two values on
+                      dof_map(self.mesh.dim, self.mesh.n_nodes))               # one dof: refuse
+        self._check_rigid_motion()
+        check_well_posed(self)
+
+    @property
+    def case(self):
+        """The constitutive case (:class:`~hydrolab.model.Case`)."""
+        return case_for(self.mesh.dim, self.plane)
+
+    @cached_property
+    def blocks(self):
+        """K_s, K_c, M and the consistent X, assembled once (:func:`assemble_blocks`)."""
+        return assemble_blocks(self)
+
+    def _check_integration(self) -> None:
+        if self.integration not in INTEGRATIONS:
+            raise ValueError(f"integration = {self.integration!r} is out of range: allowed "
+                             f"one of {INTEGRATIONS}")
+        if self.integration == "selective" and self.element.reference != "quad":
+            raise ValueError(f"integration = 'selective' is out of range for element "
+                             f"{self.element.name}: allowed for q4 and q9")
+
+    def _check_conditions(self) -> None:
+        """Refuse, before any assembly: cells that do not fit the element, fields the mesh's
+        dimension does not have, unknown boundary names, tractions with the wrong number of
+        components."""
+        mesh, el, dim = self.mesh, self.element, self.mesh.dim
+        if el.dim != dim or mesh.cells.shape[1] != el.nen:
+            raise ValueError(f"element = {el.name!r} ({el.dim}D, {el.nen} nodes) does not fit "
+                             f"the mesh's {dim}D cells of {mesh.cells.shape[1]} nodes")
+        fields = ("u", "c") if dim == 1 else ("ux", "uy", "c")
+        for d in self.dirichlet:
+            if d.field not in fields:
+                raise ValueError(f"field = {d.field!r} is out of range: allowed one of {fields}")
+        checks = [(d, mesh.boundaries) for d in self.dirichlet]
+        checks += [(q, mesh.facets) for q in (*self.tractions, *self.fluxes)]
+        for bc, names in checks:
+            if bc.boundary not in names:
+                raise ValueError(f"boundary = {bc.boundary!r} is out of range: allowed one of "
+                                 f"{sorted(names)}")
+        for tr in self.tractions:
+            if len(tr.components()) != dim:
+                raise ValueError(f"traction on {tr.boundary!r}: {len(tr.components())} "
+                                 f"component(s) given, allowed {dim}")
+
+    def rigid_motions(self) -> np.ndarray:
+        """The rigid motions of the mesh sampled at its nodes, (n_modes, n_nodes, dim): the
+        translation in 1D; the two translations and the rotation (−y, x) in 2D."""
+        xy = self.mesh.nodes - self.mesh.nodes.mean(axis=0)
+        xy = xy / max(np.abs(xy).max(), 1e-300)
+        one, zero = np.ones(self.mesh.n_nodes), np.zeros(self.mesh.n_nodes)
+        if self.mesh.dim == 1:
+            return one[None, :, None]
+        return np.stack([np.column_stack([one, zero]), np.column_stack([zero, one]),
+                         np.column_stack([-xy[:, 1], xy[:, 0]])])
+
+    def fixed_displacement_dofs(self) -> np.ndarray:
+        """Indices into u (dim·n_nodes) of the prescribed displacement dofs (sorted, once)."""
+        ids = [self.mesh.dim * self.mesh.boundaries[d.boundary] + COMPONENT[d.field]
+               for d in self.dirichlet if d.field != "c"]
+        return np.unique(np.concatenate(ids)) if ids else np.zeros(0, dtype=int)
+
+    def _check_rigid_motion(self) -> None:
+        """Refuse displacement conditions that leave a rigid motion free (K_s singular): the
+        rigid motions restricted to the fixed dofs must be independent."""
+        modes = self.rigid_motions().reshape(self.rigid_motions().shape[0], -1)
+        fixed = self.fixed_displacement_dofs()
+        rank = np.linalg.matrix_rank(modes[:, fixed].T, tol=1e-9) if fixed.size else 0
+        names = "the translation" if self.mesh.dim == 1 else "x and y translation, rotation"
+        if rank < modes.shape[0]:
+            raise ValueError(f"dirichlet: the displacement conditions fix {rank} of the "
+                             f"{modes.shape[0]} rigid motions ({names}), so u is not "
+                             "determined; allowed: displacement conditions that fix all")
+
+    def initial_concentration(self) -> np.ndarray:
+        """Initial c at the nodes, (n_nodes,) in mol/m³ (before Dirichlet values apply)."""
+        xy = self.mesh.nodes
+        if isinstance(self.initial_c, dict):
+            return self._from_regions(self.initial_c)
+        if callable(self.initial_c):
+            at = xy[:, 0] if self.mesh.dim == 1 else xy
+            return np.asarray(self.initial_c(at), dtype=float) * np.ones(xy.shape[0])
+        return np.full(xy.shape[0], float(self.initial_c))
+
+    def _from_regions(self, values: dict) -> np.ndarray:
+        mesh = self.mesh
+        per_cell = np.zeros(mesh.n_el)
+        for name, value in values.items():
+            if name not in mesh.regions:
+                raise ValueError(f"initial_c: region {name!r} out of range: allowed one of "
+                                 f"{sorted(mesh.regions)}")
+            per_cell[mesh.regions[name]] = value
+        size = geometry(self.element, mesh.nodes[mesh.cells]).wdet.sum(axis=1)
+        num, den = np.zeros(mesh.n_nodes), np.zeros(mesh.n_nodes)
+        np.add.at(num, mesh.cells, (size * per_cell)[:, None])
+        np.add.at(den, mesh.cells, size[:, None])
+        return num / den

@@ -1,0 +1,186 @@
+"""The discrete system of Eqs. (31)-(32), assembled for all cells at once in any dimension.
+
+Unknowns are y = [u (dim·n_nodes, interleaved per node), c (n_nodes)].  With χ the
+convention's sign and β, the capacity factor and C from the constitutive case,
+
+    K_s u + χ RT β M c = F_s                  (31), equilibrium at every time
+    c0 β Mᵀ u̇ + X ċ + K_c c = F_c             (32), with K_c = +∫ ∇Nᵀ D ∇N (positive)
+
+K_c carries the sign derived in ``03_weak_form``; the printed (33) has the opposite one.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..fem import kernels
+from ..fem.assembly import assemble, assemble_rect, lump
+from ..fem.geometry import congruent_cells, facet_geometry, geometry
+from .conditions import DirichletDofs, dof_map
+from .timefunctions import evaluate
+
+CAPACITIES = ("consistent", "lumped")
+
+
+@dataclass(frozen=True)
+class Blocks:
+    """K_s (n_u × n_u), K_c and X (n × n, X consistent and scaled by the capacity factor),
+    M (n_u × n), CSR; β the coupling factor of the constitutive case."""
+
+    K_s: sp.csr_matrix
+    K_c: sp.csr_matrix
+    M: sp.csr_matrix
+    X: sp.csr_matrix
+    beta: float
+
+
+def assemble_blocks(problem) -> Blocks:
+    """The four blocks of Eqs. (33)-(34) for ``problem`` (one element matrix for all cells
+    when the mesh is uniform)."""
+    mesh, el, mat = problem.mesh, problem.element, problem.material
+    c_voigt, beta, cap = problem.case.factors(mat)
+    n, n_el, dim = mesh.n_nodes, mesh.n_el, mesh.dim
+    geo = geometry(el, congruent_cells(mesh.nodes[mesh.cells]))
+    stack = lambda a: np.broadcast_to(a, (n_el,) + a.shape[1:])      # one cell stands for all
+    udofs = (dim * mesh.cells[..., None] + np.arange(dim)).reshape(n_el, -1)
+    return Blocks(K_s=assemble(udofs, stack(_elastic(problem, geo, c_voigt)), dim * n),
+                  K_c=assemble(mesh.cells, stack(mat.D * kernels.diffusion(geo)), n),
+                  M=assemble_rect(udofs, mesh.cells, stack(kernels.coupling(geo, problem.case.trace)),
+                                  (dim * n, n)),
+                  X=cap * assemble(mesh.cells, stack(kernels.mass(geo)), n), beta=beta)
+
+
+def _elastic(problem, geo, c_voigt: np.ndarray) -> np.ndarray:
+    """K_s element matrices; with selective integration the λ (tr ε)² part uses the reduced
+    rule (degree 2·order − 2 instead of 2·order; Hughes, *The Finite Element Method*, §4.4)."""
+    if problem.integration == "full":
+        return kernels.elastic(geo, c_voigt)
+    lam = c_voigt[0, 1]
+    m = np.asarray(problem.case.trace)
+    coords = problem.mesh.nodes[problem.mesh.cells][: geo.G.shape[0]]
+    reduced = geometry(problem.element, coords, 2 * problem.element.order - 2)
+    return (kernels.elastic(geo, c_voigt - lam * np.outer(m, m))
+            + kernels.elastic(reduced, lam * np.outer(m, m)))
+
+
+def assemble_system(problem, capacity: str = "consistent") -> "System":
+    """The :class:`System` of ``problem`` with a "consistent" or row-sum "lumped" capacity."""
+    if capacity not in CAPACITIES:
+        raise ValueError(f"capacity = {capacity!r} is out of range: allowed one of {CAPACITIES}")
+    if capacity == "lumped" and not problem.element.lumping:
+        raise ValueError(f"capacity = 'lumped' is out of range for element {problem.element.name} "
+                         "(its row sums vanish at the corners); allowed 'consistent'")
+    b = problem.blocks
+    return System(problem, b.K_s, b.K_c, b.M, lump(b.X) if capacity == "lumped" else b.X, b.beta)
+
+
+@dataclass(frozen=True)
+class System:
+    """Assembled blocks (see :class:`Blocks`, X as chosen) and what loads the system."""
+
+    problem: object
+    K_s: sp.csr_matrix
+    K_c: sp.csr_matrix
+    M: sp.csr_matrix
+    X: sp.csr_matrix
+    beta: float
+
+    @property
+    def n_c(self) -> int:
+        return self.problem.mesh.n_nodes
+
+    @property
+    def n_u(self) -> int:
+        return self.problem.mesh.dim * self.n_c
+
+    @property
+    def u_shape(self) -> tuple:
+        """(n_nodes,) in 1D, (n_nodes, dim) otherwise."""
+        dim = self.problem.mesh.dim
+        return (self.n_c,) if dim == 1 else (self.n_c, dim)
+
+    @property
+    def coupling(self) -> float:
+        """χ RT β (J/mol): the factor of M in (31)."""
+        m = self.problem.material
+        return m.chi * m.RT * self.beta
+
+    @property
+    def storage_coupling(self) -> float:
+        """c0 β (mol/m³): the factor of Mᵀ in (32)."""
+        return self.problem.material.c0 * self.beta
+
+    def initial_c(self) -> np.ndarray:
+        return self.problem.initial_concentration()
+
+    def loads(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """F_s (n_u,) and F_c (n_c,) at time t (s), Eq. (35): tractions and fluxes on facets,
+        the body force and the ion source over the cells."""
+        dim = self.problem.mesh.dim
+        f_s, f_c = np.zeros(self.n_u), np.zeros(self.n_c)
+        for load in self.problem.tractions:
+            for comp, value in enumerate(load.components()):
+                nodes, w = self._facet_weights(load.boundary, value, t)
+                np.add.at(f_s, dim * nodes + comp, w)
+        for load in self.problem.fluxes:
+            nodes, w = self._facet_weights(load.boundary, load.value, t)
+            np.add.at(f_c, nodes, -w)
+        self._add_volume_loads(t, f_s, f_c)
+        return f_s, f_c
+
+    @cached_property
+    def _facets(self) -> dict:
+        """Per boundary: shape functions (nq, nfn), weights·measure (n_f, nq), points."""
+        mesh = self.problem.mesh
+        facet = self.problem.element.facet
+        out = {}
+        for name, facets in mesh.facets.items():
+            n, w, points = facet_geometry(facet, mesh.nodes[facets])
+            out[name] = (n, w, points.reshape(-1, mesh.dim))
+        return out
+
+    def _facet_weights(self, boundary: str, value, t: float):
+        """Facet node ids (n_f·nfn,) and ∫ N v dS of each, v the load's value there."""
+        n, w, points = self._facets[boundary]
+        v = evaluate(value, points, t).reshape(w.shape)
+        return self.problem.mesh.facets[boundary].ravel(), ((w * v) @ n).ravel()
+
+    @cached_property
+    def _volume(self):
+        p = self.problem
+        return geometry(p.element, p.mesh.nodes[p.mesh.cells], 2 * p.element.order + 2)
+
+    def _add_volume_loads(self, t: float, f_s: np.ndarray, f_c: np.ndarray) -> None:
+        """∫ N f into F_s and ∫ N s into F_c (Eq. (35) and the manufactured source)."""
+        p = self.problem
+        if p.body_force is None and p.source is None:
+            return
+        geo, cells, dim = self._volume, p.mesh.cells, p.mesh.dim
+        points = geo.points.reshape(-1, dim)
+        if p.body_force is not None:
+            f = np.asarray(p.body_force.fn(points, t), dtype=float).reshape(*geo.wdet.shape, dim)
+            nodal = kernels.load(geo, f)
+            for comp in range(dim):
+                np.add.at(f_s, dim * cells + comp, nodal[..., comp])
+        if p.source is not None:
+            np.add.at(f_c, cells, kernels.load(geo, p.source.at(points, t).reshape(geo.wdet.shape)))
+
+    @cached_property
+    def _dirichlet(self) -> DirichletDofs:
+        mesh = self.problem.mesh
+        return DirichletDofs(self.problem.dirichlet, mesh.boundaries, mesh.nodes,
+                             dof_map(mesh.dim, mesh.n_nodes))
+
+    def fixed(self) -> np.ndarray:
+        """Indices into y of the Dirichlet dofs (sorted, each once), (n_fixed,)."""
+        return self._dirichlet.ids
+
+    def fixed_values(self, t: float) -> np.ndarray:
+        """Dirichlet values at time t, (n_fixed,), in the order of :meth:`fixed`."""
+        return self._dirichlet.values(t)
+
+
+__all__ = ["Blocks", "CAPACITIES", "System", "assemble_blocks", "assemble_system"]

@@ -1,0 +1,9 @@
+"""Solving: sparse factorizations of the step matrix, solves with prescribed values, time
+schemes (one class each) and the integrators built on them."""
+from .adaptive import integrate_adaptive
+from .bounds import MonotonicityWarning
+from .integrate import State, check_finite, initial_state, integrate
+from .stepping import SCHEMES, make_scheme
+
+__all__ = ["MonotonicityWarning", "SCHEMES", "State", "check_finite", "initial_state",
+           "integrate", "integrate_adaptive", "make_scheme"]

@@ -1,0 +1,102 @@
+"""Adaptive time stepping: variable-step BDF2 with a local error estimate.
+
+The estimate compares the BDF2 solution with the quadratic extrapolation of the last three
+states; for constant steps y_{n+1} − y^P ≈ −(11/9) h³ y''' while the BDF2 local error is
+−(2/9) h³ y''', so LTE ≈ (2/11)(y_{n+1} − y^P) (Hairer, Nørsett & Wanner, *Solving ODEs I*,
+§III.7, for predictor–corrector estimates).  Step sizes are kept on a ladder
+Δt0·2^(k/2), so that with the step ratio also on the ladder the factorizations repeat and are
+reused; the last step is cut to land on t_end.  The first two steps are backward Euler.
+"""
+from __future__ import annotations
+
+import math
+from typing import Iterator
+
+import numpy as np
+
+from ..problem.system import assemble_system
+from .integrate import State, check_finite, initial_state
+from .stepping import BACKWARD_EULER, BDF2, Operators
+
+LADDER = math.sqrt(2.0)
+
+
+def _on_ladder(dt: float, dt0: float) -> float:
+    """The ladder value Δt0·√2^k not above dt."""
+    k = math.floor(math.log(dt / dt0, LADDER) + 1e-9)
+    return dt0 * LADDER**k
+
+
+def _error(y_new, y_pred, n_u, scale_u, scale_c, tol):
+    """max over fields of |LTE| / (tol · field scale)."""
+    lte = (2.0 / 11.0) * (y_new - y_pred)
+    return max(np.abs(lte[:n_u]).max() / (tol * scale_u), np.abs(lte[n_u:]).max() / (tol * scale_c))
+
+
+def integrate_adaptive(problem, t_end: float, tol: float = 1e-4, dt0: float | None = None,
+                       capacity: str = "consistent", solver: str = "auto", outputs=(),
+                       stats: dict | None = None) -> Iterator[tuple[float, State]]:
+    """Yield ``(t, State)`` at the accepted steps up to ``t_end`` (s).
+
+    ``tol``: local error per step relative to the largest |u| and |c| seen so far;
+    ``dt0``: the first step (default t_end·1e-7); ``outputs``: times (s) that steps land on
+    exactly (besides t_end).  ``stats`` (optional dict) receives "accepted", "rejected" and
+    "factorizations".
+    """
+    if not (np.isfinite(t_end) and t_end > 0):
+        raise ValueError(f"t_end = {t_end!r} is out of range: allowed a finite number > 0")
+    if not (np.isfinite(tol) and 0 < tol < 1):
+        raise ValueError(f"tol = {tol!r} is out of range: allowed 0 < tol < 1")
+    dt0 = t_end * 1e-7 if dt0 is None else dt0
+    if not (np.isfinite(dt0) and 0 < dt0 < t_end):
+        raise ValueError(f"dt0 = {dt0!r} is out of range: allowed 0 < dt0 < t_end")
+    system = assemble_system(problem, capacity)
+    ops = Operators(system, solver)
+    n_u = system.n_u
+    state = initial_state(system, 0.0)
+    yield 0.0, state
+    hist = [(0.0, state.y)]
+    scale = [max(np.abs(state.u).max(), 1e-300), max(np.abs(state.c).max(), 1e-300)]
+    counts = {"accepted": 0, "rejected": 0}
+    t, dt = 0.0, dt0
+    stops = sorted({float(v) for v in outputs if 0 < v < t_end} | {float(t_end)})
+    while t < t_end * (1 - 1e-12):
+        next_stop = next(v for v in stops if v > t * (1 + 1e-12))
+        dt_try = min(dt, next_stop - t)
+        with np.errstate(over="ignore", invalid="ignore"):      # check_finite reports it
+            y_new = _attempt(ops, hist, t + dt_try)
+        check_finite(y_new, n_u, counts["accepted"] + 1, t + dt_try)
+        if len(hist) >= 3:
+            err = _error(y_new, _extrapolate(hist, t + dt_try), n_u, *scale, tol)
+            factor = min(2.0, max(0.25, 0.9 * err ** (-1 / 3) if err > 0 else 2.0))
+            if err > 1.0:
+                counts["rejected"] += 1
+                dt = _on_ladder(dt_try * factor, dt0)
+                continue
+            cut = dt_try < dt                   # shortened to land on an output time
+            if factor < 1 or (factor > LADDER and not cut):
+                dt = _on_ladder(dt_try * factor, dt0)   # else keep dt (a cut does not shrink it)
+        t = next_stop if abs(t + dt_try - next_stop) <= 1e-12 * next_stop else t + dt_try
+        hist = (hist + [(t, y_new)])[-3:]
+        u, c = y_new[:n_u].reshape(system.u_shape), y_new[n_u:]
+        scale = [max(scale[0], np.abs(u).max()), max(scale[1], np.abs(c).max())]
+        counts["accepted"] += 1
+        yield t, State(u.copy(), c.copy())
+    if stats is not None:
+        stats.update(counts, factorizations=ops.linear.n_factorizations)
+
+
+def _attempt(ops, hist, t1):
+    """One step from the last state to t1: backward Euler for the first two, BDF2 after."""
+    if len(hist) < 3:
+        return BACKWARD_EULER.step(ops, hist[-1:], t1, len(hist))
+    return BDF2().step(ops, hist[-2:], t1, len(hist))
+
+
+def _extrapolate(hist, t_new):
+    """Quadratic through the last three (t, y), evaluated at t_new."""
+    (t0, y0), (t1, y1), (t2, y2) = hist
+    l0 = (t_new - t1) * (t_new - t2) / ((t0 - t1) * (t0 - t2))
+    l1 = (t_new - t0) * (t_new - t2) / ((t1 - t0) * (t1 - t2))
+    l2 = (t_new - t0) * (t_new - t1) / ((t2 - t0) * (t2 - t1))
+    return l0 * y0 + l1 * y1 + l2 * y2

@@ -1,0 +1,58 @@
+"""Linear solves with prescribed dofs eliminated, each distinct matrix factored once."""
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+from .linsolve import Factorized
+
+
+class DirichletSolver:
+    """Solves A y = b with y[fixed] = g by elimination; factors each distinct A once.
+
+    ``fixed`` (n_fixed,) are indices into y (n_total,); ``solver`` names the factorization
+    (see :mod:`hydrolab.solve.linsolve`); ``n_u`` counts the displacement dofs first in y
+    (the block preconditioner of "krylov" needs it).  ``rows`` (n_total,) scales the rows of
+    A and b so that the free block is symmetric.
+    """
+
+    def __init__(self, n_total: int, fixed: np.ndarray, solver: str = "auto", n_u: int = 0):
+        self.fixed = fixed
+        self.free = np.setdiff1d(np.arange(n_total), fixed)
+        self.solver, self.n_u_free = solver, int(np.sum(self.free < n_u))
+        self._factors: dict = {}
+        self._sizes: list[float] = []
+        self.n_factorizations = 0
+
+    @property
+    def factors(self) -> list:
+        """The :class:`~hydrolab.solve.linsolve.Factorized` step matrices kept, in the order
+        they were factored (their ``nnz_factors`` and ``kind`` say what is stored)."""
+        return [lu for lu, _ in self._factors.values()]
+
+    def canonical(self, dt: float) -> float:
+        """The first step size seen within 1e-12 (relative) of ``dt``, or ``dt`` itself
+        (``np.linspace`` grids differ in their last bits: they still share one factor)."""
+        for known in self._sizes:
+            if abs(dt - known) <= 1e-12 * known:
+                return known
+        self._sizes.append(dt)
+        return dt
+
+    def solve(self, key, build, rhs: np.ndarray, g: np.ndarray, rows=None,
+              solver: str | None = None) -> np.ndarray:
+        """y with y[fixed] = g and the free rows of (rows·A) y = rows·b; ``build()`` makes A
+        the first time ``key`` is seen; ``solver`` overrides the default kind for it."""
+        rows = np.ones(rhs.size) if rows is None else rows
+        if key not in self._factors:
+            a = (sp.diags(rows) @ build()).tocsc()
+            a_fd = a[:, self.fixed].tocsr()[self.free]
+            a = a[:, self.free].tocsr()[self.free]
+            self._factors[key] = (Factorized(a, solver or self.solver, self.n_u_free), a_fd)
+            del a                                   # only the factors are kept
+            self.n_factorizations += 1
+        lu, a_fd = self._factors[key]
+        y = np.empty(rhs.size)
+        y[self.fixed] = g
+        y[self.free] = lu.solve((rows * rhs)[self.free] - a_fd @ g)
+        return y

@@ -1,0 +1,90 @@
+"""Time integration of Eqs. (31)-(32) as a generator of ``(t, State)``: the step matrix is
+factored once per distinct step size (and BDF2 step ratio) and reused; a step size within
+1e-12 (relative) of one already seen counts as that one.  The same code serves every
+dimension and constitutive case; the schemes are in :mod:`hydrolab.solve.stepping`.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Iterator
+
+import numpy as np
+
+from ..problem.system import assemble_system
+from .bounds import warn_if_not_monotone
+from .dirichlet import DirichletSolver
+from .stepping import Operators, make_scheme
+
+
+@dataclass(frozen=True)
+class State:
+    """Nodal displacement u (m), (n_nodes,) in 1D or (n_nodes, dim), and concentration
+    increment c (mol/m³), (n_nodes,)."""
+
+    u: np.ndarray
+    c: np.ndarray
+
+    @property
+    def y(self) -> np.ndarray:
+        return np.concatenate([self.u.ravel(), self.c])
+
+
+def initial_state(system, t0: float = 0.0) -> State:
+    """c from the problem's initial concentration (Dirichlet values at t0 imposed) and the
+    displacement in equilibrium with it, K_s u = F_s(t0) − χ RT β M c (Eq. (31))."""
+    n = system.n_u
+    c = system.initial_c()
+    fixed, g = system.fixed(), system.fixed_values(t0)
+    c[fixed[fixed >= n] - n] = g[fixed >= n]
+    f_s, _ = system.loads(t0)
+    solver = DirichletSolver(n, fixed[fixed < n])
+    u = solver.solve("u", lambda: system.K_s, f_s - system.coupling * (system.M @ c), g[fixed < n])
+    return State(u.reshape(system.u_shape), c)
+
+
+def check_finite(y: np.ndarray, n_u: int, step: int, t: float) -> None:
+    """Raise FloatingPointError naming the step, the time and the field if y has NaN or Inf."""
+    bad = {name: int(np.sum(~np.isfinite(part))) for name, part in (("c", y[n_u:]), ("u", y[:n_u]))}
+    if any(bad.values()):
+        where = " and ".join(f"{n} non-finite value(s) in {f}" for f, n in bad.items() if n)
+        raise FloatingPointError(f"step {step} (t = {t:.6g} s): {where}; the scheme or the "
+                                 "parameters are unstable")
+
+
+def check_times(times) -> np.ndarray:
+    """``times`` as a float array, refused unless 1D, finite, strictly increasing, ≥ 2."""
+    t = np.asarray(times, dtype=float)
+    if t.ndim != 1 or t.size < 2 or not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
+        raise ValueError(f"times (shape {t.shape}) out of range: allowed a 1D array of >= 2 "
+                         "finite, strictly increasing times (s)")
+    return t
+
+
+def integrate(problem, times, scheme="backward-euler", theta: float | None = None,
+              capacity: str = "consistent", solver: str = "auto",
+              startup: int = 0) -> Iterator[tuple[float, State]]:
+    """Yield ``(t, State)`` at each of ``times`` (s), the first being the initial state.
+
+    ``scheme``: a name of :data:`hydrolab.solve.stepping.SCHEMES` (with ``theta`` and
+    ``startup`` backward-Euler first steps) or a scheme object; ``solver``: see
+    :mod:`hydrolab.solve.linsolve`.
+
+    >>> from hydrolab.problem import layer
+    >>> run = integrate(layer(c_b=10.0, n_el=4), [0.0, 1e3, 2e3])
+    >>> [round(t) for t, _ in run]
+    [0, 1000, 2000]
+    """
+    t = check_times(times)
+    method = make_scheme(scheme, theta, startup) if isinstance(scheme, str) else scheme
+    system = assemble_system(problem, capacity)
+    warn_if_not_monotone(system, np.diff(t).min(), method.theta, capacity)
+    ops = Operators(system, solver)
+    state = initial_state(system, t[0])
+    yield t[0], state
+    past = [(t[0], state.y)]
+    for k in range(1, t.size):
+        with np.errstate(over="ignore", invalid="ignore"):      # check_finite reports it
+            y = method.step(ops, past, t[k], k)
+        check_finite(y, system.n_u, k, t[k])
+        past = (past + [(t[k], y)])[-max(method.history, 1):]
+        yield t[k], State(y[:system.n_u].reshape(system.u_shape).copy(), y[system.n_u:].copy())

@@ -1,0 +1,57 @@
+"""What every time scheme of C ẏ + K y = F (Eqs. (31)-(32)) needs: the system's row blocks,
+built once, its loads and prescribed values, and a solver that factors each step matrix once.
+
+Row scales make the step matrix symmetric: 1/θ_u on the equilibrium rows and χRTβ/(a c0 β)
+on the conservation rows, a the capacity coefficient of the scheme (see
+:mod:`hydrolab.solve.linsolve`).
+"""
+from __future__ import annotations
+
+from functools import cached_property
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..dirichlet import DirichletSolver
+
+
+class Operators:
+    """Row blocks (n, n_u + n_c) of a :class:`~hydrolab.problem.System`:
+    ``equilibrium`` [K_s, χRTβ M], ``capacity`` [c0β Mᵀ, X], ``diffusion`` [0, K_c]."""
+
+    def __init__(self, system, solver: str = "auto"):
+        s = system
+        self.system = s
+        self.n_u = s.n_u
+        self.equilibrium = sp.hstack([s.K_s, s.coupling * s.M]).tocsr()
+        self.capacity = sp.hstack([s.storage_coupling * s.M.T, s.X]).tocsr()
+        self.diffusion = sp.hstack([sp.csr_matrix((s.n_c, s.n_u)), s.K_c]).tocsr()
+        self.linear = DirichletSolver(s.n_u + s.n_c, s.fixed(), solver, s.n_u)
+
+    @cached_property
+    def capacity_printed(self) -> sp.csr_matrix:
+        """[c0β Mᵀ, −X]: the right-hand side of the printed (38), built when first asked for."""
+        s = self.system
+        return sp.hstack([s.storage_coupling * s.M.T, -s.X]).tocsr()
+
+    def canonical(self, dt: float) -> float:
+        """The step size under which ``dt``'s factorization is kept (see
+        :meth:`DirichletSolver.canonical`)."""
+        return self.linear.canonical(dt)
+
+    def loads(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """F_s (n_u,) and F_c (n_c,) at time t (s)."""
+        return self.system.loads(t)
+
+    def rows(self, theta_u: float = 1.0, a: float = 1.0) -> np.ndarray:
+        """Row scales (n_u + n_c,) that make the step matrix symmetric."""
+        s = self.system
+        s_c = s.coupling / (a * s.storage_coupling)
+        return np.concatenate([np.full(s.n_u, 1.0 / theta_u), np.full(s.n_c, s_c)])
+
+    def solve(self, key, build, rhs_u, rhs_c, t1: float, theta_u: float = 1.0, a: float = 1.0,
+              solver: str | None = None) -> np.ndarray:
+        """y at t1 from the step matrix ``build()`` (factored once per ``key``) and the
+        right-hand sides of the two row blocks, with the prescribed values at t1."""
+        return self.linear.solve(key, build, np.concatenate([rhs_u, rhs_c]),
+                                 self.system.fixed_values(t1), self.rows(theta_u, a), solver)

@@ -1,0 +1,37 @@
+"""The θ family on the conservation rows, with equilibrium (31) enforced at t_{n+1}: the usual
+choice for this differential-algebraic system (θ = 1 backward Euler, ½ Crank–Nicolson)."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import scipy.sparse as sp
+
+
+@dataclass(frozen=True)
+class Theta:
+    """(X ċ + c0β Mᵀu̇)_{n+½} weighted by θ: rows of (32) with the diffusion and the flux at
+    θ·new + (1 − θ)·old; (31) at the new time."""
+
+    theta: float = 1.0
+    name: str = "theta"
+    history: int = 1
+
+    @property
+    def order(self) -> float:
+        """The theoretical order: 2 for θ = ½, else 1."""
+        return 2.0 if self.theta == 0.5 else 1.0
+
+    def step(self, ops, past, t1: float, k: int):
+        t0, y0 = past[-1]
+        th = self.theta
+        dt = ops.canonical(t1 - t0)
+        fs1, fc1 = ops.loads(t0 + dt)
+        _, fc0 = ops.loads(t0)
+        rhs_c = (ops.capacity @ y0 - (1 - th) * dt * (ops.diffusion @ y0)
+                 + dt * (th * fc1 + (1 - th) * fc0))
+        build = lambda: sp.vstack([ops.equilibrium, ops.capacity + th * dt * ops.diffusion])
+        return ops.solve(("theta", th, dt), build, fs1, rhs_c, t0 + dt)
+
+
+BACKWARD_EULER = Theta(1.0, "backward-euler")
+CRANK_NICOLSON = Theta(0.5, "crank-nicolson")

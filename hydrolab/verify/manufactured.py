@@ -1,0 +1,92 @@
+"""Manufactured problems in 1D and 2D, built from the sympy-generated exact fields and loads
+(``hydrolab/derive/manufactured_line.py`` and ``manufactured.py``).  Their data come from the
+material's own constants (E, ν, c0, RT, χ, D) alone, not from the code under test."""
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+
+from . import generated_mms as mms2
+from . import generated_mms_line as mms1
+from ..fem.elements import get
+from ..mesh import line, rectangle
+from ..model import Material
+from ..problem import Dirichlet, Field, Flux, Problem, Traction, traction
+from ..solve import MonotonicityWarning, integrate
+from .cases import Case
+
+L = 1e-3                     # m, the side of the domain
+U_AMP, C_AMP = 1e-5, 10.0    # m, mol/m³
+
+
+def _constants(m: Material) -> dict:
+    return dict(E=m.E, nu=m.nu, c0=m.c0, RT=m.R * m.T, chi=m.chi, D=m.D)
+
+
+def line_case(element: str = "line3", n_el: int = 4, convention: str = "swelling",
+              smooth: bool = True, material: Material | None = None) -> Case:
+    """The 1D manufactured problem on ``n_el`` elements, every term of both equations active.
+    Its fields lie in the element's space at every time, so the error is the time scheme's
+    alone; ``smooth=False`` makes them linear in t (every scheme then reproduces them to
+    round-off).  T = 0.05 L²/D; the case runs from 0 to T."""
+    m = material or Material(convention=convention)
+    el = get(element, dim=1)
+    prm = dict(L=L, T=0.05 * L**2 / m.D, U=1e-6, C=C_AMP, K=1.0 if smooth else 0.0,
+               Q=1.0 if el.order == 2 else 0.0, **_constants(m))
+    field = lambda name: Field(lambda p, t: getattr(mms1, name)(p[:, 0], t, **prm))
+    p = Problem(line(L, n_el, el.order), el, m,
+                dirichlet=(Dirichlet("u", "left", 0.0), Dirichlet("c", "right", field("c"))),
+                tractions=(Traction("right", field("traction")),),
+                fluxes=(Flux("left", field("left_flux")),),
+                initial_c=lambda x: mms1.c(x, 0.0, **prm),
+                body_force=field("body_force"), source=field("source"))
+    exact = lambda name, t: (lambda x: getattr(mms1, name)(x, t, **prm))
+    return Case(p, 0.0, prm["T"], exact, prm)
+
+
+def plane_case(element: str = "q4", n: int = 8, convention: str = "swelling",
+               plane: str = "strain") -> Case:
+    """The 2D manufactured problem on an n × n mesh of ``element`` (square of side L), from
+    its exact state at t = 0 to T = 0.05 L²/D."""
+    if plane not in ("strain", "stress"):
+        raise ValueError(f"plane = {plane!r} is out of range: allowed 'strain' or 'stress'")
+    m = Material(convention=convention)
+    prm = dict(L=L, T=0.05 * L**2 / m.D, U=U_AMP, C=C_AMP, **_constants(m))
+    # the exact fields are those of both plane models; the loads are per model
+    fn = lambda name: getattr(mms2, name if name in ("ux", "uy", "c") else f"{name}_{plane}")
+    at = lambda name: (lambda p, t: fn(name)(p[:, 0], p[:, 1], t, **prm))
+    field = lambda name: Field(at(name))
+    dirichlet = tuple(Dirichlet(f, side, field(f)) for side in ("left", "bottom")
+                      for f in ("ux", "uy", "c"))
+    dirichlet += (Dirichlet("c", "top", field("c")), Dirichlet("ux", "right", field("ux")),
+                  Dirichlet("uy", "right", field("uy")))
+    body = Field(lambda p, t: np.column_stack([at("fx")(p, t), at("fy")(p, t)]))
+    p = Problem(rectangle(L, L, n, n, element), get(element, dim=2), m, dirichlet=dirichlet,
+                tractions=(traction("top", field("top_tx"), field("top_ty")),),
+                fluxes=(Flux("right", field("right_flux")),),
+                initial_c=lambda xy: mms2.c(xy[:, 0], xy[:, 1], 0.0, **prm), plane=plane,
+                body_force=body, source=field("source"))
+
+    def exact(name, t):
+        if name == "u":
+            return lambda q: np.column_stack([at("ux")(q, t), at("uy")(q, t)])
+        return lambda q: at(name)(q, t)
+    return Case(p, 0.0, prm["T"], exact, prm)
+
+
+def nodal_errors(case: Case, times, scheme: str, at: str = "all", **options) -> tuple[float, float]:
+    """Nodal error of u and of c, each relative to the field's largest value, for
+    ``integrate(case.problem, times, scheme, **options)``: the largest over ``times``
+    (``at="all"``) or at the last time (``at="end"``, the global error whose order the
+    schemes promise)."""
+    p = case.problem
+    x = p.mesh.nodes[:, 0] if p.mesh.dim == 1 else p.mesh.nodes
+    eu = ec = 0.0
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", MonotonicityWarning)
+        for t, s in integrate(p, times, scheme, **options):
+            u, c = case.exact("u", t)(x), case.exact("c", t)(x)
+            now = (np.abs(s.u - u).max() / np.abs(u).max(), np.abs(s.c - c).max() / np.abs(c).max())
+            eu, ec = (max(eu, now[0]), max(ec, now[1])) if at == "all" else now
+    return eu, ec

@@ -1,0 +1,128 @@
+"""The package's shape: no import cycles (function-level imports included), no module
+importing another's private names, and module sizes a reader can take in."""
+import ast
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent / "hydrolab"
+
+
+def modules() -> dict[str, Path]:
+    out = {}
+    for path in ROOT.rglob("*.py"):
+        parts = path.relative_to(ROOT.parent).with_suffix("").parts
+        name = ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+        out[name] = path
+    return out
+
+
+MODULES = modules()
+
+
+def _resolve(module: str, node: ast.ImportFrom) -> str:
+    if node.level == 0:
+        return node.module or ""
+    package = module if MODULES[module].name == "__init__.py" else module.rsplit(".", 1)[0]
+    base = package.split(".")
+    base = base[: len(base) - (node.level - 1)]
+    return ".".join(base + ([node.module] if node.module else []))
+
+
+def imports(module: str) -> list[tuple[str, str]]:
+    """(imported hydrolab module, imported name or "") for every import in the module,
+    wherever it stands (module level or inside a function)."""
+    tree = ast.parse(MODULES[module].read_text())
+    out = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            out += [(a.name, "") for a in node.names if a.name.startswith("hydrolab")]
+        elif isinstance(node, ast.ImportFrom):
+            target = _resolve(module, node)
+            if not target.startswith("hydrolab"):
+                continue
+            for a in node.names:
+                sub = f"{target}.{a.name}"
+                out.append((sub, "") if sub in MODULES else (target, a.name))
+    return out
+
+
+def graph() -> dict[str, set[str]]:
+    g = {m: set() for m in MODULES}
+    for m in MODULES:
+        for target, _ in imports(m):
+            while target not in MODULES and "." in target:
+                target = target.rsplit(".", 1)[0]
+            if target in MODULES and target != m:
+                g[m].add(target)
+    return g
+
+
+def cycles(g: dict[str, set[str]]) -> list[list[str]]:
+    """Strongly connected components with more than one module (Tarjan's algorithm)."""
+    index, low, stack, on, out, counter = {}, {}, [], set(), [], [0]
+
+    def visit(v):
+        index[v] = low[v] = counter[0]
+        counter[0] += 1
+        stack.append(v), on.add(v)
+        for w in g[v]:
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                out.append(sorted(comp))
+    for v in g:
+        if v not in index:
+            visit(v)
+    return out
+
+
+def test_no_import_cycles():
+    g = graph()
+    # a package's __init__ imports its submodules by design; a submodule importing its own
+    # package's __init__ would close a loop, and is refused like any other cycle
+    assert cycles(g) == []
+
+
+def test_the_cycle_check_finds_a_cycle():
+    assert cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": set()}) == [["a", "b", "c"]]
+
+
+def test_no_module_imports_another_modules_private_names():
+    bad = [(m, target, name) for m in MODULES for target, name in imports(m)
+           if name.startswith("_") and not name.startswith("__")]
+    assert bad == []
+
+
+#: the layers, in the order the data flow (the README's tree): a module may import its own
+#: layer and the layers before it, never one after
+LAYERS = ["model", "fem", "mesh", "problem", "solve", "post", "io", "verify", "course", "derive",
+          "cli"]
+
+
+def layer(module: str) -> int:
+    parts = module.split(".")
+    return LAYERS.index(parts[1]) if len(parts) > 1 else -1      # hydrolab/__init__: the top
+
+
+def test_layers_import_only_their_own_or_earlier_layers():
+    g = graph()
+    bad = [(m, t) for m in g for t in g[m] if layer(m) >= 0 and layer(t) > layer(m)]
+    assert bad == []
+
+
+@pytest.mark.parametrize("name", sorted(m for m in MODULES if not m.split(".")[-1].startswith("generated")))
+def test_modules_stay_small(name):
+    """Under ~300 lines (the generated kernels excepted)."""
+    assert len(MODULES[name].read_text().splitlines()) <= 320
