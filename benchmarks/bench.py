@@ -23,11 +23,11 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
-from hydrolab import Material, analytic                      # noqa: E402
-from hydrolab.adaptive import integrate_adaptive              # noqa: E402
+from hydrolab import Material                                 # noqa: E402
 from hydrolab.post import l2_error, l2_norm                   # noqa: E402
 from hydrolab.problem import layer                            # noqa: E402
-from hydrolab.timestepping import integrate                   # noqa: E402
+from hydrolab.solve import integrate, integrate_adaptive      # noqa: E402
+from hydrolab.verify import analytic                          # noqa: E402
 import work_precision as wp                                   # noqa: E402
 import scaling                                                # noqa: E402
 

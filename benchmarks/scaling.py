@@ -12,11 +12,12 @@ import time
 import numpy as np
 
 from hydrolab import Material
-from hydrolab.boundary import Dirichlet
-from hydrolab.elements.plane import get
-from hydrolab.mesh2d import rectangle
-from hydrolab.plate import PlateProblem, assemble_plate, rollers
-from hydrolab.timestepping import _Blocks, _DirichletSolver, _theta_step, initial_state
+from hydrolab.fem.elements import get
+from hydrolab.mesh import rectangle
+from hydrolab.problem import Dirichlet, Problem, assemble_system, rollers
+from hydrolab.solve import initial_state
+from hydrolab.solve.dirichlet import DirichletSolver
+from hydrolab.solve.stepping import BACKWARD_EULER, Operators
 
 M = Material()
 L, CB, DT = 1e-3, 10.0, 10.0
@@ -44,23 +45,23 @@ def one(what: str, n_unknowns: int, solver: str) -> dict:
 
 def _ours(n, solver):
     t0 = time.perf_counter()
-    p = PlateProblem(rectangle(L, L, n, n, "q4"), get("q4"), M,
-                     dirichlet=rollers("left", "right", "bottom") + (Dirichlet("c", "top", CB),))
+    p = Problem(rectangle(L, L, n, n, "q4"), get("q4"), M,
+                dirichlet=rollers("left", "right", "bottom") + (Dirichlet("c", "top", CB),))
     t1 = time.perf_counter()
-    s = assemble_plate(p)
+    s = assemble_system(p)
     t2 = time.perf_counter()
-    b = _Blocks(s)
-    lin = _DirichletSolver(s.n_u + s.n_c, s.fixed(), solver, s.n_u)
+    ops = Operators(s, solver)                                # row blocks and their DirichletSolver
+    lin: DirichletSolver = ops.linear
     y = initial_state(s).y
     t3 = time.perf_counter()
-    y = _theta_step(s, b, lin, 0.0, DT, y, 1.0, 1.0)          # factorization + one step
+    y = BACKWARD_EULER.step(ops, [(0.0, y)], DT, 1)           # factorization + one step
     t4 = time.perf_counter()
-    y = _theta_step(s, b, lin, DT, DT, y, 1.0, 1.0)
+    y = BACKWARD_EULER.step(ops, [(DT, y)], 2 * DT, 2)
     t5 = time.perf_counter()
     for k in range(100):
-        y = _theta_step(s, b, lin, (k + 2) * DT, DT, y, 1.0, 1.0)
+        y = BACKWARD_EULER.step(ops, [((k + 2) * DT, y)], (k + 3) * DT, k + 3)
     t6 = time.perf_counter()
-    fact = next(iter(lin._factors.values()))[0]
+    fact = lin.factors[0]
     return {"unknowns": int(y.size), "cells": n * n, "setup": t1 - t0, "assembly": t2 - t1,
             "factorization": (t4 - t3) - (t5 - t4), "one_step": t5 - t4, "steps_100": t6 - t5,
             "nnz_factors": int(fact.nnz_factors), "solver": fact.kind, "peak_rss_MiB": _peak_mib()}

@@ -8,17 +8,13 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from hydrolab import Material, analytic
-from hydrolab.adaptive import integrate_adaptive
-from hydrolab.boundary import Dirichlet
-from hydrolab.elements.plane import get
-from hydrolab.mesh2d import rectangle
-from hydrolab.plate import PlateProblem, rollers
+from hydrolab import Material
+from hydrolab.fem.elements import get
+from hydrolab.mesh import rectangle
 from hydrolab.post import l2_error, l2_norm
-from hydrolab.post2d import l2_error as l2_error_2d
-from hydrolab.problem import layer
-from hydrolab.timestepping import integrate
-from hydrolab import verify2d
+from hydrolab.problem import Dirichlet, Problem, layer, rollers
+from hydrolab.solve import integrate, integrate_adaptive
+from hydrolab.verify import analytic, errors, plane_case
 
 M = Material()
 L, CB = 1e-3, 10.0
@@ -104,7 +100,7 @@ def layer_1d(quick, best_of):
         for scheme in ("backward-euler", "cn+2be", "bdf2", "adaptive"):
             for k in (tols if scheme == "adaptive" else steps):
                 t, (tt, s) = best_of(lambda: _march(p, scheme, k, cap))
-                err = l2_error(p.mesh, p.element, s.c, _exact_c) / l2_norm(p.mesh, p.element, _exact_c)
+                err = l2_error(p, s.c, _exact_c) / l2_norm(p, _exact_c)
                 rows.append({"setting": f"{el} n={n} {scheme} {'tol' if scheme == 'adaptive' else 'steps'}={k} {cap}",
                              "time": t, "error": err})
     peer = []
@@ -112,10 +108,8 @@ def layer_1d(quick, best_of):
     for n, k in itertools.product((32, 128) if quick else (16, 32, 64, 128, 256, 512),
                                   (300, 3000) if quick else (30, 100, 300, 1000, 3000, 10000)):
         t, c = best_of(lambda: plain_layer(n, k))
-        from hydrolab.mesh import line
-        from hydrolab.elements.line import LINE2
-        mesh = line(L, n, 1)
-        err = l2_error(mesh, LINE2, c, _exact_c) / l2_norm(mesh, LINE2, _exact_c)
+        p = layer(M, L, n, "line2", c_b=CB)                 # the plain code's mesh and element
+        err = l2_error(p, c, _exact_c) / l2_norm(p, _exact_c)
         peer.append({"setting": f"plain line2 n={n} BE steps={k}", "time": t, "error": err})
     return _summary("1D layer, concentration load; relative L2 error of c at t = 0.1 L²/D",
                     rows, peer, "1D layer at error ≤ 3e-4: plain linear BE fixed-step code / hydrolab",
@@ -136,8 +130,8 @@ def _summary(what, rows, peer, target_what, target_ratio):
 
 def _rollers_problem(el, n):
     mesh = rectangle(L, L, n, n, el)
-    return PlateProblem(mesh, get(el), M, dirichlet=rollers("left", "right", "bottom")
-                        + (Dirichlet("c", "top", CB),))
+    return Problem(mesh, get(el), M, dirichlet=rollers("left", "right", "bottom")
+                   + (Dirichlet("c", "top", CB),))
 
 
 def _exact_c_2d(p):
@@ -154,7 +148,7 @@ def rollers_2d(quick, best_of):
         for scheme in ("backward-euler", "bdf2", "adaptive"):
             for k in ((1e-2, 1e-3) if scheme == "adaptive" else steps):
                 t, (tt, s) = best_of(lambda: _march(p, scheme, k, "consistent"))
-                err = l2_error_2d(p, s.c, _exact_c_2d) / l2_error_2d(p, 0 * s.c, _exact_c_2d)
+                err = l2_error(p, s.c, _exact_c_2d) / l2_norm(p, _exact_c_2d)
                 rows.append({"setting": f"{el} {n}x{n} {scheme} {'tol' if scheme == 'adaptive' else 'steps'}={k}",
                              "time": t, "error": err})
     peer = []
@@ -178,7 +172,7 @@ def rollers_2d(quick, best_of):
         ours_order = np.lexsort((p.mesh.nodes[:, 0], p.mesh.nodes[:, 1]))
         c = np.empty(p.mesh.n_nodes)
         c[ours_order] = peer_.c_nodal(y)[order]
-        err = l2_error_2d(p, c, _exact_c_2d) / l2_error_2d(p, 0 * c, _exact_c_2d)
+        err = l2_error(p, c, _exact_c_2d) / l2_norm(p, _exact_c_2d)
         peer.append({"setting": f"scikit-fem q4 {n}x{n} BE steps={k}", "time": t, "error": err})
     return _summary("2D rollers plate on a square; relative L2 error of c at t = 0.1 L²/D",
                     rows, peer, "rollers plate at error ≤ 3e-4: scikit-fem Q4 + BE / hydrolab", 3.0)
@@ -190,9 +184,10 @@ def manufactured_2d(quick, best_of):
     for el, sizes in (("q4", (8, 16) if quick else (8, 16, 32)), ("q9", (4, 8) if quick else (4, 8, 16)),
                       ("t3", (8,) if quick else (8, 16, 32)), ("t6", (4,) if quick else (4, 8, 16))):
         for n in sizes:
-            case = verify2d.manufactured(el, n)
+            case = plane_case(el, n)
             for k in ((10, 40) if quick else (10, 40, 160)):
-                t, (eu, ec) = best_of(lambda: verify2d.mms_errors(case, k, "bdf2"), 1)
+                t, e = best_of(lambda: errors(case, k, "bdf2"), 1)
+                eu, ec = e["u"], e["c"]
                 rows.append({"setting": f"{el} {n}x{n} bdf2 steps={k}", "time": t,
                              "error": max(eu, ec), "error_u": eu, "error_c": ec})
     return _summary("2D manufactured solution; max of the relative L2 errors of u and c at t_end",
