@@ -14,6 +14,7 @@ dependencies:
   - nbconvert
   - nbformat
   - meshio
+  - h5py
   - tqdm
   - ipywidgets
   - voila

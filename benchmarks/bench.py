@@ -14,7 +14,6 @@ import os
 import platform
 import subprocess
 import sys
-import tempfile
 import time
 from pathlib import Path
 
@@ -24,6 +23,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
 from hydrolab import Material                                 # noqa: E402
+from hydrolab.io import write_atomic                          # noqa: E402
 from hydrolab.post import l2_error, l2_norm                   # noqa: E402
 from hydrolab.problem import layer                            # noqa: E402
 from hydrolab.solve import integrate, integrate_adaptive      # noqa: E402
@@ -56,18 +56,11 @@ def machine(quick: bool) -> dict:
 
 
 def write(results: dict, out: Path, quick: bool) -> list[Path]:
-    """JSON and Markdown, each written to a temporary file and renamed."""
-    out.mkdir(parents=True, exist_ok=True)
+    """JSON and Markdown, each written to a temporary file and renamed (never half a file)."""
     stem = "bench_quick" if quick else "bench"
-    paths = []
-    for suffix, text in ((".json", json.dumps(results, indent=1)), (".md", markdown(results))):
-        path = out / f"{stem}{suffix}"
-        fd, tmp = tempfile.mkstemp(dir=out, prefix=f".{stem}.", suffix=suffix)
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-        os.replace(tmp, path)
-        paths.append(path)
-    return paths
+    texts = ((".json", json.dumps(results, indent=1)), (".md", markdown(results)))
+    return [write_atomic(out / f"{stem}{suffix}", lambda tmp, text=text: tmp.write_text(text))
+            for suffix, text in texts]
 
 
 def markdown(r: dict) -> str:

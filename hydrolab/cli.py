@@ -1,20 +1,53 @@
 """``hydrolab run SCENE.toml [--out DIR]``, ``hydrolab reproduce [--out DIR]`` and
-``hydrolab verify [--out DIR]``."""
+``hydrolab verify [--out DIR]``.
+
+Every expected failure is one line on stderr naming the file or key and what to do, with exit
+status 2 for bad usage or input, 1 for a failure while running or writing (a full disk), 130
+after an interrupt (SIGINT) and 143 after SIGTERM; ``--debug`` shows the traceback instead.
+The output folder is checked before any computing, and results are published as one unit
+(see :mod:`hydrolab.io.outputs`): after any of these the previous results are whole.
+"""
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
-from pathlib import Path
+
+from .io.memory import GIB
+
+INPUT_ERRORS = (ValueError, FileNotFoundError, IsADirectoryError, NotADirectoryError,
+                PermissionError, MemoryError)
+
+
+class Terminated(BaseException):
+    """SIGTERM, raised as an exception so that cleanups run."""
+
+
+def _terminate(signum, frame):
+    raise Terminated()
+
+
+def memory_size(text: str) -> float:
+    """Bytes from "8G", "500M", "2.5e9" (binary units)."""
+    units = {"K": 2.0**10, "M": 2.0**20, "G": GIB, "T": 2.0**40}
+    try:
+        value = float(text[:-1]) * units[text[-1].upper()] if text[-1:].upper() in units else float(text)
+    except ValueError:
+        value = -1.0
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"--memory-limit {text!r}: allowed a size > 0 such as 8G")
+    return value
 
 
 def _run(args) -> int:
-    from .io import Scene, run, write_npz, write_xdmf
-    scene = Scene.from_toml(args.scene)
-    result = run(scene, progress=not args.quiet)
-    out = Path(args.out)
-    for path in (write_npz(result, out / f"{scene.name}.npz"),
-                 write_xdmf(result, out / f"{scene.name}.xdmf")):
-        print(f"wrote {path}")
+    from .io import Scene, run, write_results
+    from .io.outputs import ResultsLock, check_output_dir
+    out = check_output_dir(args.out)
+    scene = Scene.from_toml(args.scene, memory_limit=args.memory_limit)
+    with ResultsLock(out, scene.name):
+        result = run(scene, progress=not args.quiet)
+        for path in write_results(result, out):
+            print(f"wrote {path}")
     print(f"{scene.name}: {result.times.size} time levels to t = {result.times[-1]:.4g} s "
           f"in {result.wall_time:.2f} s")
     return 0
@@ -22,6 +55,8 @@ def _run(args) -> int:
 
 def _reproduce(args) -> int:
     from .course.examples import format_summary, reproduce
+    from .io.outputs import check_output_dir
+    check_output_dir(args.out)
     _, rows = reproduce(args.out, progress=not args.quiet)
     print(format_summary(rows))
     print(f"figures and results in {args.out}/")
@@ -30,7 +65,9 @@ def _reproduce(args) -> int:
 
 def _verify(args) -> int:
     from .course.figures import write_verification_figures
+    from .io.outputs import check_output_dir
     from .verify.studies import format_table, table
+    check_output_dir(args.out)
     rows = table()
     print(format_table(rows))
     for path in write_verification_figures(args.out):
@@ -40,15 +77,16 @@ def _verify(args) -> int:
     return 1 if bad else 0
 
 
-def main(argv=None) -> int:
-    import matplotlib
-    matplotlib.use("Agg")            # the command line writes files; notebooks keep theirs
-    parser = argparse.ArgumentParser(prog="hydrolab", description=__doc__.splitlines()[0])
-    sub = parser.add_subparsers(dest="command", required=True)
+def parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="hydrolab", description=__doc__.splitlines()[0])
+    p.add_argument("--debug", action="store_true", help="show tracebacks")
+    sub = p.add_subparsers(dest="command", required=True)
     p_run = sub.add_parser("run", help="run one scene file")
     p_run.add_argument("scene", help="a scene TOML file (see scenes/)")
     p_run.add_argument("--out", default="out", help="output folder (default out/)")
     p_run.add_argument("--quiet", action="store_true", help="no progress bar")
+    p_run.add_argument("--memory-limit", type=memory_size, default=None,
+                       help="refuse scenes estimated to need more (default: the memory available)")
     p_run.set_defaults(func=_run)
     p_rep = sub.add_parser("reproduce", help="run the paper's four examples, write figures")
     p_rep.add_argument("--out", default="out/examples", help="output folder")
@@ -57,12 +95,41 @@ def main(argv=None) -> int:
     p_ver = sub.add_parser("verify", help="the 1D verification table and its figures")
     p_ver.add_argument("--out", default="out", help="folder for the figures (created)")
     p_ver.set_defaults(func=_verify)
-    args = parser.parse_args(argv)
+    return p
+
+
+def main(argv=None) -> int:
+    import matplotlib
+    matplotlib.use("Agg")            # the command line writes files; notebooks keep theirs
+    from .io.outputs import disk_full
+    args = parser().parse_args(argv)
+    previous = signal.signal(signal.SIGTERM, _terminate)
     try:
         return args.func(args)
-    except (ValueError, FileNotFoundError) as err:
+    except KeyboardInterrupt:
+        if args.debug:
+            raise
+        print("hydrolab: interrupted; earlier results are unchanged", file=sys.stderr)
+        return 130
+    except Terminated:
+        if args.debug:
+            raise
+        print("hydrolab: terminated; earlier results are unchanged", file=sys.stderr)
+        return 143
+    except INPUT_ERRORS as err:
+        if args.debug:
+            raise
         print(f"hydrolab: error: {err}", file=sys.stderr)
         return 2
+    except OSError as err:
+        if args.debug:
+            raise
+        hint = ("; free some space (or raise the file-size limit) and run again"
+                if disk_full(err) else "")
+        print(f"hydrolab: error: {err.strerror or err}{hint}", file=sys.stderr)
+        return 1
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

@@ -1,4 +1,5 @@
-"""Running scenes: results files (npz keys, XDMF read back), atomic writes, the CLI."""
+"""Running scenes: results files (npz keys, XDMF + HDF5 read back by meshio), atomic writes,
+the CLI."""
 import meshio
 import numpy as np
 import pytest
@@ -34,11 +35,13 @@ def test_xdmf_reads_back_equal_to_the_result(result, tmp_path, which):
         assert reader.num_steps == r.times.size
         for k in (0, r.times.size // 2, r.times.size - 1):
             t, point_data, _ = reader.read_data(k)
-            assert t == pytest.approx(r.times[k], rel=1e-15)
+            assert t == r.times[k]                                     # written with repr
             assert np.array_equal(point_data["c"], r.c[k])
             u = point_data["u"][:, :r.u[k].reshape(r.nodes.shape[0], -1).shape[1]]
             assert np.array_equal(u, r.u[k].reshape(r.nodes.shape[0], -1))
-    assert [p.name for p in tmp_path.iterdir()] == ["r.xdmf"]
+        assert [b.type for b in cells] == [{"line2": "line", "q4": "quad"}[r.element]]
+        assert np.array_equal(cells[0].data, r.cells)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["r.h5", "r.xdmf"]   # data in HDF5
 
 
 def test_interrupted_write_leaves_nothing(result, tmp_path):
@@ -54,10 +57,11 @@ def test_interrupted_write_leaves_nothing(result, tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
-def test_cli_run_writes_both_files(tmp_path, capsys):
+def test_cli_run_writes_its_files_and_nothing_else(tmp_path, capsys):
     assert cli.main(["run", str(SCENES / "example2_reduced_1d.toml"), "--out", str(tmp_path),
                      "--quiet"]) == 0
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["example2_reduced_1d.npz",
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["example2_reduced_1d.h5",
+                                                         "example2_reduced_1d.npz",
                                                          "example2_reduced_1d.xdmf"]
     assert "41 time levels" in capsys.readouterr().out
 

@@ -14,7 +14,8 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
-from ..io import Result, Scene, run, write_npz, write_xdmf
+from ..io import Result, Scene, run, write_results
+from ..io.outputs import ResultsLock, check_output_dir
 from . import plot
 from .example4 import EX4_TOLERANCE, example4_measured, example4_predictions, within
 from .figures import save
@@ -154,12 +155,11 @@ def format_summary(rows) -> str:
 
 def reproduce(out, progress: bool = True) -> tuple[dict, list]:
     """Run the four examples, write results and figures under ``out``; return results, rows."""
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = check_output_dir(out)
     results = {}
     for name in EXAMPLES:
-        results[name] = run(load(name), progress=progress)
-        write_npz(results[name], out / f"{name}.npz")
-        write_xdmf(results[name], out / f"{name}.xdmf")
+        with ResultsLock(out, name):
+            results[name] = run(load(name), progress=progress)
+            write_results(results[name], out)
     figures(results, out)
     return results, summary(results)

@@ -1,5 +1,5 @@
 """Results of a run: the kept time levels as arrays, written as an ``.npz`` and an XDMF time
-series (ParaView), each atomically (:func:`hydrolab.io.atomic.write_atomic`).
+series with its data in HDF5 (ParaView), published together (:mod:`hydrolab.io.outputs`).
 
 Keys of the ``.npz``: ``times`` (nt,) s; ``nodes`` (n_nodes, dim) m; ``cells`` (n_el, nen);
 ``u`` (nt, n_nodes) or (nt, n_nodes, 2) m; ``c`` (nt, n_nodes) mol/m³; ``probe_names``
@@ -14,7 +14,9 @@ from pathlib import Path
 import numpy as np
 
 from ..fem.elements import ELEMENTS
+from . import xdmf
 from .atomic import write_atomic
+from .outputs import check_name, publish
 
 
 @dataclass(frozen=True)
@@ -40,34 +42,50 @@ class Result:
         return (self.probe_c if field == "c" else self.probe_u)[:, k]
 
 
-def write_npz(result: Result, path) -> Path:
-    """Write the result's arrays (keys in the module docstring) atomically."""
+def _save_npz(result: Result, path: Path) -> None:
     arrays = dict(times=result.times, nodes=result.nodes, cells=result.cells, u=result.u,
                   c=result.c, probe_names=np.array(result.probe_names, dtype=str),
                   probe_points=result.probe_points, probe_u=result.probe_u,
                   probe_c=result.probe_c, scene=np.array(result.scene),
                   element=np.array(result.element))
+    with Path(path).open("wb") as f:
+        np.savez_compressed(f, **arrays)
 
-    def write(tmp: Path):
-        with tmp.open("wb") as f:
-            np.savez_compressed(f, **arrays)
-    return write_atomic(path, write)
+
+def _save_xdmf(result: Result, directory: Path, name: str) -> list[Path]:
+    u = result.u.reshape(result.times.size, result.nodes.shape[0], -1)
+    return xdmf.write(directory, name, result.nodes, result.cells,
+                      ELEMENTS[result.element].meshio, result.times,
+                      {"c": result.c, "u": u})
+
+
+def result_files(result: Result, name: str) -> dict:
+    """The writers of one result, {file name: write(path)}: ``NAME.npz``, and ``NAME.xdmf``
+    with its ``NAME.h5`` (written together, the XML refers to the HDF5 file by name)."""
+    def xdmf_pair(path: Path):
+        _save_xdmf(result, path.parent, name)
+    return {f"{name}.npz": lambda path: _save_npz(result, path),
+            f"{name}.xdmf": xdmf_pair, f"{name}.h5": lambda path: None}
+
+
+def write_results(result: Result, out, name: str | None = None) -> list[Path]:
+    """Publish the result's files into the folder ``out`` as one unit (:func:`publish`):
+    ``NAME.npz``, ``NAME.xdmf`` and ``NAME.h5`` (NAME the scene's name by default)."""
+    name = check_name(name or result.scene)
+    return publish(out, name, result_files(result, name))
+
+
+def write_npz(result: Result, path) -> Path:
+    """Write the result's arrays (keys in the module docstring) to ``path``, atomically."""
+    return write_atomic(path, lambda tmp: _save_npz(result, tmp))
 
 
 def write_xdmf(result: Result, path) -> Path:
-    """Write an XDMF time series (XML data, one file) that ParaView opens, atomically.
-
-    Point data: ``c`` (mol/m³) and ``u`` (m, padded to 3 components for ParaView).
-    """
-    import meshio
-    points = np.pad(result.nodes, ((0, 0), (0, 3 - result.nodes.shape[1])))
-    cells = [(ELEMENTS[result.element].meshio, result.cells)]
-
-    def write(tmp: Path):
-        with meshio.xdmf.TimeSeriesWriter(str(tmp), data_format="XML") as w:
-            w.write_points_cells(points, cells)
-            for k, t in enumerate(result.times):
-                u = result.u[k].reshape(result.nodes.shape[0], -1)
-                w.write_data(float(t), point_data={"c": result.c[k],
-                                                   "u": np.pad(u, ((0, 0), (0, 3 - u.shape[1])))})
-    return write_atomic(path, write)
+    """Write ``path`` (NAME.xdmf) and NAME.h5 beside it as one unit: an XDMF time series
+    with its data in HDF5, which ParaView opens.  Point data: ``c`` (mol/m³) and ``u`` (m,
+    padded to 3 components)."""
+    path = Path(path)
+    name = check_name(path.stem)
+    publish(path.parent, name, {f"{name}.xdmf": lambda p: _save_xdmf(result, p.parent, name),
+                                f"{name}.h5": lambda p: None})
+    return path

@@ -21,7 +21,9 @@ from ..model import Material
 from ..post.probes import locate
 from ..problem import CAPACITIES, Dirichlet, Flux, Problem, Traction, traction
 from ..problem import timefunctions as tf
-from ..solve import SCHEMES
+from ..solve import SCHEMES, make_scheme
+from . import memory
+from .outputs import check_name
 
 _NUM = (int, float)
 
@@ -47,8 +49,8 @@ def _number(table, key, where, low=-math.inf, high=math.inf, strict_low=False, d
     ok = ok and (v > low if strict_low else v >= low) and v <= high
     if not ok:
         lo = ">" if strict_low else ">="
-        _fail(f"{where}.{key}", f"{v!r} is out of range: allowed a number {lo} {low}"
-              + (f" and <= {high}" if high < math.inf else ""))
+        bounds = (f" {lo} {low}" if low > -math.inf else "") + (f" and <= {high}" if high < math.inf else "")
+        _fail(f"{where}.{key}", f"{v!r} is out of range: allowed a finite number{bounds}")
     return float(v)
 
 
@@ -102,6 +104,7 @@ class Scene:
 
     data: dict
     source: str = "<dict>"
+    memory_limit: float | None = None
     problem: object = field(init=False, repr=False, default=None)
 
     TOP = ({"name", "geometry", "material", "time"},
@@ -109,15 +112,32 @@ class Scene:
 
     def __post_init__(self):
         _check_keys(self.data, self.source, *self.TOP)
+        try:
+            check_name(self.data["name"], "name")
+        except ValueError as err:
+            _fail(self.source, str(err))
+        self.output()
+        memory.check(self.data, self.source, self.memory_limit)   # before anything is built
         object.__setattr__(self, "problem", _build_problem(self.data, self.source))
-        self.times(), self.probes(), self.output()          # validate the rest now
+        self.times(), self.probes()                           # validate the rest now
+        try:
+            make_scheme(self.integrator_options()["scheme"], self.integrator_options().get("theta"))
+        except ValueError as err:
+            _fail(f"{self.source}: time", str(err))
 
     @classmethod
-    def from_toml(cls, path) -> "Scene":
-        """Read and validate a scene file (TOML)."""
+    def from_toml(cls, path, memory_limit: float | None = None) -> "Scene":
+        """Read and validate a scene file (TOML); ``memory_limit`` (bytes) as in
+        :func:`hydrolab.io.memory.check`."""
         path = Path(path)
+        if path.is_dir():
+            raise ValueError(f"{path}: is a folder; allowed a scene file (TOML)")
         with path.open("rb") as f:
-            return cls(tomllib.load(f), str(path))
+            try:
+                data = tomllib.load(f)
+            except tomllib.TOMLDecodeError as err:
+                raise ValueError(f"{path}: not valid TOML: {err}") from None
+        return cls(data, str(path), memory_limit)
 
     @property
     def name(self) -> str:
@@ -163,6 +183,8 @@ class Scene:
             point = [_number(p, "x", where)] + ([_number(p, "y", where)] if "y" in p else [])
             if len(point) != self.problem.mesh.dim:
                 _fail(where, f"{len(point)} coordinate(s) given, allowed {self.problem.mesh.dim}")
+            if str(p["name"]) in out:
+                _fail(where, f"name {p['name']!r} is given to two probes; allowed one name a probe")
             out[str(p["name"])] = np.array(point)
         if out:
             _locate_all(self.problem, np.array(list(out.values())), self.source)

@@ -4,6 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..fem.elements import ELEMENTS, by_meshio
+from .checks import check_cells
 from .mesh import Mesh
 
 _AREA_CELLS = ("quad", "quad9", "triangle", "triangle6")
@@ -17,10 +18,11 @@ def from_meshio(source) -> Mesh:
     coordinates beyond x, y are dropped; cells are turned counter-clockwise if needed.
     """
     import meshio
-    m = source if isinstance(source, meshio.Mesh) else meshio.read(source)
+    name = "mesh" if isinstance(source, meshio.Mesh) else str(source)
+    m = source if isinstance(source, meshio.Mesh) else _read(meshio, source)
     kinds = [b.type for b in m.cells if b.type in _AREA_CELLS]
     if len(set(kinds)) != 1:
-        raise ValueError(f"cells: 2D cell types {sorted(set(kinds))} found; allowed exactly one "
+        raise ValueError(f"{name}: 2D cell types {sorted(set(kinds))} found; allowed exactly one "
                          f"of {sorted(_AREA_CELLS)}")
     element = by_meshio(kinds[0])
     cells = np.concatenate([b.data for b in m.cells if b.type == kinds[0]]).astype(int)
@@ -28,7 +30,20 @@ def from_meshio(source) -> Mesh:
     cells = counter_clockwise(nodes, cells, element.reverse)
     facets, regions = _named_sets(m, kinds[0], ELEMENTS[element.facet].meshio)
     boundaries = {k: np.unique(v) for k, v in facets.items()}
-    return Mesh(nodes, cells, boundaries, facets, element.name, regions)
+    mesh = Mesh(nodes, cells, boundaries, facets, element.name, regions)
+    check_cells(mesh, element, name)
+    return mesh
+
+
+def _read(meshio, path):
+    """meshio.read, with a missing file named as such and any failure naming the file."""
+    from pathlib import Path
+    if not Path(path).is_file():
+        raise FileNotFoundError(f"{path}: no such mesh file")
+    try:
+        return meshio.read(path)
+    except Exception as err:                   # meshio raises many kinds on a broken file
+        raise ValueError(f"{path}: cannot be read as a mesh ({type(err).__name__}: {err})") from None
 
 
 def _named_sets(m, cell_type: str, facet_type: str) -> tuple[dict, dict]:

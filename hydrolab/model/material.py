@@ -15,6 +15,9 @@ from dataclasses import dataclass
 CONVENTIONS = {"swelling": -1.0, "printed": +1.0}
 
 GAS_CONSTANT = 8.314  # J/(mol K), Table 1
+#: a storage at or below this is refused: the bound itself is ill posed (round-off makes it
+#: 1e-16 rather than 0)
+STORAGE_TOLERANCE = 1e-9
 
 
 def _require(name: str, value: float, ok: bool, allowed: str) -> None:
@@ -128,9 +131,9 @@ class Material:
         Raises
         ------
         ValueError
-            If the storage S = 1 − χ RT c0/modulus is not positive.
+            If the storage S = 1 − χ RT c0/modulus is not above :data:`STORAGE_TOLERANCE`.
         """
-        if self.storage(modulus) <= 0.0:
+        if self.storage(modulus) <= STORAGE_TOLERANCE:
             raise ValueError(
                 f"ill-posed: convention='{self.convention}' needs RT*c0 < modulus of the scene "
                 f"({scene}); RT*c0 = {self.RTc0:.6g} Pa, modulus = {modulus:.6g} Pa. "

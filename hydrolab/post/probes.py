@@ -55,9 +55,20 @@ def locate(mesh: Mesh, element: Element, points, candidates: int = 8):
     return near[rows, first], ref[rows, first]
 
 
+def weights(mesh: Mesh, element: Element, points):
+    """Located once, used at every step: the cells' node indices (n_p, nen) and the shape
+    function values (n_p, nen) at points (n_p, dim) (or x (n_p,) in 1D)."""
+    cells, ref = locate(mesh, element, points)
+    return mesh.cells[cells], element.shape(ref)
+
+
+def evaluate(located, values: np.ndarray) -> np.ndarray:
+    """Values of a nodal field (n_nodes, ...) at the points ``located`` by :func:`weights`."""
+    nodes, n = located
+    return np.einsum("pa,pa...->p...", n, np.asarray(values)[nodes])
+
+
 def interpolate(mesh: Mesh, element: Element, values: np.ndarray, points) -> np.ndarray:
     """Values of a nodal field (n_nodes, ...) at points (n_p, dim) (or x (n_p,) in 1D),
     with the element's shape functions (not the nearest node); returns (n_p, ...)."""
-    cells, ref = locate(mesh, element, points)
-    n = element.shape(ref)                                               # (n_p, nen)
-    return np.einsum("pa,pa...->p...", n, np.asarray(values)[mesh.cells[cells]])
+    return evaluate(weights(mesh, element, points), values)

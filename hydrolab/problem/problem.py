@@ -11,10 +11,11 @@ import numpy as np
 from ..fem.elements import Element
 from ..fem.geometry import geometry
 from ..mesh import Mesh
+from ..mesh.checks import check_cells
 from ..model import Material, case_for
 from .conditions import COMPONENT, DirichletDofs, dof_map
 from .system import assemble_blocks
-from .timefunctions import Field
+from .timefunctions import Field, bounds
 from .wellposed import check_well_posed
 
 InitialC = Union[float, dict, Callable[[np.ndarray], np.ndarray]]
@@ -69,6 +70,7 @@ class Problem:
         DirichletDofs(self.dirichlet, self.mesh.boundaries, self.mesh.nodes,   # two values on
                       dof_map(self.mesh.dim, self.mesh.n_nodes))               # one dof: refuse
         self._check_rigid_motion()
+        self._check_physical()
         check_well_posed(self)
 
     @property
@@ -97,6 +99,7 @@ class Problem:
         if el.dim != dim or mesh.cells.shape[1] != el.nen:
             raise ValueError(f"element = {el.name!r} ({el.dim}D, {el.nen} nodes) does not fit "
                              f"the mesh's {dim}D cells of {mesh.cells.shape[1]} nodes")
+        check_cells(mesh, el)
         fields = ("u", "c") if dim == 1 else ("ux", "uy", "c")
         for d in self.dirichlet:
             if d.field not in fields:
@@ -111,6 +114,42 @@ class Problem:
             if len(tr.components()) != dim:
                 raise ValueError(f"traction on {tr.boundary!r}: {len(tr.components())} "
                                  f"component(s) given, allowed {dim}")
+
+    def _check_physical(self) -> None:
+        """Refuse volume loads that are not :class:`Field`, a total concentration c0 + c
+        below zero prescribed or given initially, and a traction and a displacement on the
+        same component of the same boundary (each names both parties)."""
+        for name in ("body_force", "source"):
+            value = getattr(self, name)
+            if value is not None and not isinstance(value, Field):
+                raise ValueError(f"{name} = {value!r} is out of range: allowed None or a "
+                                 "Field(fn) with fn(points, t)")
+        c0 = self.material.c0
+        for k, d in enumerate(self.dirichlet):
+            low = bounds(d.value)
+            if d.field == "c" and low is not None and low[0] < -c0:
+                raise ValueError(f"dirichlet[{k}] (c on {d.boundary!r}) prescribes c = {low[0]:.6g} "
+                                 f"mol/m³, so c0 + c = {low[0] + c0:.6g} < 0 (c0 = {c0:.6g}); "
+                                 "allowed c >= -c0")
+        initial = self.initial_c.values() if isinstance(self.initial_c, dict) else (
+            [] if callable(self.initial_c) else [self.initial_c])
+        for v in initial:
+            if float(v) < -c0:
+                raise ValueError(f"initial_c = {float(v):.6g} mol/m³ is out of range: allowed "
+                                 f">= -c0 = {-c0:.6g} (c0 + c is the total concentration)")
+        self._check_traction_against_displacement()
+
+    def _check_traction_against_displacement(self) -> None:
+        names = ("x", "y")
+        for i, tr in enumerate(self.tractions):
+            for comp, value in enumerate(tr.components()):
+                if bounds(value) == (0.0, 0.0):
+                    continue                           # a zero traction is no load
+                for j, d in enumerate(self.dirichlet):
+                    if d.field != "c" and COMPONENT[d.field] == comp and d.boundary == tr.boundary:
+                        raise ValueError(f"traction[{i}] (t_{names[comp]} on {tr.boundary!r}) and "
+                                         f"dirichlet[{j}] ({d.field} on {d.boundary!r}) act on the "
+                                         "same component of the same boundary; allowed one of them")
 
     def rigid_motions(self) -> np.ndarray:
         """The rigid motions of the mesh sampled at its nodes, (n_modes, n_nodes, dim): the

@@ -35,7 +35,8 @@ class TimeFunction:
 
 
 def _finite(name: str, value) -> float:
-    if not np.isfinite(value):
+    ok = isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool)
+    if not (ok and np.isfinite(value)):
         raise ValueError(f"{name} = {value!r} is out of range: allowed a finite number")
     return float(value)
 
@@ -82,8 +83,10 @@ def table(times, values) -> TimeFunction:
     if t.ndim != 1 or t.shape != v.shape or t.size < 1:
         raise ValueError(f"times, values: shapes {t.shape}, {v.shape} out of range: allowed two "
                          "1D arrays of the same length >= 1")
-    if np.any(np.diff(t) <= 0) or not np.all(np.isfinite(t)) or not np.all(np.isfinite(v)):
+    if np.any(np.diff(t) <= 0) or not np.all(np.isfinite(t)):
         raise ValueError(f"times = {t.tolist()} out of range: allowed finite, strictly increasing")
+    if not np.all(np.isfinite(v)):
+        raise ValueError(f"values = {v.tolist()} out of range: allowed finite numbers")
     return TimeFunction(tuple(t), tuple(v))
 
 
@@ -94,13 +97,44 @@ class Field:
 
     fn: object
 
+    def __post_init__(self):
+        if not callable(self.fn):
+            raise ValueError(f"Field: fn = {self.fn!r} is out of range: allowed a function "
+                             "fn(points, t) of points (n, dim) in m and t in s")
+
     def at(self, points: np.ndarray, t: float) -> np.ndarray:
         return np.broadcast_to(np.asarray(self.fn(points, t), dtype=float), points.shape[:1])
 
 
+@dataclass(frozen=True)
+class FunctionOfTime:
+    """A plain function of t (s) returning a number: data that depend on time only."""
+
+    fn: object
+
+    def __call__(self, t: float) -> float:
+        return _finite(f"value at t = {t:.6g} s", self.fn(t))
+
+
 def as_time_function(value):
-    """Numbers become :func:`constant`; time functions and :class:`Field` pass through."""
-    return value if isinstance(value, (TimeFunction, Field)) else constant(value)
+    """Numbers become :func:`constant`; time functions and :class:`Field` pass through; a
+    plain callable is a function of t alone (:class:`FunctionOfTime`); anything else is
+    refused, naming it."""
+    if isinstance(value, (TimeFunction, Field, FunctionOfTime)):
+        return value
+    if callable(value):
+        return FunctionOfTime(value)
+    if not isinstance(value, (int, float, np.integer, np.floating)) or isinstance(value, bool):
+        raise ValueError(f"value = {value!r} is out of range: allowed a number, a time function "
+                         "(constant, ramp, step, staircase, table), a Field or a function of t")
+    return constant(value)
+
+
+def bounds(value) -> tuple[float, float] | None:
+    """(min, max) a time function takes (None for fields and plain functions of t)."""
+    if isinstance(value, TimeFunction):
+        return min(value.values), max(value.values)
+    return None
 
 
 def evaluate(value, points: np.ndarray, t: float) -> np.ndarray:
