@@ -7,7 +7,7 @@ BASE   := $(VENV)/.installed-base
 COURSE := $(VENV)/.installed-course
 FULL   := $(VENV)/.installed-test
 
-.PHONY: demo test fast mutate bench derive notebooks lab clean
+.PHONY: demo test fast mutate bench derive notebooks lab student book clean
 
 # one virtual environment, filled as far as the target needs: the package alone (demo), the
 # course (lab), everything the test suite runs (test, bench, mutate)
@@ -33,7 +33,8 @@ test: $(FULL)             ## unit tests, doctests and every notebook under nbval
 	$(PY) -m pytest -q
 
 fast: $(FULL)             ## the fast suite: unit tests and doctests, no notebooks
-	$(PY) -m pytest -q hydrolab tests --ignore=tests/test_browser.py --ignore=tests/test_bench.py
+	$(PY) -m pytest -q hydrolab tests --ignore=tests/test_browser.py --ignore=tests/test_bench.py \
+	  --ignore=tests/test_exercises.py --ignore=tests/test_book.py
 
 mutate: $(FULL)           ## break the physics on purpose: every mutation must fail the fast suite
 	$(PY) tests/mutation/mutate.py
@@ -43,6 +44,12 @@ bench: $(FULL)            ## speed against error, scaling to 1e6 unknowns (about
 
 lab: $(COURSE)            ## the course in JupyterLab
 	$(VENV)/bin/jupyter lab notebooks/
+
+student: $(FULL)          ## the course's student version (nbgrader: solutions and hidden tests removed)
+	$(PY) tests/grading.py --student out/student
+
+book: $(FULL)             ## the course book from the executed notebooks (out/book/index.html; offline)
+	$(PY) book/build.py out/book
 
 derive: $(COURSE)         ## regenerate the generated modules from the sympy derivations
 	$(PY) -m hydrolab.derive

@@ -26,10 +26,11 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent.parent
 COPY = ("hydrolab", "tests", "scenes", "pyproject.toml")
-#: the fast suite: everything ``make test`` runs except the notebooks, the browser and the
-#: benchmark smoke run (none of which is a physics check of its own)
+#: the fast suite: everything ``make test`` runs except the notebooks, the browser tests, the
+#: benchmark smoke run and the exercises run by nbgrader (none a physics check of its own)
 FAST = ("hydrolab", "tests")
-SKIP = ("tests/test_browser.py", "tests/test_bench.py", "tests/mutation")
+SKIP = ("tests/test_browser.py", "tests/test_book.py", "tests/test_bench.py", "tests/test_exercises.py",
+        "tests/mutation")
 
 
 @dataclass(frozen=True)
