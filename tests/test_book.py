@@ -1,0 +1,141 @@
+"""The course book (``make book``) in a real headless browser, offline: every page loads
+without console errors or requests off this machine, math renders, search finds a term,
+internal links resolve, and every figure of the notebooks is on its page.
+
+Needs Debian's Chromium (``.ci/run`` installs it), playwright and the book extra.
+"""
+import functools
+import http.server
+import json
+import re
+import shutil
+import sys
+import threading
+from html.parser import HTMLParser
+from pathlib import Path
+from urllib.parse import unquote, urlparse
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+FLAGS = ["--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-background-networking",
+         "--disable-component-update", "--disable-sync"]
+
+
+@pytest.fixture(scope="module")
+def book(tmp_path_factory):
+    pytest.importorskip("myst_nb", reason="pip install 'hydrolab[book]'")
+    sys.path.insert(0, str(ROOT / "book"))
+    from build import build
+    return build(tmp_path_factory.mktemp("book") / "html").parent
+
+
+@pytest.fixture(scope="module")
+def site(book):
+    class Quiet(http.server.SimpleHTTPRequestHandler):
+        def log_message(self, *args):
+            pass
+    handler = functools.partial(Quiet, directory=str(book))
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    yield f"http://127.0.0.1:{server.server_address[1]}/"
+    server.shutdown()
+
+
+@pytest.fixture(scope="module")
+def browser():
+    if CHROMIUM is None:
+        pytest.skip("no Chromium: install Debian's browser with `apt-get install chromium`")
+    pytest.importorskip("playwright", reason="pip install playwright (the web extra)")
+    from playwright.sync_api import sync_playwright
+    with sync_playwright() as p:
+        b = p.chromium.launch(executable_path=CHROMIUM, headless=True, args=FLAGS)
+        yield b
+        b.close()
+
+
+def visit(browser, url: str, ready: str | None = None):
+    """Open ``url``; returns (page, console errors, requests that left 127.0.0.1)."""
+    page = browser.new_page()
+    errors, outside = [], []
+    page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    page.on("request", lambda r: outside.append(r.url)
+            if urlparse(r.url).hostname not in (None, "127.0.0.1") and
+            not r.url.startswith("data:") else None)
+    page.route(re.compile(r"^https?://(?!127\.0\.0\.1)"), lambda route: route.abort())
+    page.goto(url, wait_until="load", timeout=120_000)
+    if ready:
+        page.wait_for_selector(ready, state="attached", timeout=60_000)
+    page.wait_for_load_state("networkidle", timeout=60_000)
+    return page, errors, outside
+
+
+@pytest.mark.parametrize("name", ["index"] + [p.stem for p in NOTEBOOKS])
+def test_every_page_loads_offline_without_console_errors(browser, site, name):
+    page, errors, outside = visit(browser, f"{site}{name}.html")
+    assert not errors, errors
+    assert not outside, f"requests off this machine: {outside}"
+    assert page.locator("nav.bd-links a").count() >= len(NOTEBOOKS)     # the table of contents
+    page.close()
+
+
+def test_math_renders(browser, site):
+    page, errors, _ = visit(browser, f"{site}04_fe_1d.html", ready="mjx-container")
+    spans = page.locator(".math").count()               # the math Sphinx wrote, inline and display
+    assert spans > 20 and page.locator("mjx-container").count() >= spans
+    assert page.locator("mjx-merror").count() == 0 and not errors
+    page.close()
+
+
+def test_search_finds_a_term(browser, site):
+    page, errors, _ = visit(browser, f"{site}search.html?q=Crank", ready="#search-results li")
+    hits = page.locator("#search-results li a").all_inner_texts()
+    assert any("11" in h or "stability" in h.lower() for h in hits), hits
+    assert not errors
+    page.close()
+
+
+class _Links(HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.links, self.images = [], []
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if tag == "a" and a.get("href"):
+            self.links.append(a["href"])
+        if tag == "img" and a.get("src"):
+            self.images.append(a["src"])
+
+
+def _parse(path: Path) -> _Links:
+    p = _Links()
+    p.feed(path.read_text(encoding="utf-8"))
+    return p
+
+
+def test_no_broken_internal_link(book):
+    broken = []
+    for page in book.glob("*.html"):
+        for href in _parse(page).links:
+            target = urlparse(href)
+            if target.scheme or href.startswith(("#", "mailto:")):
+                continue
+            path = (page.parent / unquote(target.path)).resolve()
+            if not path.exists():
+                broken.append(f"{page.name} -> {href}")
+    assert not broken, broken
+
+
+@pytest.mark.parametrize("notebook", NOTEBOOKS, ids=lambda p: p.stem)
+def test_every_figure_is_on_its_page(book, notebook):
+    cells = json.loads(notebook.read_text())["cells"]
+    figures = sum("image/png" in o.get("data", {}) for c in cells for o in c.get("outputs", []))
+    images = [src for src in _parse(book / f"{notebook.stem}.html").images
+              if "_images/" in src]
+    assert len(images) >= figures
+    for src in images:
+        assert (book / unquote(src)).stat().st_size > 1000, src
