@@ -95,8 +95,8 @@ def draw(fig, axes, s: Settings) -> dict:
         axes["c"].plot(one["x"] * 1e3, one["c"][k] + s.c0, label=f"t = {one['times'][k]:.3g} s")
     axes["c"].set(xlabel="x from the mid-plane (mm)", ylabel="c (mol/m³)", title="1D layer")
     axes["c"].legend(fontsize=7)
-    plot.histories(axes["u"], np.maximum(one["times"], one["times"][1]), {"top": one["u"][:, -1] * 1e6},
-                   "u at the surface (µm)")
+    plot.histories(axes["u"], one["times"], {"top": one["u"][:, -1] * 1e6},   # t = 0 at 0
+                   "u at the surface (µm)", logx=False)
     _deformed_layer(axes["layer"], one)
     plot.outline(axes["plate"], two["nodes"], two["cells"], two["u"], 1.0, edgecolor="C0")
     plot.outline(axes["plate"], two["nodes"], two["cells"], edgecolor="0.3", linestyle=":",

@@ -1,8 +1,8 @@
 """Adaptive time stepping: variable-step BDF2 with a local error estimate.
 
 The estimate compares the BDF2 solution with the quadratic extrapolation of the last three
-states; for constant steps y_{n+1} − y^P ≈ −(11/9) h³ y''' while the BDF2 local error is
-−(2/9) h³ y''', so LTE ≈ (2/11)(y_{n+1} − y^P) (Hairer, Nørsett & Wanner, *Solving ODEs I*,
+states; for constant steps y_{n+1} − y^P ≈ (11/9) h³ y''' while the BDF2 local error is
+y_{n+1} − y(t_{n+1}) ≈ (2/9) h³ y''', so LTE ≈ (2/11)(y_{n+1} − y^P) (Hairer, Nørsett & Wanner, *Solving ODEs I*,
 §III.7, for predictor–corrector estimates).  Step sizes are kept on a ladder
 Δt0·2^(k/2), so that with the step ratio also on the ladder the factorizations repeat and are
 reused; the last step is cut to land on t_end.  The first two steps are backward Euler.
