@@ -77,3 +77,41 @@ def test_layer_callback_follows_the_exact_series(values):
              + a0 / 9 * (1 + 9 * lam0 * dt) ** -5)
     dev = np.abs(one["u"][5:, -1] - u[-1, 5:]) / abs(u_ss)
     assert dev.max() <= bound
+
+
+@pytest.mark.parametrize("scheme", ["crank-nicolson", "bdf2"])
+@pytest.mark.parametrize("capacity", ["consistent", "lumped"])
+def test_the_scheme_and_capacity_sliders_reach_the_run(scheme, capacity):
+    from hydrolab.problem import layer
+    from hydrolab.solve import integrate
+    s = ia.settings(scheme=scheme, capacity=capacity, n=6, dt=4000.0)
+    m = Material(E=s.E, nu=s.nu, D=s.D, c0=s.c0, convention=s.convention)
+    direct = [st.c for _, st in integrate(layer(m, ia.THICKNESS / 2, s.n, "line2", c_b=s.c_b),
+                                          s.times(), scheme, capacity=capacity)]
+    assert np.array_equal(ia.layer_run(s)["c"], np.array(direct))
+
+
+def test_crank_nicolson_flips_where_backward_euler_decays():
+    """At the default step the highest mode of the layer has z = λ_max Δt ≫ 2, where CN's
+    factor (1 − z/2)/(1 + z/2) is negative and BE's 1/(1 + z) positive: next to the loaded
+    surface CN's deviation from the exact series changes sign every step, BE's never."""
+    flips = {}
+    for scheme in ("crank-nicolson", "backward-euler"):
+        s = ia.settings(scheme=scheme)
+        one = ia.layer_run(s)
+        dev = one["c"][1:12, -2] - ia.exact_layer(s, one["x"], one["times"][1:12])[-2]
+        flips[scheme] = int(np.sum(np.sign(dev[1:]) != np.sign(dev[:-1])))
+    assert flips == {"crank-nicolson": 10, "backward-euler": 0}
+
+
+def test_the_exact_series_is_drawn_beside_each_profile(figure):
+    fig, axes = figure
+    s = ia.settings(scheme="bdf2", capacity="consistent")
+    ia.draw(fig, axes, s)
+    dashed = [ln for ln in axes["c"].lines if ln.get_linestyle() == "--"]
+    solid = [ln for ln in axes["c"].lines if ln.get_linestyle() == "-"]
+    assert len(dashed) == len(solid) >= 3
+    one = ia.layer_run(s)
+    m = Material(E=s.E, nu=s.nu, D=s.D, c0=s.c0, convention=s.convention)
+    late = analytic.concentration_load(one["x"], one["times"][-1:], m, ia.THICKNESS / 2, s.c_b)[0]
+    assert np.allclose(dashed[-1].get_ydata(), late[:, 0] + s.c0, rtol=0, atol=1e-9)

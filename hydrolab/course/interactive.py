@@ -18,6 +18,7 @@ from ..mesh import rectangle
 from ..model import Material
 from ..problem import Dirichlet, Problem, layer
 from ..solve import integrate
+from ..verify import analytic
 
 MAX_STEPS = 400
 
@@ -25,7 +26,8 @@ MAX_STEPS = 400
 @dataclass(frozen=True)
 class Settings:
     """Slider values (SI): material, convention, boundary concentration c_b (mol/m³),
-    time step dt (s), mesh size n (elements through the thickness), end time (s)."""
+    time step dt (s), mesh size n (elements through the thickness), end time (s), the time
+    scheme and the capacity of the 1D layer."""
 
     E: float = 1.08e6
     nu: float = 0.1
@@ -36,6 +38,8 @@ class Settings:
     dt: float = 2000.0
     n: int = 8
     t_end: float = 1e5
+    scheme: str = "backward-euler"
+    capacity: str = "lumped"
 
     def times(self) -> np.ndarray:
         n_steps = int(min(MAX_STEPS, max(2, np.ceil(self.t_end / self.dt))))
@@ -50,7 +54,7 @@ def layer_run(s: Settings) -> dict:
     """The half thickness (2 mm) as a 1D layer under c_b: x (n,), times (nt,), c (nt, n), u (nt, n)."""
     m = Material(E=s.E, nu=s.nu, D=s.D, c0=s.c0, convention=s.convention)
     p = layer(m, THICKNESS / 2, s.n, "line2", c_b=s.c_b)
-    t, states = s.times(), list(integrate(p, s.times(), "backward-euler", capacity="lumped"))
+    t, states = s.times(), list(integrate(p, s.times(), s.scheme, capacity=s.capacity))
     return {"x": p.mesh.nodes[:, 0], "times": t, "c": np.array([st.c for _, st in states]),
             "u": np.array([st.u for _, st in states])}
 
@@ -66,6 +70,13 @@ def plate_run(s: Settings) -> dict:
     times = s.times()[:: max(1, s.times().size // 40)]
     *_, (t, st) = integrate(p, np.unique(np.r_[times, s.t_end]), "backward-euler", capacity="lumped")
     return {"nodes": mesh.nodes, "cells": mesh.cells, "t": t, "u": st.u, "c": st.c}
+
+
+def exact_layer(s: Settings, x: np.ndarray, times: np.ndarray) -> np.ndarray:
+    """The exact series of the slider's layer (:func:`analytic.concentration_load`):
+    c (n_x, nt) mol/m³ at ``x`` (m) and ``times`` (s)."""
+    m = Material(E=s.E, nu=s.nu, D=s.D, c0=s.c0, convention=s.convention)
+    return analytic.concentration_load(x, times, m, THICKNESS / 2, s.c_b)[0]
 
 
 def make_figure():
@@ -91,9 +102,15 @@ def draw(fig, axes, s: Settings) -> dict:
         fig.canvas.draw_idle()
         return {"seconds": time.perf_counter() - start, "message": str(err), "u_top": np.nan}
     picks = np.unique(np.searchsorted(one["times"], s.t_end * np.array([0.01, 0.05, 0.2, 1.0])))
-    for k in picks:
-        axes["c"].plot(one["x"] * 1e3, one["c"][k] + s.c0, label=f"t = {one['times'][k]:.3g} s")
-    axes["c"].set(xlabel="x from the mid-plane (mm)", ylabel="c (mol/m³)", title="1D layer")
+    exact = exact_layer(s, one["x"], one["times"][picks])
+    for j, k in enumerate(picks):
+        line, = axes["c"].plot(one["x"] * 1e3, one["c"][k] + s.c0,
+                               label=f"t = {one['times'][k]:.3g} s")
+        axes["c"].plot(one["x"] * 1e3, exact[:, j] + s.c0, ls="--", lw=0.8,
+                       color=line.get_color())
+    axes["c"].set(xlabel="x from the mid-plane (mm)", ylabel="c (mol/m³)",
+                  title=f"1D layer, {s.scheme}, {s.capacity} (dashed: exact series)")
+    axes["c"].title.set_fontsize(8)
     axes["c"].legend(fontsize=7)
     plot.histories(axes["u"], one["times"], {"top": one["u"][:, -1] * 1e6},   # t = 0 at 0
                    "u at the surface (µm)", logx=False)
