@@ -83,14 +83,18 @@ def make_figure():
     """The figure the callbacks draw into: c(x, t), u(L, t), the deformed plate."""
     import matplotlib.pyplot as plt
     fig = plt.figure(figsize=(9, 5.2))
-    grid = fig.add_gridspec(2, 3, height_ratios=[1, 0.9], width_ratios=[1, 1, 0.35])
+    # fixed margins: a tight layout per move would cost more than the solve
+    grid = fig.add_gridspec(2, 3, height_ratios=[1, 0.9], width_ratios=[1, 1, 0.35],
+                            left=0.08, right=0.98, bottom=0.07, top=0.94, wspace=0.35,
+                            hspace=0.38)
     return fig, {"c": fig.add_subplot(grid[0, 0]), "u": fig.add_subplot(grid[0, 1]),
                  "layer": fig.add_subplot(grid[0, 2]), "plate": fig.add_subplot(grid[1, :])}
 
 
 def draw(fig, axes, s: Settings) -> dict:
-    """Solve (cached) and redraw; returns {"seconds", "message", "u_top"} (message: why the
-    settings were refused, else "")."""
+    """Solve (cached) and redraw the artists; returns {"seconds", "message", "u_top"}
+    (message: why the settings were refused, else "").  The caller shows the figure
+    (``plt.show()`` inline, ``fig.canvas.draw_idle()`` with an interactive backend)."""
     from . import plot
     start = time.perf_counter()
     for ax in axes.values():
@@ -99,7 +103,6 @@ def draw(fig, axes, s: Settings) -> dict:
         one, two = layer_run(s), plate_run(s)
     except ValueError as err:
         axes["c"].text(0.02, 0.5, str(err), wrap=True, fontsize=8, transform=axes["c"].transAxes)
-        fig.canvas.draw_idle()
         return {"seconds": time.perf_counter() - start, "message": str(err), "u_top": np.nan}
     picks = np.unique(np.searchsorted(one["times"], s.t_end * np.array([0.01, 0.05, 0.2, 1.0])))
     exact = exact_layer(s, one["x"], one["times"][picks])
@@ -119,8 +122,6 @@ def draw(fig, axes, s: Settings) -> dict:
     plot.outline(axes["plate"], two["nodes"], two["cells"], edgecolor="0.3", linestyle=":",
                  boundary_only=True, linewidth=0.9)
     axes["plate"].set_title(f"plate at t = {two['t']:.3g} s (true scale)", fontsize=9)
-    fig.tight_layout()
-    fig.canvas.draw_idle()
     return {"seconds": time.perf_counter() - start, "message": "", "u_top": float(one["u"][-1, -1])}
 
 
