@@ -114,7 +114,7 @@ def draw(fig, axes, s: Settings) -> dict:
     axes["c"].set(xlabel="x from the mid-plane (mm)", ylabel="c (mol/m³)",
                   title=f"1D layer, {s.scheme}, {s.capacity} (dashed: exact series)")
     axes["c"].title.set_fontsize(8)
-    axes["c"].legend(fontsize=7)
+    axes["c"].legend(fontsize=8)
     plot.histories(axes["u"], one["times"], {"top": one["u"][:, -1] * 1e6},   # t = 0 at 0
                    "u at the surface (µm)", logx=False)
     _deformed_layer(axes["layer"], one)

@@ -11,7 +11,7 @@ def profiles(ax, x, numeric, exact, times, label="c (mol/m³)"):
         ax.plot(x * 1e3, numeric[:, k], "o", ms=3, color=line.get_color(), label=f"t = {t:.3g} s")
     ax.set_xlabel("x (mm)")
     ax.set_ylabel(label)
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=8)
     return ax
 
 
@@ -21,7 +21,7 @@ def convergence(ax, sizes, errors, rate, label, xlabel="h (m)"):
     ax.set_xlabel(xlabel)
     ax.set_ylabel("relative L2 error")
     ax.grid(True, which="both", lw=0.3)
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=8)
     return ax
 
 
@@ -76,5 +76,5 @@ def histories(ax, times, series: dict, ylabel, logx=True):
     ax.set_xlabel("t (s)")
     ax.set_ylabel(ylabel)
     ax.grid(True, lw=0.3)
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=8)
     return ax

@@ -63,5 +63,5 @@ def draw(ax, terms: int, storage: float, d: float, length: float) -> dict:
         ax.plot(p["x"][::10] * 1e3, p["c_exact"][::10, k], "o", ms=3, color=line.get_color())
     ax.set(xlabel="x (mm)", ylabel="c / c_b", ylim=(-0.3, 1.3),
            title=f"{terms} term(s), S = {storage:.3f}: lines the cut series, dots converged")
-    ax.legend(fontsize=7, loc="upper left")
+    ax.legend(fontsize=8, loc="upper left")
     return p

@@ -58,5 +58,5 @@ def draw(ax, ratio: float, theta: float = 1.0, capacity: str = "consistent") -> 
                  f"{capacity}: undershoot {100 * r['undershoot']:.2g} %, overshoot "
                  f"{100 * r['overshoot']:.2g} %")
     ax.title.set_fontsize(8)
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=8)
     return r
