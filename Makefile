@@ -56,7 +56,8 @@ derive: $(COURSE)         ## regenerate the generated modules from the sympy der
 
 notebooks: $(FULL)        ## re-execute the notebooks in place (stored outputs)
 	for nb in notebooks/*.ipynb; do \
-	  $(VENV)/bin/jupyter nbconvert --to notebook --execute --inplace "$$nb" || exit 1; done
+	  HYDROLAB_HEADLESS=1 $(VENV)/bin/jupyter nbconvert --to notebook --execute --inplace "$$nb" \
+	  || exit 1; done
 
 clean:
 	rm -rf $(VENV) out

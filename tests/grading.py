@@ -50,7 +50,10 @@ class Report:
 
 
 def _nbgrader(root: Path, *args: str) -> None:
-    env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}")
+    # headless: the sliders call their callback once and open no widget comm (the execution
+    # client can stall on widget cells; see hydrolab.course.widgets)
+    env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}",
+               HYDROLAB_HEADLESS="1")
     cmd = [sys.executable, "-m", "nbgrader", *args, f"--CourseDirectory.root={root}",
            "--ExecutePreprocessor.timeout=900", "--log-level=WARN"]
     r = subprocess.run(cmd, cwd=root, env=env, capture_output=True, text=True)

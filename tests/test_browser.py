@@ -70,6 +70,8 @@ def test_slider_move_changes_the_figure(voila_url, tmp_path):
         image = page.locator(".widget-output img").last
         image.wait_for(timeout=120_000)
         before = image.get_attribute("src")
+        # one figure of the model on the page: the live one (no static copy above it)
+        figures = page.locator(".jp-OutputArea-output img").count()
         handle.focus()
         for _ in range(3):
             page.keyboard.press("ArrowRight")
@@ -79,5 +81,6 @@ def test_slider_move_changes_the_figure(voila_url, tmp_path):
         after = image.get_attribute("src")
         page.screenshot(path=str(tmp_path / "after.png"))
         browser.close()
+    assert figures == 1, f"{figures} figures on the page"
     assert before.startswith("data:image/png") and after.startswith("data:image/png")
     assert after != before
