@@ -85,6 +85,22 @@ def test_small_steps_with_consistent_capacity_warn_and_name_the_remedy():
         list(integrate(p, [0.0, 0.5 * bound], capacity="lumped"))          # lumped: its own bound
 
 
+def test_the_2d_warning_says_the_coupled_solution_can_leave_the_load_range():
+    """Example 1 refined with lumped capacity (mesh x1, x2, x2, x4 per direction; steps x1, x1,
+    x4, x4; measured once, too slow for the suite): the lowest c is -2.496, -2.476, -2.716,
+    -2.717 mol/m³ under loads of 0 to 100, converging to a nonzero value; so in 2D leaving the
+    load range is not by itself the scheme's fault, and the warning must not say it is."""
+    from hydrolab.fem.elements import get
+    from hydrolab.mesh import rectangle
+    from hydrolab.problem import Dirichlet, Problem
+    mesh = rectangle(22e-3, 4e-3, 22, 4, "q4")
+    bcs = (Dirichlet("ux", "bottom", 0.0), Dirichlet("uy", "bottom", 0.0),
+           *(Dirichlet("c", side, 20.0) for side in ("left", "right", "top")))
+    p = Problem(mesh, get("q4"), Material(), dirichlet=bcs)
+    with pytest.warns(MonotonicityWarning, match="coupled solution itself can leave"):
+        list(integrate(p, [0.0, 1.0]))
+
+
 def test_printed_convention_near_its_bound():
     r = st.printed_near_bound()
     storages = [row["storage"] for row in r["rows"]]

@@ -73,8 +73,11 @@ def warn_if_not_monotone(system, dt_min: float, theta: float, capacity: str) -> 
     else:
         return
     if np.isfinite(bound) and dt_min < bound:
+        remedy = ("use capacity='lumped' or steps of at least the bound"
+                  if capacity == "consistent" else "use steps of at least the bound")
+        caveat = ("" if problem.mesh.dim == 1 else
+                  " (in 2D the bound is an estimate, and the coupled solution itself can leave "
+                  "the range of its loads: compare with a finer run in space and time)")
         warnings.warn(f"dt = {dt_min:.4g} s is below {bound:.4g} s, the step under which a "
                       f"{capacity} capacity lets c overshoot or go negative near sudden loads; "
-                      + ("use capacity='lumped' or steps of at least the bound"
-                         if capacity == "consistent" else "use steps of at least the bound"),
-                      MonotonicityWarning, stacklevel=3)
+                      f"{remedy}{caveat}", MonotonicityWarning, stacklevel=3)
