@@ -101,36 +101,31 @@ def parser() -> argparse.ArgumentParser:
 def main(argv=None) -> int:
     import matplotlib
     matplotlib.use("Agg")            # the command line writes files; notebooks keep theirs
-    from .io.outputs import disk_full
     args = parser().parse_args(argv)
     previous = signal.signal(signal.SIGTERM, _terminate)
     try:
         return args.func(args)
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, Terminated, OSError, MemoryError, ValueError) as err:
         if args.debug:
             raise
-        print("hydrolab: interrupted; earlier results are unchanged", file=sys.stderr)
-        return 130
-    except Terminated:
-        if args.debug:
-            raise
-        print("hydrolab: terminated; earlier results are unchanged", file=sys.stderr)
-        return 143
-    except INPUT_ERRORS as err:
-        if args.debug:
-            raise
-        print(f"hydrolab: error: {err}", file=sys.stderr)
-        return 2
-    except OSError as err:
-        if args.debug:
-            raise
-        hint = ("; free some space (or raise the file-size limit) and run again"
-                if disk_full(err) else "")
-        print(f"hydrolab: error: {err.strerror or err}{hint}", file=sys.stderr)
-        return 1
+        status, message = _explain(err)
+        print(f"hydrolab: {message}", file=sys.stderr)
+        return status
     finally:
         signal.signal(signal.SIGTERM, previous)
 
+
+def _explain(err: BaseException) -> tuple[int, str]:
+    """The exit status and the one line for an expected failure (see the module docstring)."""
+    if isinstance(err, KeyboardInterrupt):
+        return 130, "interrupted; earlier results are unchanged"
+    if isinstance(err, Terminated):
+        return 143, "terminated; earlier results are unchanged"
+    if isinstance(err, INPUT_ERRORS):
+        return 2, f"error: {err}"
+    from .io.outputs import disk_full
+    hint = "; free some space (or raise the file-size limit) and run again" if disk_full(err) else ""
+    return 1, f"error: {err.strerror or err}{hint}"
 
 if __name__ == "__main__":
     raise SystemExit(main())

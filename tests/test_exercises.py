@@ -53,3 +53,15 @@ def test_the_student_version_holds_no_solution_and_no_hidden_test(course):
     for nb in release:
         text = nb.read_text()
         assert "BEGIN SOLUTION" not in text and "BEGIN HIDDEN TESTS" not in text, nb.name
+
+
+def test_the_readme_states_the_exercise_count_and_points():
+    import re
+    import nbformat
+    text = (NOTEBOOKS.parent / "README.md").read_text()
+    n, points = map(int, re.search(r"\((\d+) in all, 4 or 5 per notebook, (\d+) points\)", text).groups())
+    counts = [len(exercises(nb)) for nb in COURSE]
+    total = sum(c.metadata["nbgrader"].get("points", 0) for nb in COURSE
+                for c in nbformat.read(nb, as_version=4).cells
+                if c.metadata.get("nbgrader", {}).get("grade"))
+    assert (n, points) == (sum(counts), total) and set(counts) <= {4, 5}

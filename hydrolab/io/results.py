@@ -52,9 +52,9 @@ def _save_npz(result: Result, path: Path) -> None:
         np.savez_compressed(f, **arrays)
 
 
-def _save_xdmf(result: Result, directory: Path, name: str) -> list[Path]:
+def _save_xdmf(result: Result, directory: Path, name: str) -> None:
     u = result.u.reshape(result.times.size, result.nodes.shape[0], -1)
-    return xdmf.write(directory, name, result.nodes, result.cells,
+    xdmf.write(directory, name, result.nodes, result.cells,
                       ELEMENTS[result.element].meshio, result.times,
                       {"c": result.c, "u": u})
 
@@ -86,6 +86,7 @@ def write_xdmf(result: Result, path) -> Path:
     padded to 3 components)."""
     path = Path(path)
     name = check_name(path.stem)
-    publish(path.parent, name, {f"{name}.xdmf": lambda p: _save_xdmf(result, p.parent, name),
-                                f"{name}.h5": lambda p: None})
+    files = result_files(result, name)
+    del files[f"{name}.npz"]
+    publish(path.parent, name, files)
     return path
