@@ -44,3 +44,34 @@ def gauss_triangle(degree: int) -> tuple[np.ndarray, np.ndarray]:
     ss, tt = np.meshgrid(s, s, indexing="ij")
     weights = np.outer(ws * (1 - s), ws).ravel()
     return np.column_stack([ss.ravel(), (tt * (1 - ss)).ravel()]), weights
+
+
+def subdivided(reference: str, points: np.ndarray, weights: np.ndarray,
+               n: int) -> tuple[np.ndarray, np.ndarray]:
+    """The rule (points (nq, dim), weights (nq,)) on a "line", "quad" or "triangle" reference
+    element applied on each of its n^dim congruent sub-elements: a composite rule for
+    integrands that are only piecewise smooth (an indicator of a box), whose error then falls
+    as the sub-elements shrink.
+
+    >>> pts, w = subdivided("triangle", *gauss_triangle(1), 3)
+    >>> pts.shape[0], round(float(w.sum()), 15), round(float(np.sum(w * pts[:, 0])), 15)
+    (36, 0.5, 0.166666666666667)
+    """
+    if not (isinstance(n, (int, np.integer)) and n >= 1):
+        raise ValueError(f"subdivisions = {n!r} is out of range: allowed an integer >= 1")
+    if reference in ("line", "quad"):
+        dim = points.shape[1]
+        corners = np.stack(np.meshgrid(*[-1 + 2 * np.arange(n) / n] * dim, indexing="ij"), -1)
+        corners = corners.reshape(-1, dim)                          # low corner of each
+        local = (points + 1) / n                                    # [0, 2/n]^dim
+        pts = (corners[:, None, :] + local[None]).reshape(-1, dim)
+        return pts, np.tile(weights / n**dim, corners.shape[0])
+    if reference == "triangle":
+        i, j = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
+        up = np.column_stack([i.ravel(), j.ravel()])[(i + j).ravel() < n]
+        down = np.column_stack([i.ravel(), j.ravel()])[(i + j).ravel() < n - 1] + 1
+        pts = np.concatenate([(up[:, None, :] + points[None]) / n,      # (i, j) + p
+                              (down[:, None, :] - points[None]) / n])   # (i+1, j+1) − p
+        return pts.reshape(-1, 2), np.tile(weights / n**2, up.shape[0] + down.shape[0])
+    raise ValueError(f"reference = {reference!r} is out of range: allowed 'line', 'quad', "
+                     "'triangle'")

@@ -7,7 +7,6 @@ example notebooks for the schema in use.
 """
 from __future__ import annotations
 
-import math
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -19,83 +18,43 @@ from ..mesh import line as line_mesh
 from ..mesh import rectangle, with_facet_set, with_node_set, with_region
 from ..model import Material
 from ..post.probes import locate
-from ..problem import CAPACITIES, Dirichlet, Flux, Problem, Traction, traction
+from ..problem import (CAPACITIES, Boxes, Dirichlet, Flux, Problem, Projected, Traction,
+                       traction)
 from ..problem import timefunctions as tf
 from ..solve import SCHEMES, make_scheme
 from . import memory
 from .outputs import check_name
-
-_NUM = (int, float)
-
-
-def _fail(where: str, message: str):
-    raise ValueError(f"{where}: {message}")
-
-
-def _check_keys(table: dict, where: str, required: set, optional: set) -> None:
-    if not isinstance(table, dict):
-        _fail(where, f"expected a table, got {type(table).__name__}")
-    unknown = set(table) - required - optional
-    if unknown:
-        _fail(where, f"unknown key(s) {sorted(unknown)}; allowed {sorted(required | optional)}")
-    missing = required - set(table)
-    if missing:
-        _fail(where, f"missing key(s) {sorted(missing)}")
-
-
-def _number(table, key, where, low=-math.inf, high=math.inf, strict_low=False, default=None):
-    v = table.get(key, default)
-    ok = isinstance(v, _NUM) and not isinstance(v, bool) and math.isfinite(v)
-    ok = ok and (v > low if strict_low else v >= low) and v <= high
-    if not ok:
-        lo = ">" if strict_low else ">="
-        bounds = (f" {lo} {low}" if low > -math.inf else "") + (f" and <= {high}" if high < math.inf else "")
-        _fail(f"{where}.{key}", f"{v!r} is out of range: allowed a finite number{bounds}")
-    return float(v)
-
-
-def _integer(table, key, where, low=1, default=None):
-    v = table.get(key, default)
-    if not (isinstance(v, int) and not isinstance(v, bool) and v >= low):
-        _fail(f"{where}.{key}", f"{v!r} is out of range: allowed an integer >= {low}")
-    return v
-
-
-def _choice(table, key, where, allowed, default=None):
-    v = table.get(key, default)
-    if v not in allowed:
-        _fail(f"{where}.{key}", f"{v!r} is out of range: allowed one of {sorted(allowed)}")
-    return v
+from .tables import NUM, check_keys, choice, fail, integer, number
 
 
 def time_function(spec, where: str):
     """A number, or a table {kind = constant|ramp|step|staircase|table, ...}."""
-    if isinstance(spec, _NUM) and not isinstance(spec, bool):
-        return tf.constant(_number({"value": spec}, "value", where))
+    if isinstance(spec, NUM) and not isinstance(spec, bool):
+        return tf.constant(number({"value": spec}, "value", where))
     kinds = {"constant": ({"value"}, set()), "ramp": ({"value", "duration"}, {"start"}),
              "step": ({"value"}, {"start"}), "staircase": ({"increment", "interval", "count"}, set()),
              "table": ({"times", "values"}, set())}
     if not isinstance(spec, dict) or spec.get("kind") not in kinds:
-        _fail(where, f"{spec!r} is out of range: allowed a number or a table with kind in "
+        fail(where, f"{spec!r} is out of range: allowed a number or a table with kind in "
               f"{sorted(kinds)}")
     req, opt = kinds[spec["kind"]]
-    _check_keys(spec, where, req | {"kind"}, opt)
+    check_keys(spec, where, req | {"kind"}, opt)
     k = spec["kind"]
     if k == "constant":
-        return tf.constant(_number(spec, "value", where))
+        return tf.constant(number(spec, "value", where))
     if k == "ramp":
-        return tf.ramp(_number(spec, "value", where), _number(spec, "duration", where, 0, strict_low=True),
-                       _number(spec, "start", where, 0, default=0.0))
+        return tf.ramp(number(spec, "value", where), number(spec, "duration", where, 0, strict_low=True),
+                       number(spec, "start", where, 0, default=0.0))
     if k == "step":
-        return tf.step(_number(spec, "value", where), _number(spec, "start", where, 0, default=0.0))
+        return tf.step(number(spec, "value", where), number(spec, "start", where, 0, default=0.0))
     if k == "staircase":
-        return tf.staircase(_number(spec, "increment", where),
-                            _number(spec, "interval", where, 0, strict_low=True),
-                            _integer(spec, "count", where))
+        return tf.staircase(number(spec, "increment", where),
+                            number(spec, "interval", where, 0, strict_low=True),
+                            integer(spec, "count", where))
     try:
         return tf.table(spec["times"], spec["values"])
     except (ValueError, TypeError) as err:
-        _fail(where, str(err))
+        fail(where, str(err))
 
 
 @dataclass(frozen=True)
@@ -111,11 +70,11 @@ class Scene:
            {"description", "dirichlet", "traction", "flux", "initial", "probe", "output", "paper"})
 
     def __post_init__(self):
-        _check_keys(self.data, self.source, *self.TOP)
+        check_keys(self.data, self.source, *self.TOP)
         try:
             check_name(self.data["name"], "name")
         except ValueError as err:
-            _fail(self.source, str(err))
+            fail(self.source, str(err))
         self.output()
         memory.check(self.data, self.source, self.memory_limit)   # before anything is built
         object.__setattr__(self, "problem", _build_problem(self.data, self.source))
@@ -123,7 +82,7 @@ class Scene:
         try:
             make_scheme(self.integrator_options()["scheme"], self.integrator_options().get("theta"))
         except ValueError as err:
-            _fail(f"{self.source}: time", str(err))
+            fail(f"{self.source}: time", str(err))
 
     @classmethod
     def from_toml(cls, path, memory_limit: float | None = None) -> "Scene":
@@ -149,19 +108,19 @@ class Scene:
         geometrically: diffusion spans decades of time)."""
         t = self.data["time"]
         where = f"{self.source}: time"
-        _check_keys(t, where, {"t_end", "n_steps"}, {"grid", "first_step", "scheme", "capacity",
+        check_keys(t, where, {"t_end", "n_steps"}, {"grid", "first_step", "scheme", "capacity",
                                                      "theta", "hold_steps"})
-        t_end = _number(t, "t_end", where, 0, strict_low=True)
-        n = _integer(t, "n_steps", where)
-        grid = _choice(t, "grid", where, {"uniform", "geometric"}, "uniform")
-        _choice(t, "scheme", where, set(SCHEMES), "bdf2")
-        _choice(t, "capacity", where, set(CAPACITIES), "consistent")
+        t_end = number(t, "t_end", where, 0, strict_low=True)
+        n = integer(t, "n_steps", where)
+        grid = choice(t, "grid", where, {"uniform", "geometric"}, "uniform")
+        choice(t, "scheme", where, set(SCHEMES), "bdf2")
+        choice(t, "capacity", where, set(CAPACITIES), "consistent")
         if grid == "uniform":
             return np.linspace(0.0, t_end, n + 1)
-        first = _number(t, "first_step", where, 0, high=t_end, strict_low=True)
-        hold = _integer(t, "hold_steps", where, low=0, default=0)
+        first = number(t, "first_step", where, 0, high=t_end, strict_low=True)
+        hold = integer(t, "hold_steps", where, low=0, default=0)
         if hold >= n or hold * first >= t_end:
-            _fail(f"{where}.hold_steps", f"{hold} is out of range: allowed hold_steps < n_steps "
+            fail(f"{where}.hold_steps", f"{hold} is out of range: allowed hold_steps < n_steps "
                   "and hold_steps * first_step < t_end")
         head = first * np.arange(hold + 1)
         tail = np.geomspace(max(hold, 1) * first, t_end, n - hold + (hold > 0))[(hold > 0):]
@@ -171,7 +130,7 @@ class Scene:
         t = self.data["time"]
         opts = {"scheme": t.get("scheme", "bdf2"), "capacity": t.get("capacity", "consistent")}
         if "theta" in t:
-            opts["theta"] = _number(t, "theta", f"{self.source}: time", 0, 1)
+            opts["theta"] = number(t, "theta", f"{self.source}: time", 0, 1)
         return opts
 
     def probes(self) -> dict:
@@ -179,12 +138,12 @@ class Scene:
         out = {}
         for k, p in enumerate(self.data.get("probe", [])):
             where = f"{self.source}: probe[{k}]"
-            _check_keys(p, where, {"name", "x"}, {"y"})
-            point = [_number(p, "x", where)] + ([_number(p, "y", where)] if "y" in p else [])
+            check_keys(p, where, {"name", "x"}, {"y"})
+            point = [number(p, "x", where)] + ([number(p, "y", where)] if "y" in p else [])
             if len(point) != self.problem.mesh.dim:
-                _fail(where, f"{len(point)} coordinate(s) given, allowed {self.problem.mesh.dim}")
+                fail(where, f"{len(point)} coordinate(s) given, allowed {self.problem.mesh.dim}")
             if str(p["name"]) in out:
-                _fail(where, f"name {p['name']!r} is given to two probes; allowed one name a probe")
+                fail(where, f"name {p['name']!r} is given to two probes; allowed one name a probe")
             out[str(p["name"])] = np.array(point)
         if out:
             _locate_all(self.problem, np.array(list(out.values())), self.source)
@@ -194,8 +153,8 @@ class Scene:
         """{"every": keep every k-th step in the results (the last is always kept)}."""
         o = self.data.get("output", {})
         where = f"{self.source}: output"
-        _check_keys(o, where, set(), {"every"})
-        return {"every": _integer(o, "every", where, default=1)}
+        check_keys(o, where, set(), {"every"})
+        return {"every": integer(o, "every", where, default=1)}
 
 
 def _locate_all(problem, points, where):
@@ -203,58 +162,58 @@ def _locate_all(problem, points, where):
     try:
         locate(problem.mesh, problem.element, points)
     except ValueError as err:
-        _fail(f"{where}: probe", str(err))
+        fail(f"{where}: probe", str(err))
 
 
 def _material(data, where) -> Material:
     m = data["material"]
-    _check_keys(m, f"{where}: material", set(), {"E", "nu", "D", "c0", "T", "R", "convention",
+    check_keys(m, f"{where}: material", set(), {"E", "nu", "D", "c0", "T", "R", "convention",
                                                 "plane"})
     kwargs = {k: v for k, v in m.items() if k != "plane"}
     try:
         return Material(**kwargs)
     except (ValueError, TypeError) as err:
-        _fail(f"{where}: material", str(err))
+        fail(f"{where}: material", str(err))
 
 
 def _mesh(data, where):
     g = data["geometry"]
     w = f"{where}: geometry"
-    kind = _choice(g, "kind", w, {"line", "rectangle"})
+    kind = choice(g, "kind", w, {"line", "rectangle"})
     if kind == "line":
-        _check_keys(g, w, {"kind", "length", "n_el"}, {"element"})
-        el = get(_choice(g, "element", w, set(CELLS[1]), "line2"))
-        return line_mesh(_number(g, "length", w, 0, strict_low=True), _integer(g, "n_el", w),
+        check_keys(g, w, {"kind", "length", "n_el"}, {"element"})
+        el = get(choice(g, "element", w, set(CELLS[1]), "line2"))
+        return line_mesh(number(g, "length", w, 0, strict_low=True), integer(g, "n_el", w),
                          el.order), el
-    _check_keys(g, w, {"kind", "lx", "ly", "nx", "ny"}, {"element", "grading", "node_sets",
+    check_keys(g, w, {"kind", "lx", "ly", "nx", "ny"}, {"element", "grading", "node_sets",
                                                         "regions"})
-    el = get(_choice(g, "element", w, set(CELLS[2]), "q4"))
-    mesh = rectangle(_number(g, "lx", w, 0, strict_low=True), _number(g, "ly", w, 0, strict_low=True),
-                     _integer(g, "nx", w), _integer(g, "ny", w), el.name, g.get("grading"))
+    el = get(choice(g, "element", w, set(CELLS[2]), "q4"))
+    mesh = rectangle(number(g, "lx", w, 0, strict_low=True), number(g, "ly", w, 0, strict_low=True),
+                     integer(g, "nx", w), integer(g, "ny", w), el.name, g.get("grading"))
     for k, ns in enumerate(g.get("node_sets", [])):
         wk = f"{w}.node_sets[{k}]"
-        _check_keys(ns, wk, {"name", "box"}, {"side"})
+        check_keys(ns, wk, {"name", "box"}, {"side"})
         try:
             if "side" in ns:      # facets of that side inside the box: a boundary for loads
                 mesh = with_facet_set(mesh, ns["name"], ns["side"], _box(ns["box"], f"{wk}.box"))
             else:
                 mesh = with_node_set(mesh, ns["name"], _box(ns["box"], f"{wk}.box"))
         except ValueError as err:
-            _fail(wk, str(err))
+            fail(wk, str(err))
     for k, rg in enumerate(g.get("regions", [])):
-        _check_keys(rg, f"{w}.regions[{k}]", {"name", "box"}, set())
+        check_keys(rg, f"{w}.regions[{k}]", {"name", "box"}, set())
         try:
             mesh = with_region(mesh, rg["name"], _box(rg["box"], f"{w}.regions[{k}].box"))
         except ValueError as err:
-            _fail(f"{w}.regions[{k}]", str(err))
+            fail(f"{w}.regions[{k}]", str(err))
     return mesh, el
 
 
 def _box(box, where):
     """[xmin, xmax, ymin, ymax] (m) -> a predicate on points (n, 2), with a 1e-12 m margin."""
-    if not (isinstance(box, list) and len(box) == 4 and all(isinstance(v, _NUM) for v in box)
+    if not (isinstance(box, list) and len(box) == 4 and all(isinstance(v, NUM) for v in box)
             and box[0] <= box[1] and box[2] <= box[3]):
-        _fail(where, f"{box!r} is out of range: allowed [xmin, xmax, ymin, ymax] with min <= max")
+        fail(where, f"{box!r} is out of range: allowed [xmin, xmax, ymin, ymax] with min <= max")
     e = 1e-12
     return lambda p: ((p[:, 0] >= box[0] - e) & (p[:, 0] <= box[1] + e)
                       & (p[:, 1] >= box[2] - e) & (p[:, 1] <= box[3] + e))
@@ -265,44 +224,68 @@ def _conditions(data, where, dim):
     dirichlet, tractions, fluxes = [], [], []
     for k, d in enumerate(data.get("dirichlet", [])):
         w = f"{where}: dirichlet[{k}]"
-        _check_keys(d, w, {"field", "boundary", "value"}, set())
-        dirichlet.append(Dirichlet(_choice(d, "field", w, fields), str(d["boundary"]),
+        check_keys(d, w, {"field", "boundary", "value"}, set())
+        dirichlet.append(Dirichlet(choice(d, "field", w, fields), str(d["boundary"]),
                                    time_function(d["value"], f"{w}.value")))
     for k, d in enumerate(data.get("traction", [])):
         w = f"{where}: traction[{k}]"
         if dim == 1:
-            _check_keys(d, w, {"boundary", "value"}, set())
+            check_keys(d, w, {"boundary", "value"}, set())
             tractions.append(Traction(str(d["boundary"]), time_function(d["value"], f"{w}.value")))
         else:
-            _check_keys(d, w, {"boundary"}, {"tx", "ty"})
+            check_keys(d, w, {"boundary"}, {"tx", "ty"})
             tractions.append(traction(str(d["boundary"]), time_function(d.get("tx", 0.0), f"{w}.tx"),
                                       time_function(d.get("ty", 0.0), f"{w}.ty")))
     for k, d in enumerate(data.get("flux", [])):
         w = f"{where}: flux[{k}]"
-        _check_keys(d, w, {"boundary", "value"}, set())
+        check_keys(d, w, {"boundary", "value"}, set())
         q = time_function(d["value"], f"{w}.value")
         fluxes.append(Flux(str(d["boundary"]), q))
     return tuple(dirichlet), tuple(tractions), tuple(fluxes)
 
 
 def _initial(data, where, mesh):
-    """A number, or {"regions": [{name, c}, ...]}: values per cell region (see
-    :meth:`Problem.initial_concentration` for how nodes on region borders are set)."""
+    """A number; {"boxes": [{box, c}, ...]}: values in boxes, projected so that ∫c does not
+    depend on the mesh (:class:`~hydrolab.problem.Projected`); or {"regions": [{name, c},
+    ...]}: values per cell region (see :meth:`Problem.initial_concentration`)."""
     ini = data.get("initial", {})
     w = f"{where}: initial"
-    _check_keys(ini, w, set(), {"c", "regions"})
+    check_keys(ini, w, set(), {"c", "regions", "boxes"})
+    given = [k for k in ("c", "regions", "boxes") if k in ini]
+    if len(given) > 1:
+        fail(w, f"{' and '.join(given)} given; allowed one of c, regions, boxes")
+    if "boxes" in ini:
+        return _boxes(ini["boxes"], w, mesh.dim)
     if "regions" not in ini:
-        return _number(ini, "c", w, default=0.0)
-    if "c" in ini:
-        _fail(w, "give either c or regions (cells outside every region start at 0)")
+        return number(ini, "c", w, default=0.0)
     values = {}
     for k, r in enumerate(ini["regions"]):
-        _check_keys(r, f"{w}.regions[{k}]", {"name", "c"}, set())
-        values[str(r["name"])] = _number(r, "c", f"{w}.regions[{k}]")
+        check_keys(r, f"{w}.regions[{k}]", {"name", "c"}, set())
+        values[str(r["name"])] = number(r, "c", f"{w}.regions[{k}]")
     bad = [n for n in values if n not in mesh.regions]
     if bad:
-        _fail(w, f"regions {bad} out of range: allowed {sorted(mesh.regions)}")
+        fail(w, f"regions {bad} out of range: allowed {sorted(mesh.regions)}")
     return values
+
+
+def _boxes(entries, where, dim):
+    """[{box = [x0, x1(, y0, y1)], c}, ...] -> a :class:`Projected` :class:`Boxes`."""
+    if not (isinstance(entries, list) and entries):
+        fail(f"{where}.boxes", f"{entries!r} is out of range: allowed a non-empty list")
+    boxes, values = [], []
+    for k, b in enumerate(entries):
+        wk = f"{where}.boxes[{k}]"
+        check_keys(b, wk, {"box", "c"}, set())
+        box = b["box"]
+        if not (isinstance(box, list) and len(box) == 2 * dim
+                and all(isinstance(v, NUM) for v in box)):
+            fail(f"{wk}.box", f"{box!r} is out of range: allowed {2 * dim} numbers (m)")
+        boxes.append(tuple(float(v) for v in box))
+        values.append(number(b, "c", wk))
+    try:
+        return Projected(Boxes(tuple(boxes), tuple(values)))
+    except ValueError as err:
+        fail(where, str(err))
 
 
 def _build_problem(data, where):
@@ -312,9 +295,9 @@ def _build_problem(data, where):
     initial = _initial(data, where, mesh)
     plane = None
     if mesh.dim == 2:
-        plane = _choice(data["material"], "plane", f"{where}: material", {"strain", "stress"},
+        plane = choice(data["material"], "plane", f"{where}: material", {"strain", "stress"},
                         "strain")
     try:
         return Problem(mesh, el, mat, dirichlet, tractions, fluxes, initial, plane)
     except ValueError as err:
-        _fail(where, str(err))
+        fail(where, str(err))

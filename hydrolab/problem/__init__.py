@@ -2,11 +2,13 @@
 system and its well-posedness."""
 from .builders import layer
 from .conditions import Dirichlet, DirichletDofs, Flux, Traction, flux, rollers, traction
+from .initial import Boxes, Projected, project
 from .problem import Problem
 from .system import CAPACITIES, System, assemble_system
 from .timefunctions import (Field, Piecewise, TimeFunction, constant, ramp, staircase, step,
                             table)
 
-__all__ = ["CAPACITIES", "Dirichlet", "DirichletDofs", "Field", "Flux", "Piecewise", "Problem",
-           "System", "TimeFunction", "Traction", "assemble_system", "constant", "flux", "layer",
-           "ramp", "rollers", "staircase", "step", "table", "traction"]
+__all__ = ["Boxes", "CAPACITIES", "Dirichlet", "DirichletDofs", "Field", "Flux", "Piecewise",
+           "Problem", "Projected", "System", "TimeFunction", "Traction", "assemble_system",
+           "constant", "flux", "layer", "project", "ramp", "rollers", "staircase", "step",
+           "table", "traction"]

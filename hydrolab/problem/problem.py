@@ -14,6 +14,7 @@ from ..mesh import Mesh
 from ..mesh.checks import check_cells
 from ..model import Material, case_for
 from .conditions import COMPONENT, DirichletDofs, dof_map
+from .initial import Boxes, Projected, project
 from .system import assemble_blocks
 from .timefunctions import Field, bounds
 from .wellposed import check_well_posed
@@ -33,9 +34,11 @@ class Problem:
     dirichlet : tuple of :class:`Dirichlet` ("u" in 1D; "ux", "uy" in 2D; "c").
     tractions, fluxes : tuples of :class:`Traction` and :class:`Flux` on named facet sets.
     initial_c : mol/m³: a number; a callable of node coordinates (x (n,) in 1D, (n, 2) in
-        2D), e.g. :class:`Piecewise`; or {region name: value} (cells in no region start at
-        0; a node takes the measure-weighted mean of its cells' values, so with linear
-        elements ∫c is exactly that of the piecewise-constant field).  The initial
+        2D), e.g. :class:`Piecewise`, interpolated at the nodes; a :class:`Projected`
+        callable (e.g. of :class:`Boxes`), projected so that ∫c does not depend on the mesh;
+        or {region name: value} (cells in no region start at 0; a node takes the
+        measure-weighted mean of its cells' values, so with linear elements ∫c is exactly
+        that of the piecewise-constant field).  The initial
         displacement is the one in equilibrium with it.
     plane : None in 1D (uniaxial strain); "strain" (default) or "stress" in 2D.
     body_force : :class:`Field` of the body force f of Eq. (19), ``fn(points, t)`` ->
@@ -131,8 +134,10 @@ class Problem:
                 raise ValueError(f"dirichlet[{k}] (c on {d.boundary!r}) prescribes c = {low[0]:.6g} "
                                  f"mol/m³, so c0 + c = {low[0] + c0:.6g} < 0 (c0 = {c0:.6g}); "
                                  "allowed c >= -c0")
-        initial = self.initial_c.values() if isinstance(self.initial_c, dict) else (
-            [] if callable(self.initial_c) else [self.initial_c])
+        ini = self.initial_c
+        initial = (ini.values() if isinstance(ini, dict) else ini.fn.values
+                   if isinstance(ini, Projected) and isinstance(ini.fn, Boxes)
+                   else [] if callable(ini) or isinstance(ini, Projected) else [ini])
         for v in initial:
             if float(v) < -c0:
                 raise ValueError(f"initial_c = {float(v):.6g} mol/m³ is out of range: allowed "
@@ -185,6 +190,8 @@ class Problem:
         xy = self.mesh.nodes
         if isinstance(self.initial_c, dict):
             return self._from_regions(self.initial_c)
+        if isinstance(self.initial_c, Projected):
+            return project(self.initial_c.fn, self.element, self.mesh, self.initial_c.subdivisions)
         if callable(self.initial_c):
             at = xy[:, 0] if self.mesh.dim == 1 else xy
             return np.asarray(self.initial_c(at), dtype=float) * np.ones(xy.shape[0])
