@@ -383,7 +383,8 @@ def test_a_run_that_drives_the_total_concentration_below_zero_says_where_and_whe
     """A consistent capacity with steps far below the monotonicity bound undershoots ahead
     of a sudden load by about 2 % of it: with c_b = 10⁴ mol/m³ the interior dips by some
     200 mol/m³, below −c0 = −159, and the run says where, when and how far."""
-    data = scene_data(scheme="backward-euler", n_steps=5, grid="uniform", t_end=0.5)
+    data = scene_data(scheme="backward-euler", n_steps=5, grid="uniform", t_end=0.5,
+                      capacity="consistent")
     del data["time"]["first_step"], data["time"]["hold_steps"]
     data["dirichlet"][1]["value"] = 1e4
     data["geometry"]["n_el"] = 40

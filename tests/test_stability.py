@@ -85,6 +85,40 @@ def test_small_steps_with_consistent_capacity_warn_and_name_the_remedy():
         list(integrate(p, [0.0, 0.5 * bound], capacity="lumped"))          # lumped: its own bound
 
 
+def test_the_warning_fires_only_after_a_sudden_load():
+    """The bound excludes the overshoot of a layer thinner than a cell, which only a sudden
+    load makes.  Steps below it: after c_b applied at once (initial c = 0), warned, naming
+    the load and its time; the same steps under a ramp of c_b from the initial value (no
+    jump) or with the initial field already at c_b, silent; small steps that begin later
+    than one bound after the load, silent; a staircase's later jump, warned at its time."""
+    from hydrolab.problem import ramp, staircase
+    h = 1e-3 / 20
+    bound = line2_bound(layer().material, h)
+    small = np.arange(0.0, 20.5) * 0.5 * bound
+    with pytest.warns(MonotonicityWarning, match=r"here dirichlet\[1\] \(c on 'right'\) at t = 0 s"):
+        list(integrate(layer(c_b=10.0, n_el=20), small))
+    late = np.r_[0.0, 4 * bound, 8 * bound, 8 * bound + small[1:]]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", MonotonicityWarning)
+        list(integrate(layer(c_b=ramp(10.0, duration=10 * bound), n_el=20), small))
+        list(integrate(layer(c_b=10.0, n_el=20, initial_c=10.0), small))
+        list(integrate(layer(c_b=10.0, n_el=20), late))
+    stairs = staircase(10.0, 4 * bound, 2)                # jumps just after 0 and 4 bounds
+    grid = np.r_[0.0, 2 * bound, 4 * bound, 4 * bound + small[1:5]]
+    with pytest.warns(MonotonicityWarning, match=r"at t = %.4g s" % (4 * bound)):
+        list(integrate(layer(c_b=stairs, n_el=20), grid))
+
+
+def test_a_sudden_traction_counts_as_a_sudden_load():
+    """A traction step changes c at once through the coupling (the undrained response); with
+    the surface held at c = 0 the layer there is as sharp as after a concentration step."""
+    from hydrolab.problem import step
+    h = 1e-3 / 20
+    bound = line2_bound(layer().material, h)
+    with pytest.warns(MonotonicityWarning, match=r"here traction\[0\] \(on 'right'\) at t = 0 s"):
+        list(integrate(layer(c_b=0.0, traction=step(-1e3), n_el=20), [0.0, 0.5 * bound]))
+
+
 def test_the_2d_warning_says_the_coupled_solution_can_leave_the_load_range():
     """Example 1 refined with lumped capacity (mesh x1, x2, x2, x4 per direction; steps x1, x1,
     x4, x4; measured once, too slow for the suite): the lowest c is -2.496, -2.476, -2.716,
@@ -181,3 +215,19 @@ def test_overflowing_run_stops_with_the_guard_not_a_warning():
     """Run the ill-posed tiny case until it overflows: the guard names the step and field."""
     r = st.unguarded_blow_up(n_steps=2000)
     assert r["error"].startswith("step ") and "non-finite value(s) in c" in r["error"]
+
+
+def test_a_sudden_traction_on_a_plate_is_seen_in_each_component():
+    """In 2D a traction is a pair (t_x, t_y); a step in either component is a sudden load."""
+    from hydrolab.fem.elements import get
+    from hydrolab.mesh import rectangle
+    from hydrolab.problem import Dirichlet, Problem, step, traction
+    mesh = rectangle(4e-3, 2e-3, 8, 4, "q4")
+    bcs = (Dirichlet("ux", "bottom", 0.0), Dirichlet("uy", "bottom", 0.0), Dirichlet("c", "top", 0.0))
+    p = Problem(mesh, get("q4"), Material(), dirichlet=bcs, tractions=(traction("top", 0.0, step(-1e3)),))
+    with pytest.warns(MonotonicityWarning, match=r"here traction\[0\] \(on 'top'\) at t = 0 s"):
+        list(integrate(p, [0.0, 1.0]))
+    steady = Problem(mesh, get("q4"), Material(), dirichlet=bcs, tractions=(traction("top", 0.0, -1e3),))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", MonotonicityWarning)       # applied at t = 0: no jump
+        list(integrate(steady, [0.0, 1.0]))

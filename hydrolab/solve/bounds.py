@@ -8,7 +8,10 @@ needs Δt ≥ S X_ij / (θ (−K_ij)); for linear elements in 1D, X_ij = h/6 and
 Δt ≥ S h² / (6 θ D) (Thomée, *Galerkin FEM for Parabolic Problems*, §15; Fujii 1973).  In 1D
 the exact bound, with u eliminated, is :func:`line2_bound`: a lumped X removes the h/6 but
 the coupling keeps a positive off-diagonal for "swelling", so lumping needs Δt ≥ a h²/(4θD).
-The 2D warning uses the S estimate for a consistent X only (a limitation: no 2D warning for
+The overshoot needs a layer thinner than a cell, which only a sudden load makes (a jump of
+a prescribed concentration, a traction or a flux, or a concentration applied at t = 0 that
+differs from the initial field), so the warning looks at the steps taken within one bound
+of each sudden load only.  The 2D warning uses the S estimate for a consistent X only (a limitation: no 2D warning for
 lumped X).  Quadratic elements have pairs with X_ij > 0 and K_ij ≥ 0: no Δt makes them
 monotone (the bound is infinite, and no warning is given).
 """
@@ -18,6 +21,8 @@ import warnings
 
 import numpy as np
 import scipy.sparse as sp
+
+from ..problem.timefunctions import Field, TimeFunction, as_time_function, evaluate
 
 
 class MonotonicityWarning(UserWarning):
@@ -58,10 +63,57 @@ def monotone_step_bound(X: sp.spmatrix, K_c: sp.spmatrix, s: float, theta: float
     return float(np.max(s * xv[pos] / (theta * (-k))))
 
 
-def warn_if_not_monotone(system, dt_min: float, theta: float, capacity: str) -> None:
-    """Warn (:class:`MonotonicityWarning`) when the smallest step ``dt_min`` (s) is below the
-    bound: :func:`line2_bound` for linear elements in 1D, else :func:`monotone_step_bound`
-    with the laterally constrained storage S for a consistent capacity (an estimate)."""
+def jumps(value, initial: np.ndarray | None = None, points: np.ndarray | None = None) -> list:
+    """Times (s) at which a boundary value changes suddenly: each jump of a stepped time
+    function, and t = 0 when a prescribed concentration differs there from the ``initial``
+    nodal values at its ``points`` (a load applied at once).  Ramps and tables are
+    continuous; a :class:`Field` or plain function of t is compared at t = 0 only."""
+    out = []
+    if isinstance(value, TimeFunction) and value.kind == "steps":
+        v = np.asarray(value.values)
+        out += [float(t) for t, a, b in zip(value.times, v[:-1], v[1:]) if a != b]
+    if initial is not None and initial.size:
+        at0 = evaluate(value, points, 0.0) if isinstance(value, (TimeFunction, Field)) else \
+            np.full(initial.size, float(value(0.0)))
+        scale = max(np.abs(at0).max(), np.abs(initial).max(), 1e-300)
+        if np.abs(at0 - initial).max() > 1e-12 * scale:
+            out.append(0.0)
+    return sorted(set(out))
+
+
+def sudden_loads(problem) -> list[tuple[float, str]]:
+    """(time, which load) of every sudden change of a prescribed concentration, a traction
+    or a flux (a traction jump changes c at once through the coupling, the undrained
+    response, and the closed or held boundaries then meet it in a thin layer)."""
+    mesh, c_init = problem.mesh, problem.initial_concentration()
+    out = []
+    for k, d in enumerate(problem.dirichlet):
+        if d.field == "c":
+            ids = mesh.boundaries[d.boundary]
+            out += [(t, f"dirichlet[{k}] (c on {d.boundary!r})")
+                    for t in jumps(d.value, c_init[ids], mesh.nodes[ids])]
+    for k, load in enumerate(problem.tractions):
+        for part in load.components():
+            out += [(t, f"traction[{k}] (on {load.boundary!r})") for t in jumps(part)]
+    for k, load in enumerate(problem.fluxes):
+        out += [(t, f"flux[{k}] (on {load.boundary!r})") for t in jumps(as_time_function(load.value))]
+    return sorted(out)
+
+
+def steps_after(times: np.ndarray, start: float, window: float) -> np.ndarray:
+    """Sizes (s) of the steps of ``times`` that begin in [start, start + window]: those taken
+    while the layer a sudden load at ``start`` makes is still thinner than a cell."""
+    begin, size = times[:-1], np.diff(times)
+    return size[(begin >= start) & (begin <= start + window)]
+
+
+def warn_if_not_monotone(system, times, theta: float, capacity: str) -> None:
+    """Warn (:class:`MonotonicityWarning`) when a step taken just after a sudden load
+    (:func:`sudden_loads`, within one bound of it: :func:`steps_after`) is below the bound:
+    :func:`line2_bound` for linear elements in 1D, else :func:`monotone_step_bound` with the
+    laterally constrained storage S for a consistent capacity (an estimate).  Runs without
+    a sudden load (smooth data, manufactured solutions) are not warned about: the overshoot
+    the bound excludes needs a layer thinner than a cell."""
     if theta == 0:
         return
     problem = system.problem
@@ -72,12 +124,24 @@ def warn_if_not_monotone(system, dt_min: float, theta: float, capacity: str) -> 
         bound = monotone_step_bound(system.X, system.K_c, storage(problem.material), theta)
     else:
         return
-    if np.isfinite(bound) and dt_min < bound:
-        remedy = ("use capacity='lumped' or steps of at least the bound"
-                  if capacity == "consistent" else "use steps of at least the bound")
-        caveat = ("" if problem.mesh.dim == 1 else
-                  " (in 2D the bound is an estimate, and the coupled solution itself can leave "
-                  "the range of its loads: compare with a finer run in space and time)")
-        warnings.warn(f"dt = {dt_min:.4g} s is below {bound:.4g} s, the step under which a "
-                      f"{capacity} capacity lets c overshoot or go negative near sudden loads; "
-                      f"{remedy}{caveat}", MonotonicityWarning, stacklevel=3)
+    if not np.isfinite(bound) or bound == 0:
+        return
+    times = np.asarray(times, dtype=float)
+    for when, load in sudden_loads(problem):
+        small = steps_after(times, when, bound)
+        small = small[small < bound]
+        if small.size:
+            _warn(small.min(), bound, when, load, capacity, problem.mesh.dim)
+            return
+
+
+def _warn(dt: float, bound: float, when: float, load: str, capacity: str, dim: int) -> None:
+    remedy = ("use capacity='lumped' or steps of at least the bound"
+              if capacity == "consistent" else "use steps of at least the bound")
+    caveat = ("" if dim == 1 else
+              " (in 2D the bound is an estimate, and the coupled solution itself can leave "
+              "the range of its loads: compare with a finer run in space and time)")
+    warnings.warn(f"dt = {dt:.4g} s is below {bound:.4g} s, the step under which a "
+                  f"{capacity} capacity lets c overshoot or go negative near sudden loads "
+                  f"(here {load} at t = {when:.4g} s); {remedy}{caveat}",
+                  MonotonicityWarning, stacklevel=4)

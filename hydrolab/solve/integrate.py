@@ -77,7 +77,7 @@ def integrate(problem, times, scheme="backward-euler", theta: float | None = Non
     t = check_times(times)
     method = make_scheme(scheme, theta, startup) if isinstance(scheme, str) else scheme
     system = assemble_system(problem, capacity)
-    warn_if_not_monotone(system, np.diff(t).min(), method.theta, capacity)
+    warn_if_not_monotone(system, t, method.theta, capacity)
     ops = Operators(system, solver)
     state = initial_state(system, t[0])
     yield t[0], state
