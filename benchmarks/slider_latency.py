@@ -1,6 +1,8 @@
 """Latency of a slider move: solve and redraw, per callback, on this machine (figures printed,
 no timed assertions).  Each move is to settings not seen before (no cache hit), drawn into
-an existing figure with the Agg backend, as the notebook's callbacks do.
+an existing figure with the Agg backend (the artists are updated in place), and, for
+comparison, into a new figure per move (the artists and ticks made afresh: what a callback
+that builds its figure each time costs; the notebooks' callbacks no longer do).
 
     .venv/bin/python benchmarks/slider_latency.py
 """
@@ -15,7 +17,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from hydrolab.course import interactive as ia, series, stability_view  # noqa: E402
+from hydrolab.course import interactive as ia, series, stability_view, strip_view  # noqa: E402
 from hydrolab.model import Material  # noqa: E402
 
 TARGET = 0.2          # s per move
@@ -30,6 +32,14 @@ def timed(draw, moves) -> list[float]:
     return out
 
 
+def in_new_figure(values: dict) -> None:
+    """A move as the notebook's ``show()`` makes it today: a new figure each time."""
+    fig, axes = ia.make_figure()
+    ia.draw(fig, axes, ia.settings(**values))
+    fig.canvas.draw()
+    plt.close(fig)
+
+
 def main() -> int:
     m = Material()
     fig, axes = ia.make_figure()
@@ -40,9 +50,15 @@ def main() -> int:
             [{"E": 1e6 + 1e4 * k} for k in range(4)] + [{"nu": 0.2}, {"D": 1e-9},
              {"c_b": 35.0}, {"dt": 700.0}, {"n": 14}, {"scheme": "crank-nicolson"},
              {"scheme": "bdf2", "capacity": "consistent"}]),
+        "12 interactive, a new figure per move (not used)": timed(
+            in_new_figure, [{"E": 1.1e6 + 1e4 * k} for k in range(4)] + [{"nu": 0.25},
+                            {"D": 1.1e-9}, {"c_b": 45.0}, {"dt": 800.0}, {"n": 16}]),
         "02 exact series (terms, S)": timed(
             lambda v: (series.draw(ax_s, *v, m.D, 2e-3), fig_s.canvas.draw()),
             [(k, 1.0 + 0.05 * k) for k in range(1, 12)]),
+        "09 strip (loaded width, probe)": timed(
+            lambda v: (strip_view.draw(ax_s, *v), fig_s.canvas.draw()),
+            [(0.1e-3 * (k + 1), 0.3e-3 * (k + 2)) for k in range(11)]),
         "04/11 step load (dt D/h², θ, capacity)": timed(
             lambda v: (stability_view.draw(ax_s, *v), fig_s.canvas.draw()),
             [(0.05 * 1.3**k, 1.0 - 0.05 * (k % 5), ("consistent", "lumped")[k % 2])

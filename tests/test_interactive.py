@@ -6,7 +6,7 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
 from hydrolab.verify import analytic  # noqa: E402
-from hydrolab.course import interactive as ia  # noqa: E402
+from hydrolab.course import interactive as ia, plot  # noqa: E402
 from hydrolab.model import Material  # noqa: E402
 
 
@@ -115,3 +115,116 @@ def test_the_exact_series_is_drawn_beside_each_profile(figure):
     m = Material(E=s.E, nu=s.nu, D=s.D, c0=s.c0, convention=s.convention)
     late = analytic.concentration_load(one["x"], one["times"][-1:], m, ia.THICKNESS / 2, s.c_b)[0]
     assert np.allclose(dashed[-1].get_ydata(), late[:, 0] + s.c0, rtol=0, atol=1e-9)
+
+
+def _shown(axes):
+    """What the figure shows now: the solid and dashed c lines, the legend's labels."""
+    solid = [ln for ln in axes["c"].lines if ln.get_linestyle() == "-"]
+    dashed = [ln for ln in axes["c"].lines if ln.get_linestyle() == "--"]
+    return solid, dashed, [t.get_text() for t in axes["c"].get_legend().get_texts()]
+
+
+def _assert_shows(axes, s):
+    """Every updated artist holds the run of ``s`` (not an earlier one), and the limits
+    contain it."""
+    one, two = ia.layer_run(s), ia.plate_run(s)
+    solid, dashed, labels = _shown(axes)
+    picks = np.unique(np.searchsorted(one["times"], s.t_end * np.array([0.01, 0.05, 0.2, 1.0])))
+    assert len(solid) == len(dashed) == len(labels) == picks.size
+    exact = ia.exact_layer(s, one["x"], one["times"][picks])
+    for j, k in enumerate(picks):
+        assert np.array_equal(solid[j].get_ydata(), one["c"][k] + s.c0)
+        assert np.allclose(dashed[j].get_ydata(), exact[:, j] + s.c0, rtol=0, atol=1e-12)
+        assert labels[j] == f"t = {one['times'][k]:.3g} s"
+    lo, hi = axes["c"].get_ylim()
+    assert lo <= np.min(one["c"][picks] + s.c0) and np.max(one["c"][picks] + s.c0) <= hi
+    u_line, = axes["u"].lines
+    assert np.array_equal(u_line.get_xdata(), one["times"]) and u_line.get_xdata()[0] == 0.0
+    assert np.array_equal(u_line.get_ydata(), one["u"][:, -1] * 1e6)
+    lo, hi = axes["u"].get_ylim()
+    assert lo <= np.min(u_line.get_ydata()) and np.max(u_line.get_ydata()) <= hi
+    after = axes["layer"].lines[1]
+    assert np.allclose(after.get_ydata(), (one["x"] + one["u"][-1]) * 1e3, rtol=1e-14, atol=0)
+    cells = axes["plate"].collections[0]
+    corners = two["cells"][:, :4]
+    assert len(cells.get_paths()) == len(corners)
+    assert np.allclose(cells.get_paths()[-1].vertices[:4],
+                       (two["nodes"] + two["u"])[corners[-1]] * 1e3, rtol=0, atol=1e-12)
+    edges = plot.boundary_edges(two["cells"])
+    assert np.allclose(axes["plate"].collections[1].get_segments(), two["nodes"][edges] * 1e3,
+                       rtol=0, atol=1e-12)
+    xy = (two["nodes"] + two["u"]) * 1e3
+    (x0, x1), (y0, y1) = axes["plate"].get_xlim(), axes["plate"].get_ylim()
+    assert x0 <= xy[:, 0].min() and xy[:, 0].max() <= x1 and y0 <= xy[:, 1].min() and xy[:, 1].max() <= y1
+    assert not axes["c"].texts
+
+
+def test_a_move_updates_the_same_artists_with_the_new_run():
+    import matplotlib.pyplot as plt
+    fig, axes = ia.make_figure()
+    ia.draw(fig, axes, ia.settings(c_b=20.0))
+    fig.canvas.draw()
+    before = list(axes["c"].lines) + list(axes["u"].lines) + list(axes["plate"].collections)
+    for values in ({"c_b": 80.0}, {"c_b": -40.0, "n": 12}, {"scheme": "crank-nicolson"}):
+        s = ia.settings(**values)
+        ia.draw(fig, axes, s)
+        fig.canvas.draw()
+        _assert_shows(axes, s)
+    after = list(axes["c"].lines) + list(axes["u"].lines) + list(axes["plate"].collections)
+    assert after == before                    # updated in place, not replotted
+    plt.close(fig)
+
+
+def test_a_refusal_then_a_valid_move_shows_the_valid_run():
+    import matplotlib.pyplot as plt
+    fig, axes = ia.make_figure()
+    ia.draw(fig, axes, ia.settings(c_b=20.0))
+    out = ia.draw(fig, axes, ia.settings(convention="printed", c0=600.0))
+    fig.canvas.draw()
+    assert [t.get_text() for t in axes["c"].texts] == [out["message"]]
+    assert not any(ax.lines or ax.collections for ax in axes.values())
+    s = ia.settings(c_b=45.0, n=10)
+    ia.draw(fig, axes, s)
+    fig.canvas.draw()
+    _assert_shows(axes, s)
+    plt.close(fig)
+
+
+def test_the_number_of_profiles_follows_the_run():
+    """Δt = 40000 s leaves three steps: the four picked times fall on two of them; a move of
+    Δt that keeps four changes the times (the legend's labels)."""
+    import matplotlib.pyplot as plt
+    fig, axes = ia.make_figure()
+    for values, count in (({}, 4), ({"dt": 1000.0}, 4), ({"dt": 40000.0}, 2), ({"dt": 700.0}, 4)):
+        s = ia.settings(**values)
+        ia.draw(fig, axes, s)
+        fig.canvas.draw()
+        _assert_shows(axes, s)
+        assert len(_shown(axes)[0]) == count
+    plt.close(fig)
+
+
+@pytest.mark.parametrize("dt", [2.0, 100.0, 700.0, 2000.0, 40000.0])
+def test_the_plate_steps_are_uniform_and_no_longer_than_a_stride(dt):
+    s = ia.settings(dt=dt)
+    t, steps = ia.plate_times(s), s.times().size - 1
+    stride = max(1, (steps + 1) // 40)
+    assert t[0] == 0.0 and t[-1] == s.t_end
+    assert np.allclose(np.diff(t), np.diff(t)[0], rtol=1e-12, atol=0)
+    assert np.diff(t).max() <= stride * s.times()[1] * (1 + 1e-12) and t.size - 1 <= 50
+
+
+def test_a_closed_figure_is_not_kept_alive():
+    """The artists are found again in the axes, not in a registry: the notebook makes a
+    figure per move, and each must be freed once closed."""
+    import gc
+    import weakref
+    import matplotlib.pyplot as plt
+    fig, axes = ia.make_figure()
+    ia.draw(fig, axes, ia.settings(c_b=25.0))
+    ia.draw(fig, axes, ia.settings(c_b=30.0))
+    ref = weakref.ref(fig)
+    plt.close(fig)
+    del fig, axes
+    gc.collect()
+    assert ref() is None

@@ -2,8 +2,9 @@
 values, which tests call directly.
 
 A run is cached by its settings (a frozen dataclass), so moving a slider back costs nothing,
-and within a run the step matrix is factored once (uniform steps).  Figures are redrawn, not
-rebuilt.
+and within a run the step matrix is factored once (uniform steps).  Figures are updated, not
+rebuilt: the artists are made on the first draw into a figure, and a move sets their data,
+labels and limits in place (``ax.clear()`` and a replot would cost more than the solves).
 """
 from __future__ import annotations
 
@@ -47,6 +48,10 @@ class Settings:
 
 
 THICKNESS, LENGTH = 4e-3, 22e-3
+#: the titles' height (axes fraction) over the layer and plate views, where matplotlib's
+#: automatic placement puts them too: their y axes (heights 0 to ~2 and ~4 mm) never show an
+#: offset text to avoid, and set by hand it spares that search at each redraw
+TITLE_Y = 1.0
 
 
 @lru_cache(maxsize=64)
@@ -54,22 +59,33 @@ def layer_run(s: Settings) -> dict:
     """The half thickness (2 mm) as a 1D layer under c_b: x (n,), times (nt,), c (nt, n), u (nt, n)."""
     m = Material(E=s.E, nu=s.nu, D=s.D, c0=s.c0, convention=s.convention)
     p = layer(m, THICKNESS / 2, s.n, "line2", c_b=s.c_b)
-    t, states = s.times(), list(integrate(p, s.times(), s.scheme, capacity=s.capacity))
+    t = s.times()
+    states = list(integrate(p, t, s.scheme, capacity=s.capacity))
     return {"x": p.mesh.nodes[:, 0], "times": t, "c": np.array([st.c for _, st in states]),
             "u": np.array([st.u for _, st in states])}
 
 
 @lru_cache(maxsize=16)
 def plate_run(s: Settings) -> dict:
-    """Example 1 on a coarse mesh (bottom clamped, c_b on the other sides): the final state."""
+    """Example 1 on a coarse mesh (bottom clamped, c_b on the other sides), backward Euler
+    with a lumped capacity at :func:`plate_times`: the final state, nodes (n, 2) m, cells
+    (n_cells, 4), t (s), u (n, 2) m, c (n,) mol/m³."""
     m = Material(E=s.E, nu=s.nu, D=s.D, c0=s.c0, convention=s.convention)
     mesh = rectangle(LENGTH, THICKNESS, 5 * s.n // 2, s.n // 2, "q4")
     bcs = (Dirichlet("ux", "bottom", 0.0), Dirichlet("uy", "bottom", 0.0),
            *(Dirichlet("c", side, s.c_b) for side in ("left", "right", "top")))
     p = Problem(mesh, get("q4"), m, dirichlet=bcs)
-    times = s.times()[:: max(1, s.times().size // 40)]
-    *_, (t, st) = integrate(p, np.unique(np.r_[times, s.t_end]), "backward-euler", capacity="lumped")
+    *_, (t, st) = integrate(p, plate_times(s), "backward-euler", capacity="lumped")
     return {"nodes": mesh.nodes, "cells": mesh.cells, "t": t, "u": st.u, "c": st.c}
+
+
+def plate_times(s: Settings) -> np.ndarray:
+    """The plate's output times (nt,) s: uniform from 0 to t_end in about 40 steps, each
+    ``stride`` slider steps long or less (stride = (steps + 1) // 40, at least 1), so the
+    step matrix is factored once; only the last state is kept."""
+    steps = s.times().size - 1
+    stride = max(1, (steps + 1) // 40)
+    return np.linspace(0.0, s.t_end, -(-steps // stride) + 1)
 
 
 def exact_layer(s: Settings, x: np.ndarray, times: np.ndarray) -> np.ndarray:
@@ -92,46 +108,159 @@ def make_figure():
 
 
 def draw(fig, axes, s: Settings) -> dict:
-    """Solve (cached) and redraw the artists; returns {"seconds", "message", "u_top"}
-    (message: why the settings were refused, else "").  The caller shows the figure
-    (``plt.show()`` inline, ``fig.canvas.draw_idle()`` with an interactive backend)."""
-    from . import plot
+    """Solve (cached) and show the run; returns {"seconds", "message", "u_top"} (message: why
+    the settings were refused, else "").  The artists are made on the first draw into
+    ``axes`` (and again after a refusal cleared them); later moves set their data, labels and
+    limits in place.  The caller shows the figure (``plt.show()`` inline,
+    ``fig.canvas.draw_idle()`` with an interactive backend)."""
     start = time.perf_counter()
-    for ax in axes.values():
-        ax.clear()
     try:
         one, two = layer_run(s), plate_run(s)
     except ValueError as err:
-        axes["c"].text(0.02, 0.5, str(err), wrap=True, fontsize=8, transform=axes["c"].transAxes)
+        _refuse(axes, str(err))
         return {"seconds": time.perf_counter() - start, "message": str(err), "u_top": np.nan}
-    picks = np.unique(np.searchsorted(one["times"], s.t_end * np.array([0.01, 0.05, 0.2, 1.0])))
-    exact = exact_layer(s, one["x"], one["times"][picks])
-    for j, k in enumerate(picks):
-        line, = axes["c"].plot(one["x"] * 1e3, one["c"][k] + s.c0,
-                               label=f"t = {one['times'][k]:.3g} s")
-        axes["c"].plot(one["x"] * 1e3, exact[:, j] + s.c0, ls="--", lw=0.8,
-                       color=line.get_color())
-    axes["c"].set(xlabel="x from the mid-plane (mm)", ylabel="c (mol/m³)",
-                  title=f"1D layer, {s.scheme}, {s.capacity} (dashed: exact series)")
-    axes["c"].title.set_fontsize(8)
-    axes["c"].legend(fontsize=8)
-    plot.histories(axes["u"], one["times"], {"top": one["u"][:, -1] * 1e6},   # t = 0 at 0
-                   "u at the surface (µm)", logx=False)
-    _deformed_layer(axes["layer"], one)
-    plot.outline(axes["plate"], two["nodes"], two["cells"], two["u"], 1.0, edgecolor="C0")
-    plot.outline(axes["plate"], two["nodes"], two["cells"], edgecolor="0.3", linestyle=":",
-                 boundary_only=True, linewidth=0.9)
-    axes["plate"].set_title(f"plate at t = {two['t']:.3g} s (true scale)", fontsize=9)
+    view = _view(axes, two)
+    _show_profiles(axes["c"], view, s, one)
+    _show_history(axes["u"], view.history, one)
+    _show_layer(axes["layer"], view, one)
+    _show_plate(axes["plate"], view, two)
     return {"seconds": time.perf_counter() - start, "message": "", "u_top": float(one["u"][-1, -1])}
 
 
-def _deformed_layer(ax, one: dict) -> None:
-    """The 1D layer's nodes before (grey) and after (blue) the run, at true scale."""
+@dataclass
+class _View:
+    """The artists of one figure that moves update: (solid, dashed) line pairs of c(x) at
+    the picked times, u(surface, t), the layer's nodes before/after, the deformed plate's
+    cells (PolyCollection) and its undeformed boundary (LineCollection).  Each carries a
+    group id (``GID`` + role, unique in the figure) by which it is found again in its axes:
+    no registry keeps a figure alive."""
+
+    pairs: list
+    history: object
+    before: object
+    after: object
+    cells: object
+    boundary: object
+
+
+GID = "hydrolab.interactive:"
+
+
+def _tagged(ax, role: str) -> list:
+    """The artists of ``ax`` tagged with ``role`` (or ``role`` and a number), in drawing
+    order."""
+    return [a for a in ax.get_children()
+            if (a.get_gid() or "").rstrip("0123456789").rstrip() == GID + role]
+
+
+def _tag(artist, role: str):
+    """``artist`` with the group id of ``role``."""
+    artist.set_gid(GID + role)
+    return artist
+
+
+def _view(axes: dict, two: dict) -> _View:
+    """The figure's artists, made now if absent (first draw, or the axes were cleared)."""
+    found = [_tagged(axes[name], role) for name, role in (
+        ("u", "history"), ("layer", "before"), ("layer", "after"), ("plate", "cells"),
+        ("plate", "boundary"))]
+    if not all(found):
+        return _build(axes, two)
+    pairs = list(zip(_tagged(axes["c"], "c"), _tagged(axes["c"], "c exact")))
+    return _View(pairs, *(artists[0] for artists in found))
+
+
+def _build(axes: dict, two: dict) -> _View:
+    """Empty artists and the fixed labels of the four axes, cleared first (of a refusal's
+    message); the plate's artists are drawn for the mesh of ``two``."""
+    from . import plot
+    for ax in axes.values():
+        if ax.has_data() or ax.texts or ax.get_title():     # (fresh axes need no clearing)
+            ax.clear()
+    axes["c"].set(xlabel="x from the mid-plane (mm)", ylabel="c (mol/m³)")
+    plot.histories(axes["u"], [0.0], {"top": [0.0]}, "u at the surface (µm)", logx=False)
+    ax = axes["layer"]
+    before, = ax.plot([], [], "o", color="0.6", ms=3, label="before")
+    after, = ax.plot([], [], "o", color="C0", ms=3, label="after")
+    ax.set(xlim=(-0.6, 1.6), xticks=[0, 1], xticklabels=["t = 0", "end"], ylabel="height (mm)")
+    ax.set_title("layer", y=TITLE_Y)
+    plot.outline(axes["plate"], two["nodes"], two["cells"], two["u"], 1.0, edgecolor="C0")
+    plot.outline(axes["plate"], two["nodes"], two["cells"], edgecolor="0.3", linestyle=":",
+                 boundary_only=True, linewidth=0.9)
+    cells, boundary = axes["plate"].collections[-2:]
+    return _View([], _tag(axes["u"].lines[-1], "history"), _tag(before, "before"),
+                 _tag(after, "after"), _tag(cells, "cells"), _tag(boundary, "boundary"))
+
+
+def _refuse(axes: dict, message: str) -> None:
+    """Clear the figure and show why the settings were refused (the next valid move
+    rebuilds the artists)."""
+    for ax in axes.values():
+        ax.clear()
+    axes["c"].text(0.02, 0.5, message, wrap=True, fontsize=8, transform=axes["c"].transAxes)
+
+
+def _show_profiles(ax, view: _View, s: Settings, one: dict) -> None:
+    """c(x) + c0 (mol/m³) against x (mm) at up to four times of the run (solid) and the
+    exact series there (dashed), with a legend of the times."""
+    picks = np.unique(np.searchsorted(one["times"], s.t_end * np.array([0.01, 0.05, 0.2, 1.0])))
+    exact = exact_layer(s, one["x"], one["times"][picks])
+    resized = _resize_pairs(ax, view.pairs, picks.size)
+    for (solid, dashed), k, ex in zip(view.pairs, picks, exact.T):
+        solid.set_data(one["x"] * 1e3, one["c"][k] + s.c0)
+        dashed.set_data(one["x"] * 1e3, ex + s.c0)
+        solid.set_label(f"t = {one['times'][k]:.3g} s")
+    if resized or ax.get_legend() is None:
+        ax.legend(fontsize=8)
+    for text, (solid, _) in zip(ax.get_legend().get_texts(), view.pairs):
+        text.set_text(solid.get_label())
+    ax.set_title(f"1D layer, {s.scheme}, {s.capacity} (dashed: exact series)", fontsize=8)
+    _rescale(ax)
+
+
+def _resize_pairs(ax, pairs: list, count: int) -> bool:
+    """Grow or cut ``pairs`` to ``count`` (solid, dashed) lines of colours C0, C1, ...;
+    True if it changed (the legend must then be remade)."""
+    resized = len(pairs) != count
+    while len(pairs) > count:
+        for line in pairs.pop():
+            line.remove()
+    while len(pairs) < count:
+        j = len(pairs)
+        pairs.append((_tag(ax.plot([], [], color=f"C{j}")[0], f"c {j}"),
+                      _tag(ax.plot([], [], ls="--", lw=0.8, color=f"C{j}")[0], f"c exact {j}")))
+    return resized
+
+
+def _show_history(ax, line, one: dict) -> None:
+    """u at the surface (µm) against t (s), from t = 0 (u = 0 there: the initial state)."""
+    line.set_data(one["times"], one["u"][:, -1] * 1e6)
+    _rescale(ax)
+
+
+def _show_layer(ax, view: _View, one: dict) -> None:
+    """The 1D layer's nodes before (grey, at 0) and after (blue, at 1) the run: height (mm),
+    at true scale."""
     x, u = one["x"] * 1e3, one["u"][-1] * 1e3
-    ax.plot(np.zeros_like(x), x, "o", color="0.6", ms=3, label="before")
-    ax.plot(np.ones_like(x), x + u, "o", color="C0", ms=3, label="after")
-    ax.set(xlim=(-0.6, 1.6), xticks=[0, 1], xticklabels=["t = 0", "end"], ylabel="height (mm)",
-           title="layer")
+    view.before.set_data(np.zeros_like(x), x)
+    view.after.set_data(np.ones_like(x), x + u)
+    _rescale(ax)
+
+
+def _show_plate(ax, view: _View, two: dict) -> None:
+    """The plate's cells displaced by u at true scale (mm) and its undeformed boundary."""
+    from . import plot
+    view.cells.set_verts((two["nodes"] + two["u"])[plot.cell_corners(two["cells"])] * 1e3)
+    view.boundary.set_segments(two["nodes"][plot.boundary_edges(two["cells"])] * 1e3)
+    ax.set_title(f"plate at t = {two['t']:.3g} s (true scale)", fontsize=9, y=TITLE_Y)
+    _rescale(ax)
+
+
+def _rescale(ax) -> None:
+    """Data limits from the artists now shown, and the view limits from them (the axes'
+    margins; limits that were set by hand stay)."""
+    ax.relim()
+    ax.autoscale_view()
 
 
 def settings(**values) -> Settings:

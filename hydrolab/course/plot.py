@@ -32,22 +32,33 @@ def _triangles(cells: np.ndarray) -> np.ndarray:
     return cells[:, :3]
 
 
+def cell_corners(cells: np.ndarray) -> np.ndarray:
+    """The corner nodes of each cell, in order around it: (n_cells, 3 or 4) node indices."""
+    return cells[:, :4] if cells.shape[1] in (4, 9) else cells[:, :3]
+
+
+def boundary_edges(cells: np.ndarray) -> np.ndarray:
+    """The outer boundary of a mesh: the corner-to-corner cell edges that belong to one cell
+    only, as node index pairs (n_edges, 2); cells (n_cells, nodes per cell)."""
+    corners = cell_corners(cells)
+    edges = np.stack([corners, np.roll(corners, -1, axis=1)], axis=-1).reshape(-1, 2)
+    _, inverse, counts = np.unique(np.sort(edges, axis=1), axis=0, return_inverse=True,
+                                   return_counts=True)
+    return edges[counts[inverse.ravel()] == 1]
+
+
 def outline(ax, nodes, cells, u=None, scale=1.0, boundary_only=False, **style):
     """Cell edges of the mesh displaced by scale·u (m); u None draws the undeformed mesh;
     ``boundary_only`` draws just the outer boundary (edges that belong to one cell)."""
     from matplotlib.collections import LineCollection, PolyCollection
     xy = nodes if u is None else nodes + scale * u
-    corners = cells[:, :4] if cells.shape[1] in (4, 9) else cells[:, :3]
     style = {"facecolor": "none", "edgecolor": "k", "linewidth": 0.3, **style}
     if boundary_only:
-        edges = np.stack([corners, np.roll(corners, -1, axis=1)], axis=-1).reshape(-1, 2)
-        key = np.sort(edges, axis=1)
-        _, inverse, counts = np.unique(key, axis=0, return_inverse=True, return_counts=True)
-        outer = edges[counts[inverse.ravel()] == 1]
         style.pop("facecolor")
-        ax.add_collection(LineCollection(xy[outer] * 1e3, colors=style.pop("edgecolor"), **style))
+        ax.add_collection(LineCollection(xy[boundary_edges(cells)] * 1e3,
+                                         colors=style.pop("edgecolor"), **style))
     else:
-        ax.add_collection(PolyCollection(xy[corners] * 1e3, **style))
+        ax.add_collection(PolyCollection(xy[cell_corners(cells)] * 1e3, **style))
     ax.autoscale_view()
     ax.set_aspect("equal")
     ax.set_xlabel("x (mm)")
