@@ -4,6 +4,10 @@ slider moves, and the figure changes.
 Needs Debian's Chromium (``apt-get install chromium``; ``.ci/run`` installs it) and the
 Python packages voila and playwright (the ``lab`` extra, which ``make test`` installs).
 Playwright drives the system browser; it downloads none of its own.
+
+Voilà serves the page with the project's template ``hydrolab``
+(share/jupyter/voila/templates/hydrolab, found through JUPYTER_PATH): Voilà's ``lab`` template
+without its links to Font Awesome on cdn.jsdelivr.net, so that the page works offline.
 """
 import os
 import shutil
@@ -13,6 +17,7 @@ import sys
 import time
 import urllib.request
 from pathlib import Path
+from urllib.parse import urlparse
 
 import pytest
 
@@ -20,6 +25,15 @@ ROOT = Path(__file__).resolve().parent.parent
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
          "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+# How the course starts Voilà (README): the project template, and no JupyterLab extensions
+# that only make sense in JupyterLab: installed in the same environment for `make lab` and
+# `make student`, nbgrader's and notebook's lab extensions fail to load in Voilà's page
+# (console errors "Shared module @jupyterlab/filebrowser doesn't exist in shared scope").
+TEMPLATES = ROOT / "share" / "jupyter"
+VOILA_ARGS = ["--template=hydrolab", "--VoilaConfiguration.allow_template_override=NO",
+              '--VoilaConfiguration.extension_denylist=["@jupyter/nbgrader",'
+              ' "@jupyter-notebook/lab-extension"]']
+LOCAL_HOSTS = {"127.0.0.1", "localhost"}
 
 
 def _free_port() -> int:
@@ -37,9 +51,13 @@ def voila_url():
     if not voila.exists():
         pytest.skip("no voila: pip install voila (the lab extra)")
     port = _free_port()
+    env = dict(os.environ)
+    env["JUPYTER_PATH"] = os.pathsep.join(filter(None, [str(TEMPLATES), env.get("JUPYTER_PATH")]))
     proc = subprocess.Popen([str(voila), str(ROOT / "notebooks" / "12_interactive.ipynb"),
-                             f"--port={port}", "--no-browser", "--Voila.ip=127.0.0.1"],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=ROOT)
+                             f"--port={port}", "--no-browser", "--Voila.ip=127.0.0.1",
+                             *VOILA_ARGS],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=ROOT,
+                            env=env)
     url = f"http://127.0.0.1:{port}/"
     deadline = time.time() + 60
     while time.time() < deadline:
@@ -84,3 +102,62 @@ def test_slider_move_changes_the_figure(voila_url, tmp_path):
     assert figures == 1, f"{figures} figures on the page"
     assert before.startswith("data:image/png") and after.startswith("data:image/png")
     assert after != before
+
+
+def _off_host(url: str) -> bool:
+    """A URL that would leave this machine; data: and blob: URLs are in the page itself."""
+    parts = urlparse(url)
+    if parts.scheme in ("data", "blob", "about"):
+        return False
+    return parts.hostname not in LOCAL_HOSTS
+
+
+def test_page_loads_everything_from_this_host(voila_url):
+    """Offline course: no request to another host, no failed request, no console error."""
+    from playwright.sync_api import sync_playwright
+    requests, failed, errors = [], [], []
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, headless=True, args=FLAGS)
+        page = browser.new_page(viewport={"width": 1200, "height": 1600})
+        page.on("request", lambda r: requests.append(r.url))
+        page.on("websocket", lambda ws: requests.append(ws.url))
+        page.on("requestfailed", lambda r: failed.append(f"{r.url}: {r.failure}"))
+        # every console error counts (warnings do not: JupyterLab's module federation warns
+        # about shared-module versions it then resolves, and Voilà logs at debug level)
+        page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+        page.on("pageerror", lambda e: errors.append(f"uncaught: {e}"))
+        page.goto(voila_url, timeout=120_000)
+        image = page.locator(".widget-output img").last
+        image.wait_for(timeout=120_000)
+        before = image.get_attribute("src")
+        # one slider move, so that whatever a widget loads on use is loaded too
+        page.locator(".widget-slider .noUi-handle").first.focus()
+        page.keyboard.press("ArrowRight")
+        page.wait_for_function(
+            "s => { const i = [...document.querySelectorAll('.widget-output img')].pop();"
+            " return i && i.src !== s; }", arg=before, timeout=60_000)
+        page.wait_for_load_state("networkidle", timeout=60_000)
+        browser.close()
+    assert requests, "the page made no request at all"
+    assert [u for u in requests if _off_host(u)] == []
+    assert failed == []
+    assert errors == []
+
+
+def test_voila_error_page_links_nothing_off_host(monkeypatch):
+    """Voilà's own pages (errors) go through the template's page.html, not base/page.html."""
+    pytest.importorskip("voila")
+    import jinja2
+    from voila.paths import collect_template_paths
+    from voila.utils import create_include_assets_functions
+    monkeypatch.setenv("JUPYTER_PATH", str(TEMPLATES))
+    env = jinja2.Environment(loader=jinja2.FileSystemLoader(
+        collect_template_paths(["voila", "nbconvert"], "hydrolab", prune=True)),
+        extensions=["jinja2.ext.i18n"], autoescape=True)
+    env.install_null_translations(newstyle=False)
+    html = env.get_template("404.html").render(
+        status_code=404, status_message="Not Found", base_url="/", theme="light",
+        **create_include_assets_functions("hydrolab", "/"))
+    assert "404: Not Found" in html
+    assert "/voila/templates/hydrolab/static/index.css" in html
+    assert "http://" not in html and "https://" not in html and '"//' not in html
