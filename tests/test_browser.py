@@ -9,37 +9,12 @@ Voilà serves the page with the project's template ``hydrolab``
 (share/jupyter/voila/templates/hydrolab, found through JUPYTER_PATH): Voilà's ``lab`` template
 without its links to Font Awesome on cdn.jsdelivr.net, so that the page works offline.
 """
-import os
-import shutil
-import socket
-import subprocess
-import sys
-import time
-import urllib.request
-from pathlib import Path
 from urllib.parse import urlparse
 
 import pytest
+from voila_server import CHROMIUM, FLAGS, TEMPLATES, VOILA, served
 
-ROOT = Path(__file__).resolve().parent.parent
-CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
-FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-         "--disable-background-networking", "--disable-component-update", "--disable-sync"]
-# How the course starts Voilà (README): the project template, and no JupyterLab extensions
-# that only make sense in JupyterLab: installed in the same environment for `make lab` and
-# `make student`, nbgrader's and notebook's lab extensions fail to load in Voilà's page
-# (console errors "Shared module @jupyterlab/filebrowser doesn't exist in shared scope").
-TEMPLATES = ROOT / "share" / "jupyter"
-VOILA_ARGS = ["--template=hydrolab", "--VoilaConfiguration.allow_template_override=NO",
-              '--VoilaConfiguration.extension_denylist=["@jupyter/nbgrader",'
-              ' "@jupyter-notebook/lab-extension"]']
 LOCAL_HOSTS = {"127.0.0.1", "localhost"}
-
-
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 @pytest.fixture(scope="module")
@@ -47,34 +22,13 @@ def voila_url():
     if CHROMIUM is None:
         pytest.skip("no Chromium: install Debian's browser with `apt-get install chromium`")
     pytest.importorskip("playwright", reason="pip install playwright (the lab extra)")
-    voila = Path(sys.executable).parent / "voila"
-    if not voila.exists():
+    if not VOILA.exists():
         pytest.skip("no voila: pip install voila (the lab extra)")
-    port = _free_port()
-    env = dict(os.environ)
-    env["JUPYTER_PATH"] = os.pathsep.join(filter(None, [str(TEMPLATES), env.get("JUPYTER_PATH")]))
-    proc = subprocess.Popen([str(voila), str(ROOT / "notebooks" / "12_interactive.ipynb"),
-                             f"--port={port}", "--no-browser", "--Voila.ip=127.0.0.1",
-                             *VOILA_ARGS],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=ROOT,
-                            env=env)
-    url = f"http://127.0.0.1:{port}/"
-    deadline = time.time() + 60
-    while time.time() < deadline:
-        try:
-            urllib.request.urlopen(url, timeout=2)
-            break
-        except OSError:
-            time.sleep(0.5)
-    else:
-        proc.kill()
-        pytest.fail("voila did not answer within 60 s")
-    yield url
-    proc.terminate()
     try:
-        proc.wait(timeout=10)
-    except subprocess.TimeoutExpired:
-        proc.kill()
+        with served() as url:
+            yield url
+    except RuntimeError as err:
+        pytest.fail(str(err))
 
 
 def test_slider_move_changes_the_figure(voila_url, tmp_path):

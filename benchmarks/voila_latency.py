@@ -1,0 +1,62 @@
+"""Latency of a slider move as a student sees it: the interactive notebook served by Voilà
+(as the README starts it), in headless Chromium, from a key press on the first slider to the
+new figure in the page (kernel round trip, solve, redraw, PNG, transfer).  Every move is to
+settings not seen before.  Figures are printed; nothing is asserted.
+
+    .venv/bin/python benchmarks/voila_latency.py [moves]
+"""
+from __future__ import annotations
+
+import statistics
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
+from voila_server import CHROMIUM, FLAGS, served  # noqa: E402
+
+TARGET = 0.2          # s per move
+CHANGED = ("s => { const i = [...document.querySelectorAll('.widget-output img')].pop();"
+           " return i && i.src !== s; }")
+
+
+def moves(page, n: int) -> list[float]:
+    """Seconds from each of ``n`` key presses to the figure's change."""
+    handle = page.locator(".widget-slider .noUi-handle").first
+    handle.wait_for(timeout=120_000)
+    image = page.locator(".widget-output img").last
+    image.wait_for(timeout=120_000)
+    handle.focus()
+    out = []
+    for _ in range(n):
+        before = image.get_attribute("src")
+        start = time.perf_counter()
+        page.keyboard.press("ArrowRight")
+        page.wait_for_function(CHANGED, arg=before, timeout=60_000)
+        out.append(time.perf_counter() - start)
+    return out
+
+
+def main(n: int = 12) -> int:
+    from playwright.sync_api import sync_playwright
+    if CHROMIUM is None:
+        print("no Chromium: apt-get install chromium")
+        return 1
+    with served() as url, sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, headless=True, args=FLAGS)
+        page = browser.new_page(viewport={"width": 1200, "height": 1600})
+        page.goto(url, timeout=120_000)
+        t = moves(page, n)
+        browser.close()
+    first, rest = t[0], t[1:]
+    print(f"| view | moves | first (ms) | median of the rest (ms) | max of the rest (ms) | "
+          f"target {TARGET * 1e3:.0f} ms |")
+    print("|---|---|---|---|---|---|")
+    med = statistics.median(rest)
+    print(f"| 12 interactive in Voilà + Chromium | {n} | {first * 1e3:.0f} | {med * 1e3:.0f} | "
+          f"{max(rest) * 1e3:.0f} | {'met' if med < TARGET else 'not met'} (median) |")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(int(sys.argv[1]) if len(sys.argv) > 1 else 12))
