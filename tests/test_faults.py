@@ -349,13 +349,26 @@ def test_a_negative_total_concentration_prescribed_is_refused():
 
 
 def test_a_traction_and_a_displacement_on_one_component_are_refused():
+    """Refused when every loaded node is held in that component, under any names; a traction
+    on an edge with one of its nodes held (a support at a corner) is a load, and allowed."""
     from hydrolab.fem.elements import get
-    from hydrolab.mesh import line
-    from hydrolab.problem import Dirichlet, Problem, Traction
-    with pytest.raises(ValueError, match=r"traction\[0\] \(t_x on 'right'\) and dirichlet\[1\] \(u on 'right'\)"):
+    from hydrolab.mesh import line, rectangle, with_node_set
+    from hydrolab.problem import Dirichlet, Problem, Traction, traction
+    with pytest.raises(ValueError, match=r"traction\[0\] \(t_x on 'right'\) acts only on nodes whose "
+                                         r"x-displacement dirichlet\[1\] \(u on 'right'\)"):
         Problem(line(1e-3, 4), get("line2"), Material(),
                 dirichlet=(Dirichlet("u", "left", 0.0), Dirichlet("u", "right", 1e-6)),
                 tractions=(Traction("right", -1e3),))
+    mesh = with_node_set(rectangle(2e-3, 1e-3, 4, 2), "top_nodes",
+                         lambda xy: np.isclose(xy[:, 1], 1e-3))
+    held = (Dirichlet("ux", "bottom", 0.0), Dirichlet("uy", "bottom", 0.0))
+    with pytest.raises(ValueError, match=r"traction\[0\] \(t_y on 'top'\) acts only on nodes whose "
+                                         r"y-displacement .*dirichlet\[2\] \(uy on 'top_nodes'\)"):
+        Problem(mesh, get("q4"), Material(), dirichlet=held + (Dirichlet("uy", "top_nodes", 0.0),),
+                tractions=(traction("top", 0.0, -1e3),))
+    corner = with_node_set(mesh, "corner", lambda xy: np.isclose(xy[:, 0], 0) & np.isclose(xy[:, 1], 1e-3))
+    Problem(corner, get("q4"), Material(), dirichlet=held + (Dirichlet("uy", "corner", 0.0),),
+            tractions=(traction("top", 0.0, -1e3),))
 
 
 def test_two_probes_with_one_name_are_refused():

@@ -79,8 +79,9 @@ class Scene:
         memory.check(self.data, self.source, self.memory_limit)   # before anything is built
         object.__setattr__(self, "problem", _build_problem(self.data, self.source))
         self.times(), self.probes()                           # validate the rest now
+        opts = self.integrator_options()
         try:
-            make_scheme(self.integrator_options()["scheme"], self.integrator_options().get("theta"))
+            make_scheme(opts["scheme"], opts.get("theta"))
         except ValueError as err:
             fail(f"{self.source}: time", str(err))
 

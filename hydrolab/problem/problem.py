@@ -145,16 +145,24 @@ class Problem:
         self._check_traction_against_displacement()
 
     def _check_traction_against_displacement(self) -> None:
-        names = ("x", "y")
+        """Refuse a nonzero traction component whose nodes are all prescribed in that
+        component (by any displacement conditions, under any names): the load would go
+        into the reaction and do nothing."""
+        names, bnd = ("x", "y"), self.mesh.boundaries
         for i, tr in enumerate(self.tractions):
+            loaded = bnd[tr.boundary]
             for comp, value in enumerate(tr.components()):
                 if bounds(value) == (0.0, 0.0):
                     continue                           # a zero traction is no load
-                for j, d in enumerate(self.dirichlet):
-                    if d.field != "c" and COMPONENT[d.field] == comp and d.boundary == tr.boundary:
-                        raise ValueError(f"traction[{i}] (t_{names[comp]} on {tr.boundary!r}) and "
-                                         f"dirichlet[{j}] ({d.field} on {d.boundary!r}) act on the "
-                                         "same component of the same boundary; allowed one of them")
+                held = [(j, d) for j, d in enumerate(self.dirichlet)
+                        if d.field != "c" and COMPONENT[d.field] == comp
+                        and np.isin(bnd[d.boundary], loaded).any()]
+                nodes = np.concatenate([bnd[d.boundary] for _, d in held]) if held else []
+                if held and np.isin(loaded, nodes).all():
+                    which = ", ".join(f"dirichlet[{j}] ({d.field} on {d.boundary!r})" for j, d in held)
+                    raise ValueError(f"traction[{i}] (t_{names[comp]} on {tr.boundary!r}) acts only on "
+                                     f"nodes whose {names[comp]}-displacement {which} prescribe(s); "
+                                     "allowed a traction or a displacement there, not both")
 
     def rigid_motions(self) -> np.ndarray:
         """The rigid motions of the mesh sampled at its nodes, (n_modes, n_nodes, dim): the
