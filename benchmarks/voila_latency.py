@@ -1,6 +1,6 @@
 """Latency of a slider move as a student sees it: the interactive notebook served by Voilà
-(as the README starts it), in headless Chromium, from a key press on the first slider to the
-new figure in the page (kernel round trip, solve, redraw, PNG, transfer).  Every move is to
+(as the README starts it), in headless Chromium, from a key press on a slider to the new
+figure in the page (kernel round trip, solve, redraw, PNG, transfer).  Every move is to
 settings not seen before.  Figures are printed; nothing is asserted.
 
     .venv/bin/python benchmarks/voila_latency.py [moves]
@@ -13,26 +13,28 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
-from voila_server import CHROMIUM, FLAGS, served  # noqa: E402
+from voila_server import CHROMIUM, FLAGS, open_page, served  # noqa: E402
 
 TARGET = 0.2          # s per move
 CHANGED = ("s => { const i = [...document.querySelectorAll('.widget-output img')].pop();"
            " return i && i.src !== s; }")
 
 
-def moves(page, n: int) -> list[float]:
-    """Seconds from each of ``n`` key presses to the figure's change."""
-    handle = page.locator(".widget-slider .noUi-handle").first
-    handle.wait_for(timeout=120_000)
+def moves(page, n: int, per_slider: int = 4) -> list[float]:
+    """Seconds from each of ``n`` key presses to the figure's change: ``per_slider`` steps up
+    on each slider in turn (every move to new settings, none at the end of a slider's range)."""
+    sliders = page.locator(".widget-slider .noUi-handle")
+    sliders.first.wait_for(timeout=120_000)
     image = page.locator(".widget-output img").last
     image.wait_for(timeout=120_000)
-    handle.focus()
     out = []
-    for _ in range(n):
+    for k in range(n):
+        if k % per_slider == 0:
+            sliders.nth(k // per_slider).focus()
         before = image.get_attribute("src")
         start = time.perf_counter()
         page.keyboard.press("ArrowRight")
-        page.wait_for_function(CHANGED, arg=before, timeout=60_000)
+        page.wait_for_function(CHANGED, arg=before, timeout=60_000, polling=10)
         out.append(time.perf_counter() - start)
     return out
 
@@ -44,8 +46,7 @@ def main(n: int = 12) -> int:
         return 1
     with served() as url, sync_playwright() as p:
         browser = p.chromium.launch(executable_path=CHROMIUM, headless=True, args=FLAGS)
-        page = browser.new_page(viewport={"width": 1200, "height": 1600})
-        page.goto(url, timeout=120_000)
+        page = open_page(browser, url)
         t = moves(page, n)
         browser.close()
     first, rest = t[0], t[1:]

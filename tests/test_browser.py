@@ -12,7 +12,7 @@ without its links to Font Awesome on cdn.jsdelivr.net, so that the page works of
 from urllib.parse import urlparse
 
 import pytest
-from voila_server import CHROMIUM, FLAGS, TEMPLATES, VOILA, served
+from voila_server import CHROMIUM, FLAGS, TEMPLATES, VOILA, open_page, served
 
 LOCAL_HOSTS = {"127.0.0.1", "localhost"}
 
@@ -35,8 +35,7 @@ def test_slider_move_changes_the_figure(voila_url, tmp_path):
     from playwright.sync_api import sync_playwright
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path=CHROMIUM, headless=True, args=FLAGS)
-        page = browser.new_page(viewport={"width": 1200, "height": 1600})
-        page.goto(voila_url, timeout=120_000)
+        page = open_page(browser, voila_url)
         handle = page.locator(".widget-slider .noUi-handle").first
         handle.wait_for(timeout=120_000)
         image = page.locator(".widget-output img").last
@@ -72,15 +71,18 @@ def test_page_loads_everything_from_this_host(voila_url):
     requests, failed, errors = [], [], []
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path=CHROMIUM, headless=True, args=FLAGS)
-        page = browser.new_page(viewport={"width": 1200, "height": 1600})
-        page.on("request", lambda r: requests.append(r.url))
-        page.on("websocket", lambda ws: requests.append(ws.url))
-        page.on("requestfailed", lambda r: failed.append(f"{r.url}: {r.failure}"))
-        # every console error counts (warnings do not: JupyterLab's module federation warns
-        # about shared-module versions it then resolves, and Voilà logs at debug level)
-        page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
-        page.on("pageerror", lambda e: errors.append(f"uncaught: {e}"))
-        page.goto(voila_url, timeout=120_000)
+
+        def listen(page):
+            for record in (requests, failed, errors):
+                record.clear()                        # a stalled load's records are dropped
+            page.on("request", lambda r: requests.append(r.url))
+            page.on("websocket", lambda ws: requests.append(ws.url))
+            page.on("requestfailed", lambda r: failed.append(f"{r.url}: {r.failure}"))
+            # every console error counts (warnings do not: JupyterLab's module federation warns
+            # about shared-module versions it then resolves, and Voilà logs at debug level)
+            page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+            page.on("pageerror", lambda e: errors.append(f"uncaught: {e}"))
+        page = open_page(browser, voila_url, listen)
         image = page.locator(".widget-output img").last
         image.wait_for(timeout=120_000)
         before = image.get_attribute("src")

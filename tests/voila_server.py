@@ -63,3 +63,25 @@ def served(notebook: Path = NOTEBOOK, timeout: float = 60.0):
             proc.wait(timeout=10)
         except subprocess.TimeoutExpired:
             proc.kill()
+
+
+def open_page(browser, url: str, setup=None, attempts: int = 2, timeout: float = 45_000):
+    """A new page of ``url`` loaded up to its first figure.  Voilà's first page load on a
+    fresh server stalls now and then, with its stock ``lab`` template as with ours (measured
+    here: 1 in 10 fresh servers each; the kernel runs the notebook, the page never completes);
+    a load that does not finish within ``timeout`` ms is abandoned, and tried once more on a
+    new page.  ``setup(page)`` runs on each new page before the load (listeners)."""
+    from playwright.sync_api import TimeoutError as PageTimeout
+    for attempt in range(attempts):
+        page = browser.new_page(viewport={"width": 1200, "height": 1600})
+        if setup is not None:
+            setup(page)
+        try:
+            page.goto(url, timeout=timeout)
+            page.locator(".widget-output img").last.wait_for(timeout=timeout)
+            return page
+        except PageTimeout:
+            page.close()
+            if attempt == attempts - 1:
+                raise
+            print(f"voila: page load {attempt + 1} stalled for {timeout / 1e3:g} s; loading again")
