@@ -59,6 +59,17 @@ def check_output_dir(path) -> Path:
     return path
 
 
+def _holder(fd: int, wait: float = 1.0) -> str:
+    """Who holds the lock on ``fd``: the pid and start time it writes just after locking,
+    waited for up to ``wait`` s (a run refused in that instant would otherwise read nothing)."""
+    deadline = time.monotonic() + wait
+    while True:
+        text = os.pread(fd, 200, 0).decode(errors="replace").strip()
+        if text or time.monotonic() > deadline:
+            return text or "another process"
+        time.sleep(0.02)
+
+
 class ResultsLock:
     """An exclusive, non-blocking lock on ``out/.NAME.lock`` for the duration of a run.
 
@@ -80,7 +91,7 @@ class ResultsLock:
             try:
                 fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
             except BlockingIOError:
-                holder = os.read(fd, 200).decode(errors="replace").strip() or "another process"
+                holder = _holder(fd)
                 os.close(fd)
                 raise ValueError(f"{self.out / self.name}: results being written by {holder}; "
                                  "wait for that run to end, or choose another --out") from None
