@@ -58,6 +58,7 @@ def browser():
 
 def visit(browser, url: str, ready: str | None = None):
     """Open ``url``; returns (page, console errors, requests that left 127.0.0.1)."""
+    from playwright.sync_api import TimeoutError as PlaywrightTimeout
     page = browser.new_page()
     errors, outside = [], []
     page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
@@ -69,7 +70,14 @@ def visit(browser, url: str, ready: str | None = None):
     page.goto(url, wait_until="load", timeout=120_000)
     if ready:
         page.wait_for_selector(ready, state="attached", timeout=60_000)
-    page.wait_for_load_state("networkidle", timeout=60_000)
+    page.evaluate("() => window.MathJax?.startup?.promise ?? true")     # math typeset (fonts asked)
+    try:
+        page.wait_for_load_state("networkidle", timeout=30_000)
+    except PlaywrightTimeout:
+        # once in CI a local connection to the test's HTTP server stayed open after the page had
+        # loaded (4 s here): every request is recorded when it is made, so the checks still see
+        # all that the page asked for
+        pass
     return page, errors, outside
 
 
