@@ -11,7 +11,7 @@ from .elements import ELEMENTS, Element
 
 @dataclass(frozen=True)
 class Geometry:
-    """Shape functions N (nq, nen), gradients G (n_el, nq, nen, dim) in 1/m, quadrature
+    """Shape functions N (nq, nen), gradients G (n_el, nq, nen, dim) in 1/m (or None), quadrature
     weights times det J, ``wdet`` (n_el, nq) in m^dim, and the quadrature points (n_el, nq,
     dim) in m."""
 
@@ -21,22 +21,26 @@ class Geometry:
     points: np.ndarray
 
 
-def geometry(element: Element, coords: np.ndarray, degree: int | None = None) -> Geometry:
+def geometry(element: Element, coords: np.ndarray, degree: int | None = None,
+             rule: tuple | None = None, gradients: bool = True) -> Geometry:
     """Map the reference element onto each cell; ``coords`` is (n_el, nen, dim) in m.
+    ``rule`` (points (nq, dim), weights (nq,)) replaces the Gauss rule exact to ``degree``;
+    ``gradients=False`` leaves ``G`` None (integrals of values only, with rules of many
+    points).
 
     Raises ValueError naming the first cell whose Jacobian determinant is not positive
     (an inverted or degenerate cell).
     """
-    pts, w = element.quadrature(degree)
+    pts, w = element.quadrature(degree) if rule is None else rule
     n, dn = element.shape(pts), element.dshape(pts)              # (nq, nen), (nq, nen, dim)
-    jac = np.einsum("eai,qak->eqik", coords, dn)                 # dx_i/dξ_k
+    jac = np.einsum("eai,qak->eqik", coords, dn, optimize=True)  # dx_i/dξ_k
     det = np.linalg.det(jac)
     if np.any(det <= 0):
         bad = int(np.argmax(np.any(det <= 0, axis=1)))
         raise ValueError(f"cell {bad}: Jacobian determinant <= 0 (inverted or degenerate "
                          "cell); allowed: cells in the element's orientation, non-degenerate")
-    grad = np.einsum("qak,eqki->eqai", dn, np.linalg.inv(jac))
-    return Geometry(n, grad, w[None, :] * det, np.einsum("qa,eai->eqi", n, coords))
+    grad = np.einsum("qak,eqki->eqai", dn, np.linalg.inv(jac)) if gradients else None
+    return Geometry(n, grad, w[None, :] * det, np.matmul(n, coords))
 
 
 def facet_geometry(facet: str, coords: np.ndarray, degree: int | None = None):

@@ -81,9 +81,10 @@ def project(fn, element: Element, mesh: Mesh, subdivisions: int = 8) -> np.ndarr
     of the measure of the cells that a jump of f crosses.
     """
     rule = subdivided(element.reference, *element.quadrature(), subdivisions)
-    shape, points, wdet = _mapped_rule(element, mesh.nodes[mesh.cells], rule)
-    f = np.asarray(fn(points[..., 0].ravel() if mesh.dim == 1 else points.reshape(-1, 2)),
-                   dtype=float)
+    geo = geometry(element, mesh.nodes[mesh.cells], rule=rule, gradients=False)
+    shape, wdet = geo.N, geo.wdet
+    f = np.asarray(fn(geo.points[..., 0].ravel() if mesh.dim == 1 else
+                      geo.points.reshape(-1, 2)), dtype=float)
     f = (f * np.ones(wdet.size)).reshape(wdet.shape)
     rhs = np.zeros(mesh.n_nodes)
     np.add.at(rhs, mesh.cells, (f * wdet) @ shape)
@@ -95,17 +96,3 @@ def project(fn, element: Element, mesh: Mesh, subdivisions: int = 8) -> np.ndarr
                     mesh.n_nodes)
     return spla.spsolve(mass.tocsc(), rhs)
 
-
-def _mapped_rule(element: Element, coords: np.ndarray, rule) -> tuple:
-    """Shape functions (nq, nen), points (n_el, nq, dim) in m and weights times det J
-    (n_el, nq) of ``rule`` on cells ``coords`` (n_el, nen, dim): the map alone, without the
-    gradients :func:`~hydrolab.fem.geometry.geometry` computes (this rule has many points)."""
-    pts, w = rule
-    shape, dshape = element.shape(pts), element.dshape(pts)        # (nq, nen), (nq, nen, dim)
-    points = np.matmul(shape, coords)                               # (n_el, nq, dim)
-    jac = np.stack([np.matmul(dshape[:, :, k], coords) for k in range(coords.shape[2])], -1)
-    if jac.shape[-1] == 1:
-        det = jac[..., 0, 0]
-    else:
-        det = jac[..., 0, 0] * jac[..., 1, 1] - jac[..., 0, 1] * jac[..., 1, 0]
-    return shape, points, det * w

@@ -23,6 +23,15 @@ InitialC = Union[float, dict, Callable[[np.ndarray], np.ndarray]]
 INTEGRATIONS = ("full", "selective")
 
 
+def _given_values(initial) -> list:
+    """The numbers an initial concentration is given by (none for a function)."""
+    if isinstance(initial, dict):
+        return list(initial.values())
+    if isinstance(initial, Projected):
+        return list(initial.fn.values) if isinstance(initial.fn, Boxes) else []
+    return [] if callable(initial) else [initial]
+
+
 @dataclass(frozen=True)
 class Problem:
     """A coupled problem, Eqs. (19)-(20), on a 1D or 2D mesh.
@@ -134,11 +143,7 @@ class Problem:
                 raise ValueError(f"dirichlet[{k}] (c on {d.boundary!r}) prescribes c = {low[0]:.6g} "
                                  f"mol/m³, so c0 + c = {low[0] + c0:.6g} < 0 (c0 = {c0:.6g}); "
                                  "allowed c >= -c0")
-        ini = self.initial_c
-        initial = (ini.values() if isinstance(ini, dict) else ini.fn.values
-                   if isinstance(ini, Projected) and isinstance(ini.fn, Boxes)
-                   else [] if callable(ini) or isinstance(ini, Projected) else [ini])
-        for v in initial:
+        for v in _given_values(self.initial_c):
             if float(v) < -c0:
                 raise ValueError(f"initial_c = {float(v):.6g} mol/m³ is out of range: allowed "
                                  f">= -c0 = {-c0:.6g} (c0 + c is the total concentration)")
@@ -194,7 +199,12 @@ class Problem:
                              "determined; allowed: displacement conditions that fix all")
 
     def initial_concentration(self) -> np.ndarray:
-        """Initial c at the nodes, (n_nodes,) in mol/m³ (before Dirichlet values apply)."""
+        """Initial c at the nodes, (n_nodes,) in mol/m³ (before Dirichlet values apply): a
+        copy of the field, computed once per problem (a projection integrates on sub-cells)."""
+        return self._initial_nodal.copy()
+
+    @cached_property
+    def _initial_nodal(self) -> np.ndarray:
         xy = self.mesh.nodes
         if isinstance(self.initial_c, dict):
             return self._from_regions(self.initial_c)

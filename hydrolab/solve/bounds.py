@@ -11,8 +11,8 @@ the coupling keeps a positive off-diagonal for "swelling", so lumping needs Δt 
 The overshoot needs a layer thinner than a cell, which only a sudden load makes (a jump of
 a prescribed concentration, a traction or a flux, or a concentration applied at t = 0 that
 differs from the initial field), so the warning looks at the steps taken within one bound
-of each sudden load only.  The 2D warning uses the S estimate for a consistent X only (a limitation: no 2D warning for
-lumped X).  Quadratic elements have pairs with X_ij > 0 and K_ij ≥ 0: no Δt makes them
+of each sudden load only.  The 2D warning uses the S estimate for a consistent X only (a
+limitation: no 2D warning for lumped X).  Quadratic elements have pairs with X_ij > 0 and K_ij ≥ 0: no Δt makes them
 monotone (the bound is infinite, and no warning is given).
 """
 from __future__ import annotations
@@ -22,7 +22,7 @@ import warnings
 import numpy as np
 import scipy.sparse as sp
 
-from ..problem.timefunctions import Field, TimeFunction, as_time_function, evaluate
+from ..problem.timefunctions import TimeFunction, as_time_function, evaluate
 
 
 class MonotonicityWarning(UserWarning):
@@ -73,8 +73,7 @@ def jumps(value, initial: np.ndarray | None = None, points: np.ndarray | None = 
         v = np.asarray(value.values)
         out += [float(t) for t, a, b in zip(value.times, v[:-1], v[1:]) if a != b]
     if initial is not None and initial.size:
-        at0 = evaluate(value, points, 0.0) if isinstance(value, (TimeFunction, Field)) else \
-            np.full(initial.size, float(value(0.0)))
+        at0 = evaluate(value, points, 0.0)
         scale = max(np.abs(at0).max(), np.abs(initial).max(), 1e-300)
         if np.abs(at0 - initial).max() > 1e-12 * scale:
             out.append(0.0)
