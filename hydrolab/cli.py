@@ -127,5 +127,6 @@ def _explain(err: BaseException) -> tuple[int, str]:
     hint = "; free some space (or raise the file-size limit) and run again" if disk_full(err) else ""
     return 1, f"error: {err.strerror or err}{hint}"
 
+
 if __name__ == "__main__":
     raise SystemExit(main())

@@ -235,3 +235,15 @@ def test_summary_labels_calibrated_numbers_as_calibrated(results):
     for key in ("S1 half-decay time", "S2 peak time", "slowest symmetric decay time"):
         assert rows[f"Ex. 4: {key} (s)"][4] == "predicted (inside)"
     assert "calibrated" in format_summary(list(rows.values()))
+
+
+@pytest.mark.parametrize("name", EXAMPLES + ("example2_reduced_1d",))
+def test_the_papers_scenes_run_without_a_monotonicity_warning(name):
+    """`make demo` is clean: no scene of the paper takes a step below its monotonicity bound
+    just after a sudden load (Examples 1-3 lump the capacity for that; Example 4 has no
+    sudden load)."""
+    import warnings
+    from hydrolab.solve import MonotonicityWarning
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", MonotonicityWarning)
+        run(load(name))

@@ -54,9 +54,8 @@ def _save_npz(result: Result, path: Path) -> None:
 
 def _save_xdmf(result: Result, directory: Path, name: str) -> None:
     u = result.u.reshape(result.times.size, result.nodes.shape[0], -1)
-    xdmf.write(directory, name, result.nodes, result.cells,
-                      ELEMENTS[result.element].meshio, result.times,
-                      {"c": result.c, "u": u})
+    xdmf.write(directory, name, result.nodes, result.cells, ELEMENTS[result.element].meshio,
+               result.times, {"c": result.c, "u": u})
 
 
 def result_files(result: Result, name: str) -> dict:
