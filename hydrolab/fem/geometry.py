@@ -33,7 +33,7 @@ def geometry(element: Element, coords: np.ndarray, degree: int | None = None,
     """
     pts, w = element.quadrature(degree) if rule is None else rule
     n, dn = element.shape(pts), element.dshape(pts)              # (nq, nen), (nq, nen, dim)
-    jac = np.einsum("eai,qak->eqik", coords, dn, optimize=True)  # dx_i/dξ_k
+    jac = np.einsum("eai,qak->eqik", coords, dn)                 # dx_i/dξ_k
     det = np.linalg.det(jac)
     if np.any(det <= 0):
         bad = int(np.argmax(np.any(det <= 0, axis=1)))
