@@ -18,7 +18,8 @@ with these data test that reduction as well.
   the out-of-plane strain; Hughes, *The Finite Element Method*, §2.7).
 * Equilibrium, Eq. (17) without inertia: f = −∇·σ over the in-plane components.
 * Conservation of ions, Eq. (20) with a source: s = ∂_t(c + c0 ε_v) − D ∇²c, where
-  ε_v = ε_xx + ε_yy + ε_zz is the 3D volume strain.
+  ε_v = ε_xx + ε_yy + ε_zz is the 3D volume strain.  Rung 1 of the model ladder (content
+  (c0 + c)(1 + ε_v) − c0, :mod:`hydrolab.derive.ladder`) adds ``log_source`` = ∂_t(c ε_v).
 
 The top edge (n = +y) carries the total traction σ·n, the right edge the outward flux
 −D ∂c/∂x; the other edges are Dirichlet.  :func:`data` returns the fields once and the
@@ -80,13 +81,14 @@ def loads(f: dict, plane: str) -> dict[str, sp.Expr]:
     return {"fx": -(sp.diff(sig[0, 0], x) + sp.diff(sig[0, 1], y)),
             "fy": -(sp.diff(sig[1, 0], x) + sp.diff(sig[1, 1], y)),
             "source": sp.diff(f["c"] + c0 * eps_v, t) - D * laplace_c,
+            "log_source": sp.diff(f["c"] * eps_v, t),
             "top_tx": sig[0, 1], "top_ty": sig[1, 1],
             "right_flux": -D * sp.diff(f["c"], x)}
 
 
 def data() -> dict[str, sp.Expr]:
     """The exact fields (``ux``, ``uy``, ``c``) and, per plane model, ``fx``, ``fy``,
-    ``source``, ``top_tx``, ``top_ty``, ``right_flux`` with the suffix ``_strain`` or
+    ``source``, ``log_source``, ``top_tx``, ``top_ty``, ``right_flux`` with the suffix ``_strain`` or
     ``_stress``."""
     f = fields()
     out = dict(f)

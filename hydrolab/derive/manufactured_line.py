@@ -14,7 +14,8 @@ The material enters only through its own constants E, ν, c0, RT and χ (σ = (�
 f = −∂σ/∂x (Eq. (19)) and the ion source s = ∂t(c + c0 ε) − D ∂²c/∂x² (Eq. (20)) make the
 fields a solution; every term of both equations is non-zero.  u = 0 at x = 0; the right end
 carries the total traction σ(L, t); the left end the outward flux q̄ = J·n = D ∂c/∂x(0, t)
-(n = −1); c is prescribed at x = L.
+(n = −1); c is prescribed at x = L.  ``log_source`` = ∂t(c ε) is what rung 1 of the model ladder
+(:mod:`hydrolab.derive.ladder`, content (c0 + c)(1 + ε) − c0) adds to the source.
 """
 from __future__ import annotations
 
@@ -49,5 +50,6 @@ def data() -> dict[str, sp.Expr]:
     return {**f,
             "body_force": -sp.diff(sigma, x),
             "source": sp.diff(f["c"] + c0 * sp.diff(f["u"], x), t) - D * sp.diff(f["c"], x, 2),
+            "log_source": sp.diff(f["c"] * sp.diff(f["u"], x), t),
             "traction": sigma.subs(x, L),
             "left_flux": (D * sp.diff(f["c"], x)).subs(x, 0)}

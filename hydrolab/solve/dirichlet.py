@@ -39,11 +39,9 @@ class DirichletSolver:
         self._sizes.append(dt)
         return dt
 
-    def solve(self, key, build, rhs: np.ndarray, g: np.ndarray, rows=None,
-              solver: str | None = None) -> np.ndarray:
-        """y with y[fixed] = g and the free rows of (rows·A) y = rows·b; ``build()`` makes A
-        the first time ``key`` is seen; ``solver`` overrides the default kind for it."""
-        rows = np.ones(rhs.size) if rows is None else rows
+    def factored(self, key, build, rows: np.ndarray, solver: str | None = None):
+        """The factored free block of (rows·A) and its free-by-fixed block, A = ``build()``
+        made and factored the first time ``key`` is seen."""
         if key not in self._factors:
             a = (sp.diags(rows) @ build()).tocsc()
             a_fd = a[:, self.fixed].tocsr()[self.free]
@@ -51,7 +49,14 @@ class DirichletSolver:
             self._factors[key] = (Factorized(a, solver or self.solver, self.n_u_free), a_fd)
             del a                                   # only the factors are kept
             self.n_factorizations += 1
-        lu, a_fd = self._factors[key]
+        return self._factors[key]
+
+    def solve(self, key, build, rhs: np.ndarray, g: np.ndarray, rows=None,
+              solver: str | None = None) -> np.ndarray:
+        """y with y[fixed] = g and the free rows of (rows·A) y = rows·b; ``build()`` makes A
+        the first time ``key`` is seen; ``solver`` overrides the default kind for it."""
+        rows = np.ones(rhs.size) if rows is None else rows
+        lu, a_fd = self.factored(key, build, rows, solver)
         y = np.empty(rhs.size)
         y[self.fixed] = g
         y[self.free] = lu.solve((rows * rhs)[self.free] - a_fd @ g)

@@ -10,9 +10,11 @@ from typing import Iterator
 
 import numpy as np
 
+from ..problem.ladder import ExcessContent
 from ..problem.system import assemble_system
 from .bounds import warn_if_not_monotone
 from .dirichlet import DirichletSolver
+from .newton import Newton, NonlinearOperators, as_newton
 from .stepping import Operators, make_scheme
 
 
@@ -60,14 +62,30 @@ def check_times(times) -> np.ndarray:
     return t
 
 
+def operators(system, scheme, solver: str = "auto", newton="full", log=None) -> Operators:
+    """The linear :class:`Operators` of ``system``, or Newton's for a nonlinear model (see
+    :mod:`hydrolab.problem.ladder`), refusing the schemes Newton does not serve."""
+    problem = system.problem
+    newton = as_newton(newton)
+    if problem.model == "linear":
+        return Operators(system, solver)
+    if scheme.name.startswith("paper-"):
+        raise ValueError(f"scheme = {scheme.name!r} is out of range for model = "
+                         f"{problem.model!r}: allowed the theta family and bdf2")
+    return NonlinearOperators(system, ExcessContent(problem), newton, solver, log)
+
+
 def integrate(problem, times, scheme="backward-euler", theta: float | None = None,
               capacity: str = "consistent", solver: str = "auto",
-              startup: int = 0) -> Iterator[tuple[float, State]]:
+              startup: int = 0, newton: str | Newton = "full",
+              log: list | None = None) -> Iterator[tuple[float, State]]:
     """Yield ``(t, State)`` at each of ``times`` (s), the first being the initial state.
 
     ``scheme``: a name of :data:`hydrolab.solve.stepping.SCHEMES` (with ``theta`` and
     ``startup`` backward-Euler first steps) or a scheme object; ``solver``: see
-    :mod:`hydrolab.solve.linsolve`.
+    :mod:`hydrolab.solve.linsolve`.  For a nonlinear ``problem.model``, ``newton`` is
+    "full", "modified" or a :class:`~hydrolab.solve.newton.Newton`, and ``log`` (a list)
+    receives each step's iterations and residuals; the linear model ignores both.
 
     >>> from hydrolab.problem import layer
     >>> run = integrate(layer(c_b=10.0, n_el=4), [0.0, 1e3, 2e3])
@@ -75,16 +93,20 @@ def integrate(problem, times, scheme="backward-euler", theta: float | None = Non
     [0, 1000, 2000]
     """
     t = check_times(times)
+    newton = as_newton(newton)
     method = make_scheme(scheme, theta, startup) if isinstance(scheme, str) else scheme
     system = assemble_system(problem, capacity)
     warn_if_not_monotone(system, t, method.theta, capacity)
-    ops = Operators(system, solver)
+    ops = operators(system, method, solver, newton, log)
     state = initial_state(system, t[0])
     yield t[0], state
     past = [(t[0], state.y)]
+    ops.previous = state.y
     for k in range(1, t.size):
+        ops.step_index = k
         with np.errstate(over="ignore", invalid="ignore"):      # check_finite reports it
             y = method.step(ops, past, t[k], k)
         check_finite(y, system.n_u, k, t[k])
+        ops.previous = y
         past = (past + [(t[k], y)])[-max(method.history, 1):]
         yield t[k], State(y[:system.n_u].reshape(system.u_shape).copy(), y[system.n_u:].copy())

@@ -36,6 +36,10 @@ def source_strain(x, y, t, *, L, T, U, C, E, nu, c0, RT, chi, D):
     return (-C/T + (1/4)*C*(5*numpy.pi**2*D*T - 4*L**2)*numpy.sin(numpy.pi*x/L)*numpy.cos((1/2)*numpy.pi*y/L)/(L**2*T) + numpy.pi*U*c0*numpy.sin((1/2)*numpy.pi*x/L)*numpy.sin(numpy.pi*y/L)/(L*T) - numpy.pi*U*c0*numpy.sin((1/2)*numpy.pi*y/L)*numpy.cos(numpy.pi*x/L)/(L*T))*numpy.exp(-t/T) + 0 * (x + y + t)
 
 
+def log_source_strain(x, y, t, *, L, T, U, C, E, nu, c0, RT, chi, D):
+    return (2*numpy.pi*C*U*numpy.exp(-t/T)*numpy.sin((1/2)*numpy.pi*x/L)*numpy.sin(numpy.pi*x/L)*numpy.sin(numpy.pi*y/L)*numpy.cos((1/2)*numpy.pi*y/L)/(L*T) + 2*numpy.pi*C*U*numpy.exp(-t/T)*numpy.sin((1/2)*numpy.pi*x/L)*numpy.sin(numpy.pi*y/L)/(L*T) - 2*numpy.pi*C*U*numpy.exp(-t/T)*numpy.sin(numpy.pi*x/L)*numpy.sin((1/2)*numpy.pi*y/L)*numpy.cos(numpy.pi*x/L)*numpy.cos((1/2)*numpy.pi*y/L)/(L*T) - 2*numpy.pi*C*U*numpy.exp(-t/T)*numpy.sin((1/2)*numpy.pi*y/L)*numpy.cos(numpy.pi*x/L)/(L*T))*numpy.exp(-t/T) + 0 * (x + y + t)
+
+
 def top_tx_strain(x, y, t, *, L, T, U, C, E, nu, c0, RT, chi, D):
     return ((1/4)*numpy.pi*E*U*numpy.sin(numpy.pi*x/L)*numpy.cos((1/2)*numpy.pi*y/L)/(L*(nu + 1)) + (1/4)*numpy.pi*E*U*numpy.cos((1/2)*numpy.pi*x/L)*numpy.cos(numpy.pi*y/L)/(L*(nu + 1)))*numpy.exp(-t/T) + 0 * (x + y + t)
 
@@ -58,6 +62,10 @@ def fy_stress(x, y, t, *, L, T, U, C, E, nu, c0, RT, chi, D):
 
 def source_stress(x, y, t, *, L, T, U, C, E, nu, c0, RT, chi, D):
     return (C*(-E*nu + E + 2*RT*c0*chi*nu**2 + RT*c0*chi*nu - RT*c0*chi)/(E*T*(nu - 1)) + (1/4)*C*(5*numpy.pi**2*D*E*T*nu - 5*numpy.pi**2*D*E*T - 4*E*L**2*nu + 4*E*L**2 + 8*L**2*RT*c0*chi*nu**2 + 4*L**2*RT*c0*chi*nu - 4*L**2*RT*c0*chi)*numpy.sin(numpy.pi*x/L)*numpy.cos((1/2)*numpy.pi*y/L)/(E*L**2*T*(nu - 1)) + numpy.pi*U*c0*(2*nu - 1)*numpy.sin((1/2)*numpy.pi*x/L)*numpy.sin(numpy.pi*y/L)/(L*T*(nu - 1)) - numpy.pi*U*c0*(2*nu - 1)*numpy.sin((1/2)*numpy.pi*y/L)*numpy.cos(numpy.pi*x/L)/(L*T*(nu - 1)))*numpy.exp(-t/T) + 0 * (x + y + t)
+
+
+def log_source_stress(x, y, t, *, L, T, U, C, E, nu, c0, RT, chi, D):
+    return (2*C**2*RT*chi*(nu + 1)*(2*nu - 1)*numpy.exp(-t/T)*numpy.sin(numpy.pi*x/L)**2*numpy.cos((1/2)*numpy.pi*y/L)**2/(E*T*(nu - 1)) + 4*C**2*RT*chi*(nu + 1)*(2*nu - 1)*numpy.exp(-t/T)*numpy.sin(numpy.pi*x/L)*numpy.cos((1/2)*numpy.pi*y/L)/(E*T*(nu - 1)) + 2*C**2*RT*chi*(nu + 1)*(2*nu - 1)*numpy.exp(-t/T)/(E*T*(nu - 1)) + 2*numpy.pi*C*U*(2*nu - 1)*numpy.exp(-t/T)*numpy.sin((1/2)*numpy.pi*x/L)*numpy.sin(numpy.pi*x/L)*numpy.sin(numpy.pi*y/L)*numpy.cos((1/2)*numpy.pi*y/L)/(L*T*(nu - 1)) + 2*numpy.pi*C*U*(2*nu - 1)*numpy.exp(-t/T)*numpy.sin((1/2)*numpy.pi*x/L)*numpy.sin(numpy.pi*y/L)/(L*T*(nu - 1)) - 2*numpy.pi*C*U*(2*nu - 1)*numpy.exp(-t/T)*numpy.sin(numpy.pi*x/L)*numpy.sin((1/2)*numpy.pi*y/L)*numpy.cos(numpy.pi*x/L)*numpy.cos((1/2)*numpy.pi*y/L)/(L*T*(nu - 1)) - 2*numpy.pi*C*U*(2*nu - 1)*numpy.exp(-t/T)*numpy.sin((1/2)*numpy.pi*y/L)*numpy.cos(numpy.pi*x/L)/(L*T*(nu - 1)))*numpy.exp(-t/T) + 0 * (x + y + t)
 
 
 def top_tx_stress(x, y, t, *, L, T, U, C, E, nu, c0, RT, chi, D):

@@ -24,6 +24,10 @@ def source(x, t, *, L, T, U, C, K, Q, E, nu, c0, RT, chi, D):
     return (-C*D*Q*(2*T*(K*(numpy.cos(t/T) - 1) - 1) + t) + (1/2)*C*(2*K*numpy.sin(t/T) - 1)*(L**2 + L*x - Q*x**2) + U*c0*(L + 2*Q*x)*(K*numpy.cos(t/T) + 1))/(L**2*T) + 0 * (x + t)
 
 
+def log_source(x, t, *, L, T, U, C, K, Q, E, nu, c0, RT, chi, D):
+    return (1/2)*C*U*(L + 2*Q*x)*((2*K*numpy.sin(t/T) - 1)*(K*T*numpy.sin(t/T) + T + t) - (K*numpy.cos(t/T) + 1)*(2*T*(K*(numpy.cos(t/T) - 1) - 1) + t))*(L**2 + L*x - Q*x**2)/(L**4*T**2) + 0 * (x + t)
+
+
 def traction(x, t, *, L, T, U, C, K, Q, E, nu, c0, RT, chi, D):
     return ((1/2)*C*L*RT*chi*(Q - 2)*(nu + 1)*(2*nu - 1)*(2*T*(K*(numpy.cos(t/T) - 1) - 1) + t) - E*U*(1 - nu)*(2*Q + 1)*(K*T*numpy.sin(t/T) + T + t))/(L*T*(nu + 1)*(2*nu - 1)) + 0 * (x + t)
 

@@ -24,31 +24,43 @@ def _constants(m: Material) -> dict:
     return dict(E=m.E, nu=m.nu, c0=m.c0, RT=m.R * m.T, chi=m.chi, D=m.D)
 
 
+def _source(module, name: str, model: str, prm: dict):
+    """The ion source of ``model``: rung 1 adds ∂_t(c ε_v) (``log_<name>``)."""
+    if model == "linear":
+        return lambda x, t: getattr(module, name)(*x, t, **prm)
+    return lambda x, t: getattr(module, name)(*x, t, **prm) + getattr(module, "log_" + name)(*x, t, **prm)
+
+
 def line_case(element: str = "line3", n_el: int = 4, convention: str = "swelling",
-              smooth: bool = True, material: Material | None = None) -> Case:
+              smooth: bool = True, material: Material | None = None, model: str = "linear",
+              amplitudes: tuple[float, float] = (1e-6, C_AMP)) -> Case:
     """The 1D manufactured problem on ``n_el`` elements, every term of both equations active.
     Its fields lie in the element's space at every time, so the error is the time scheme's
     alone; ``smooth=False`` makes them linear in t (every scheme then reproduces them to
-    round-off).  T = 0.05 L²/D; the case runs from 0 to T."""
+    round-off).  T = 0.05 L²/D; the case runs from 0 to T.  ``model`` is the problem's (its
+    source follows); ``amplitudes`` (U in m, C in mol/m³) scale u and c."""
     m = material or Material(convention=convention)
     el = get(element, dim=1)
-    prm = dict(L=L, T=0.05 * L**2 / m.D, U=1e-6, C=C_AMP, K=1.0 if smooth else 0.0,
+    prm = dict(L=L, T=0.05 * L**2 / m.D, U=amplitudes[0], C=amplitudes[1], K=1.0 if smooth else 0.0,
                Q=1.0 if el.order == 2 else 0.0, **_constants(m))
     field = lambda name: Field(lambda p, t: getattr(mms1, name)(p[:, 0], t, **prm))
+    source = _source(mms1, "source", model, prm)
     p = Problem(line(L, n_el, el.order), el, m,
                 dirichlet=(Dirichlet("u", "left", 0.0), Dirichlet("c", "right", field("c"))),
                 tractions=(Traction("right", field("traction")),),
                 fluxes=(Flux("left", field("left_flux")),),
                 initial_c=lambda x: mms1.c(x, 0.0, **prm),
-                body_force=field("body_force"), source=field("source"))
+                body_force=field("body_force"), source=Field(lambda p, t: source((p[:, 0],), t)),
+                model=model)
     exact = lambda name, t: (lambda x: getattr(mms1, name)(x, t, **prm))
     return Case(p, 0.0, prm["T"], exact, prm)
 
 
 def plane_case(element: str = "q4", n: int = 8, convention: str = "swelling",
-               plane: str = "strain") -> Case:
+               plane: str = "strain", model: str = "linear") -> Case:
     """The 2D manufactured problem on an n × n mesh of ``element`` (square of side L), from
-    its exact state at t = 0 to T = 0.05 L²/D."""
+    its exact state at t = 0 to T = 0.05 L²/D; ``model`` is the problem's (its source
+    follows)."""
     if plane not in ("strain", "stress"):
         raise ValueError(f"plane = {plane!r} is out of range: allowed 'strain' or 'stress'")
     m = Material(convention=convention)
@@ -66,7 +78,8 @@ def plane_case(element: str = "q4", n: int = 8, convention: str = "swelling",
                 tractions=(traction("top", field("top_tx"), field("top_ty")),),
                 fluxes=(Flux("right", field("right_flux")),),
                 initial_c=lambda xy: mms2.c(xy[:, 0], xy[:, 1], 0.0, **prm), plane=plane,
-                body_force=body, source=field("source"))
+                body_force=body, model=model,
+                source=Field(lambda p, t: _source(mms2, f"source_{plane}", model, prm)((p[:, 0], p[:, 1]), t)))
 
     def exact(name, t):
         if name == "u":

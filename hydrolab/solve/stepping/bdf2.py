@@ -35,6 +35,6 @@ class BDF2:
         w = dt / dt_prev
         a0, a1, a2 = coefficients(w)
         fs1, fc1 = ops.loads(t1)
-        rhs_c = ops.capacity @ (a1 * y0 - a2 * y_prev) + dt * fc1
+        rhs_c = ops.content((a1, y0), (-a2, y_prev)) + dt * fc1
         build = lambda: sp.vstack([ops.equilibrium, a0 * ops.capacity + dt * ops.diffusion])
         return ops.solve(("bdf2", dt, w), build, fs1, rhs_c, t1, a=a0)

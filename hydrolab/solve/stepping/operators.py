@@ -19,6 +19,9 @@ class Operators:
     """Row blocks (n, n_u + n_c) of a :class:`~hydrolab.problem.System`:
     ``equilibrium`` [K_s, χRTβ M], ``capacity`` [c0β Mᵀ, X], ``diffusion`` [0, K_c]."""
 
+    step_index = 0                    # the step being taken (for messages)
+    previous = None                   # the last state vector y, set by the integrator
+
     def __init__(self, system, solver: str = "auto"):
         s = system
         self.system = s
@@ -33,6 +36,11 @@ class Operators:
         """[c0β Mᵀ, −X]: the right-hand side of the printed (38), built when first asked for."""
         s = self.system
         return sp.hstack([s.storage_coupling * s.M.T, -s.X]).tocsr()
+
+    def content(self, *terms: tuple[float, np.ndarray]) -> np.ndarray:
+        """Σ_k w_k m(y_k) for ``terms`` (w_k, y_k), m(y) = [c0β Mᵀ, X] y the discrete ion
+        content, (n_c,); linear, so it is one product (the nonlinear rungs override it)."""
+        return self.capacity @ sum(w * y for w, y in terms)
 
     def canonical(self, dt: float) -> float:
         """The step size under which ``dt``'s factorization is kept (see

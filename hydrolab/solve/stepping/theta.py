@@ -27,7 +27,7 @@ class Theta:
         dt = ops.canonical(t1 - t0)
         fs1, fc1 = ops.loads(t0 + dt)
         _, fc0 = ops.loads(t0)
-        rhs_c = (ops.capacity @ y0 - (1 - th) * dt * (ops.diffusion @ y0)
+        rhs_c = (ops.content((1.0, y0)) - (1 - th) * dt * (ops.diffusion @ y0)
                  + dt * (th * fc1 + (1 - th) * fc0))
         build = lambda: sp.vstack([ops.equilibrium, ops.capacity + th * dt * ops.diffusion])
         return ops.solve(("theta", th, dt), build, fs1, rhs_c, t0 + dt)

@@ -1,0 +1,160 @@
+"""Newton's method for the nonlinear rungs of the model ladder, inside the linear model's
+time schemes.
+
+A scheme's step is linear in everything but the content of the new level: with the step
+matrix A (the linear model's, factored once per step size) and the right-hand side b, a
+step solves
+
+    R(y) = A y + [0; a n(y)] − b = 0,     y[fixed] = g,
+
+n the excess content (:class:`~hydrolab.problem.ladder.ExcessContent`) and a the scheme's
+capacity coefficient (1 for θ, a0 for BDF2).  ``method="full"`` factors the tangent
+A + [0; a ∂n/∂y] at every iteration (quadratic convergence); ``"modified"`` reuses A's
+factorisation (no new factorisation; linear convergence, at a rate that grows with
+|c|/c0 and |ε_v|).  Far from the root (relative update above :data:`FAR`) a backtracking line
+search halves the step while ‖R‖ does not fall.
+"""
+from __future__ import annotations
+
+import numbers
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from .linsolve import Factorized
+from .stepping import Operators
+
+METHODS = ("full", "modified")
+#: relative updates above this are "far" from the root: only there does the line search act
+#: (near it, the residual's round-off floor, ~1e-8 of its first value, would stall it)
+FAR = 1e-4
+
+
+class NewtonError(RuntimeError):
+    """Newton's method did not converge in a step (the message names the step, the time and
+    the residual)."""
+
+
+@dataclass(frozen=True)
+class Newton:
+    """Options: ``method`` "full" or "modified"; ``tol`` on the relative update
+    (max of ‖δu‖∞/‖u‖∞ and ‖δc‖∞/(c0 + ‖c‖∞)); ``max_iter`` iterations per step;
+    ``line_search`` backtracking (at most 6 halvings)."""
+
+    method: str = "full"
+    tol: float = 1e-10
+    max_iter: int = 30
+    line_search: bool = True
+
+    def __post_init__(self):
+        if self.method not in METHODS:
+            raise ValueError(f"newton method = {self.method!r} is out of range: allowed one "
+                             f"of {METHODS}")
+        if not (isinstance(self.tol, numbers.Real) and 0 < self.tol < 1):
+            raise ValueError(f"newton tol = {self.tol!r} is out of range: allowed 0 < tol < 1")
+        if not (isinstance(self.max_iter, numbers.Integral) and self.max_iter >= 1):
+            raise ValueError(f"newton max_iter = {self.max_iter!r} is out of range: allowed "
+                             "an integer >= 1")
+
+
+def as_newton(newton) -> Newton:
+    """A :class:`Newton` from itself or from a method name."""
+    return newton if isinstance(newton, Newton) else Newton(method=newton)
+
+
+class NonlinearOperators(Operators):
+    """:class:`Operators` whose content is ``capacity @ y + excess(y)`` and whose step
+    solve is Newton's method.  ``log``, if a list, receives one dict per step: ``step``,
+    ``t``, ``iterations``, ``residuals`` (‖R‖₂ of the row-scaled free rows, before each
+    iteration and at the end), ``updates`` (each iteration's relative update, see
+    :class:`Newton`) and ``factorizations`` (new ones in the step)."""
+
+    def __init__(self, system, excess, newton: Newton, solver: str = "auto", log=None):
+        super().__init__(system, solver)
+        self.excess, self.newton, self.log = excess, newton, log
+        self.previous: np.ndarray | None = None
+        self.step_index = 0
+        self._matrices: dict = {}
+
+    def content(self, *terms: tuple[float, np.ndarray]) -> np.ndarray:
+        return sum(w * (self.capacity @ y + self.excess(y)) for w, y in terms)
+
+    def solve(self, key, build, rhs_u, rhs_c, t1: float, theta_u: float = 1.0, a: float = 1.0,
+              solver: str | None = None) -> np.ndarray:
+        rows = self.rows(theta_u, a)
+        rhs = np.concatenate([rhs_u, rhs_c])
+        g = self.system.fixed_values(t1)
+        lin = self.linear
+        if key not in self._matrices:
+            self._matrices[key] = (sp.diags(rows) @ build()).tocsr()
+        a_mat = self._matrices[key]
+        # predictor: one modified step from the last state, on the linear factorisation
+        start = self.previous if self.previous is not None else np.zeros(rhs.size)
+        y = lin.solve(key, build, rhs - self._nonlinear(start, a), g, rows, solver)
+        residual = lambda v: (a_mat @ v + rows * (self._nonlinear(v, a) - rhs))[lin.free]
+        y, record = self._iterate(y, residual, key, build, rows, a, a_mat, t1)
+        if self.log is not None:
+            self.log.append(record)
+        self.previous = y
+        return y
+
+    def _nonlinear(self, y: np.ndarray, a: float) -> np.ndarray:
+        out = np.zeros(y.size)
+        out[self.n_u:] = a * self.excess(y)
+        return out
+
+    def _iterate(self, y, residual, key, build, rows, a, a_mat, t1):
+        lin, opt, free = self.linear, self.newton, self.linear.free
+        r = residual(y)
+        norms, updates, n_fact = [float(np.linalg.norm(r))], [], 0
+        for it in range(1, opt.max_iter + 1):
+            if opt.method == "full":
+                jac = a_mat + sp.diags(rows) @ self._tangent(y, a)
+                delta = -Factorized(jac.tocsc()[:, free].tocsr()[free], "lu").solve(r)
+                n_fact += 1
+            else:
+                delta = -lin.factored(key, build, rows)[0].solve(r)
+            updates.append(self._relative(delta, y))
+            done = updates[-1] <= opt.tol                     # judged on the full step
+            far = updates[-1] > FAR                           # search only far from the root
+            y, r = self._search(y, delta, r, residual, line_search=opt.line_search and far)
+            norms.append(float(np.linalg.norm(r)))
+            if not np.all(np.isfinite(y)):
+                break
+            if done:
+                return y, dict(step=self.step_index, t=t1, iterations=it, residuals=norms,
+                               updates=updates, factorizations=n_fact)
+        raise NewtonError(f"step {self.step_index} (t = {t1:.6g} s): Newton ({opt.method}) did "
+                          f"not converge in {opt.max_iter} iteration(s); residual norm "
+                          f"{norms[-1]:.3e} (it was {norms[0]:.3e} at the start of the step); "
+                          + ("try smaller steps or more iterations" if opt.method == "full"
+                             else "try smaller steps, more iterations or method='full'"))
+
+    def _tangent(self, y: np.ndarray, a: float) -> sp.csr_matrix:
+        """[0; a ∂n/∂y], (n, n)."""
+        jac = a * self.excess.jacobian(y)
+        return sp.vstack([sp.csr_matrix((self.n_u, jac.shape[1])), jac]).tocsr()
+
+    def _search(self, y, delta, r, residual, line_search: bool):
+        """y + α δ (δ on the free dofs) with α halved (at most 6 times) while ‖R‖ does not
+        fall; returns the new y and its residual."""
+        free, alpha = self.linear.free, 1.0
+        norm0 = np.linalg.norm(r)
+        for _ in range(7 if line_search else 1):
+            trial = y.copy()
+            trial[free] += alpha * delta
+            r_trial = residual(trial)
+            if np.linalg.norm(r_trial) <= (1 - 1e-4 * alpha) * norm0:
+                break
+            alpha /= 2
+        return trial, r_trial
+
+    def _relative(self, delta: np.ndarray, y: np.ndarray) -> float:
+        """max(‖δu‖∞/‖u‖∞, ‖δc‖∞/(c0 + ‖c‖∞)) for δ on the free dofs."""
+        step = np.zeros(y.size)
+        step[self.linear.free] = delta
+        n_u, c0 = self.n_u, self.system.problem.material.c0
+        du, dc = np.abs(step[:n_u]).max(initial=0.0), np.abs(step[n_u:]).max()
+        u = np.abs(y[:n_u]).max(initial=0.0)
+        return max(du / u if u > 0 else du, dc / (c0 + np.abs(y[n_u:]).max()))
