@@ -44,13 +44,27 @@ def _run(args) -> int:
     from .io.outputs import ResultsLock, check_output_dir
     out = check_output_dir(args.out)
     scene = Scene.from_toml(args.scene, memory_limit=args.memory_limit)
+    from .io import linearisation
+    first = linearisation.before(scene.problem)
+    print(f"{scene.name}: model = {scene.problem.model!r}; {first}")
+    _advise(scene, first)
     with ResultsLock(out, scene.name):
         result = run(scene, progress=not args.quiet)
         for path in write_results(result, out):
             print(f"wrote {path}")
+    last = result.linearisation[-1]
+    print(f"{scene.name}: {last}")
+    _advise(scene, last)
     print(f"{scene.name}: {result.times.size} time levels to t = {result.times[-1]:.4g} s "
           f"in {result.wall_time:.2f} s")
     return 0
+
+
+def _advise(scene, measures) -> None:
+    from .io.linearisation import advice
+    text = advice(scene.problem, measures)
+    if text:
+        print(f"{scene.name}: warning: {text}")          # stdout: stderr is for errors
 
 
 def _reproduce(args) -> int:

@@ -35,6 +35,7 @@ class Result:
     probe_u: np.ndarray
     probe_c: np.ndarray
     wall_time: float
+    linearisation: tuple = ()       # Measures before and after the run (not written)
 
     def probe(self, name: str, field: str = "c") -> np.ndarray:
         """Time series of ``field`` ("c", "u") at the named probe: (nt,) or (nt, 2)."""

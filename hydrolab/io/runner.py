@@ -8,6 +8,7 @@ import numpy as np
 
 from ..post.probes import evaluate, weights
 from ..solve import integrate
+from . import linearisation
 from .results import Result
 from .scene import Scene
 
@@ -50,9 +51,13 @@ class _Lowest:
 def run(scene: Scene, progress: bool = False) -> Result:
     """Integrate the scene; keep every ``output.every``-th step and the last one.  Warns
     (:class:`NegativeConcentrationWarning`) when c0 + c goes below zero at any step, saying
-    where, when and how far."""
+    where, when and how far.  The result's ``linearisation`` holds the scene's linearisation
+    :class:`~hydrolab.io.linearisation.Measures` before and after the run (``hydrolab run``
+    reports them and warns above 5 %)."""
     from tqdm import tqdm
     problem, times = scene.problem, scene.times()
+    measures = [linearisation.before(problem)]
+    tracker = linearisation.Tracker(problem)
     every = scene.output()["every"]
     probes = scene.probes()
     points = np.array(list(probes.values())).reshape(len(probes), problem.mesh.dim)
@@ -66,12 +71,15 @@ def run(scene: Scene, progress: bool = False) -> Result:
     for k, (t, s) in enumerate(integrate(problem, times, **scene.integrator_options())):
         bar.update(float(t) - bar.n)
         lowest.see(t, s.c)
+        tracker.see(s.y)
         if k % every == 0 or k == len(times) - 1:
             kept_t.append(t), kept_u.append(s.u), kept_c.append(s.c)
             u_p, c_p = _at_probes(located, s)
             pu.append(u_p), pc.append(c_p)
     bar.close()
     lowest.warn(scene.name)
+    measures.append(tracker.after())
     return Result(scene.name, problem.element.name, np.array(kept_t), problem.mesh.nodes,
                   problem.mesh.cells, np.array(kept_u), np.array(kept_c), tuple(probes),
-                  points, np.array(pu), np.array(pc), time.perf_counter() - start)
+                  points, np.array(pu), np.array(pc), time.perf_counter() - start,
+                  tuple(measures))

@@ -21,7 +21,9 @@ from ..post.probes import locate
 from ..problem import (CAPACITIES, Boxes, Dirichlet, Flux, Problem, Projected, Traction,
                        traction)
 from ..problem import timefunctions as tf
+from ..problem.ladder import MODELS
 from ..solve import SCHEMES, make_scheme
+from ..solve.integrate import check_scheme_for_model
 from . import memory
 from .outputs import check_name
 from .tables import NUM, check_keys, choice, fail, integer, number
@@ -67,7 +69,8 @@ class Scene:
     problem: object = field(init=False, repr=False, default=None)
 
     TOP = ({"name", "geometry", "material", "time"},
-           {"description", "dirichlet", "traction", "flux", "initial", "probe", "output", "paper"})
+           {"description", "dirichlet", "traction", "flux", "initial", "probe", "output", "paper",
+            "model"})
 
     def __post_init__(self):
         check_keys(self.data, self.source, *self.TOP)
@@ -81,7 +84,7 @@ class Scene:
         self.times(), self.probes()                           # validate the rest now
         opts = self.integrator_options()
         try:
-            make_scheme(opts["scheme"], opts.get("theta"))
+            check_scheme_for_model(make_scheme(opts["scheme"], opts.get("theta")), self.problem.model)
         except ValueError as err:
             fail(f"{self.source}: time", str(err))
 
@@ -298,7 +301,8 @@ def _build_problem(data, where):
     if mesh.dim == 2:
         plane = choice(data["material"], "plane", f"{where}: material", {"strain", "stress"},
                         "strain")
+    model = choice(data, "model", where, set(MODELS), "linear")
     try:
-        return Problem(mesh, el, mat, dirichlet, tractions, fluxes, initial, plane)
+        return Problem(mesh, el, mat, dirichlet, tractions, fluxes, initial, plane, model=model)
     except ValueError as err:
         fail(where, str(err))

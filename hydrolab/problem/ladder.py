@@ -53,7 +53,7 @@ class ExcessContent:
         self.udofs = (dim * mesh.cells[..., None] + np.arange(dim)).reshape(mesh.n_el, -1)
         self.n_u, self.n_c = dim * n, n
 
-    def _at_points(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def at_points(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """c and ε_v at the quadrature points, each (n_el, nq)."""
         u_e, c_e = y[: self.n_u][self.udofs], y[self.n_u:][self.cells]
         c_q = c_e @ self.geo.N.T
@@ -62,13 +62,13 @@ class ExcessContent:
 
     def __call__(self, y: np.ndarray) -> np.ndarray:
         """n(y), (n_c,) in mol/m³·m^dim."""
-        c_q, ev_q = self._at_points(y)
+        c_q, ev_q = self.at_points(y)
         per_cell = kernels.load(self.geo, self.scale * law.excess(c_q, ev_q))
         return np.bincount(self.cells.ravel(), per_cell.ravel(), minlength=self.n_c)
 
     def jacobian(self, y: np.ndarray) -> sp.csr_matrix:
         """∂n/∂y, (n_c, n_u + n_c), CSR."""
-        c_q, ev_q = self._at_points(y)
+        c_q, ev_q = self.at_points(y)
         w = self.geo.wdet * self.scale
         d_ev = law.excess_ev(c_q, ev_q)
         d_c = law.excess_c(c_q, ev_q) + d_ev * self.c_factor

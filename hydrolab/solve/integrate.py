@@ -62,16 +62,22 @@ def check_times(times) -> np.ndarray:
     return t
 
 
+def check_scheme_for_model(scheme, model: str) -> None:
+    """Refuse the literal Eq. (38) schemes for a nonlinear model (Newton serves the θ family
+    and BDF2, whose new content enters with one coefficient)."""
+    if model != "linear" and scheme.name.startswith("paper-"):
+        raise ValueError(f"scheme = {scheme.name!r} is out of range for model = {model!r}: "
+                         "allowed the theta family and bdf2")
+
+
 def operators(system, scheme, solver: str = "auto", newton="full", log=None) -> Operators:
     """The linear :class:`Operators` of ``system``, or Newton's for a nonlinear model (see
     :mod:`hydrolab.problem.ladder`), refusing the schemes Newton does not serve."""
     problem = system.problem
     newton = as_newton(newton)
+    check_scheme_for_model(scheme, problem.model)
     if problem.model == "linear":
         return Operators(system, solver)
-    if scheme.name.startswith("paper-"):
-        raise ValueError(f"scheme = {scheme.name!r} is out of range for model = "
-                         f"{problem.model!r}: allowed the theta family and bdf2")
     return NonlinearOperators(system, ExcessContent(problem), newton, solver, log)
 
 
@@ -95,6 +101,7 @@ def integrate(problem, times, scheme="backward-euler", theta: float | None = Non
     t = check_times(times)
     newton = as_newton(newton)
     method = make_scheme(scheme, theta, startup) if isinstance(scheme, str) else scheme
+    check_scheme_for_model(method, problem.model)
     system = assemble_system(problem, capacity)
     warn_if_not_monotone(system, t, method.theta, capacity)
     ops = operators(system, method, solver, newton, log)
