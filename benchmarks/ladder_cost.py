@@ -1,0 +1,129 @@
+"""What rung 1 of the model ladder costs against the linear model, on the same mesh and time grid.
+
+For each scene, the linear model, rung 1 with full Newton and rung 1 with modified Newton run
+interleaved (``--repeat`` rounds, medians reported), each timed end to end: assembly, the initial
+state, every step and every factorisation.  Reported: Newton iterations per step (mean and
+largest), time per step, the total and its ratio to the linear run, and what the extra cost buys,
+the linear model's largest difference from rung 1 (of c relative to max|c|, of u relative to
+max|u|).  Results are printed and written to ``benchmarks/results/ladder.md``.
+
+    .venv/bin/python benchmarks/ladder_cost.py [--repeat 3]
+"""
+from __future__ import annotations
+
+import argparse
+import copy
+import dataclasses
+import statistics
+import time
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+from hydrolab.course.examples import load
+from hydrolab.problem import layer
+from hydrolab.solve import MonotonicityWarning, Newton, NewtonError, integrate
+
+OUT = Path(__file__).resolve().parent / "results" / "ladder.md"
+
+
+def scenes() -> dict:
+    """name -> (problem, times, integrator options) at the scene's own settings."""
+    out = {}
+    for c_ratio in (0.63, 2.8):
+        p = layer(c_b=c_ratio * 159.0, n_el=64, element="line3")
+        t = np.concatenate([[0.0], np.geomspace(1.0, 4e3, 80)])
+        out[f"1D layer, c_b/c0 = {c_ratio}"] = (p, t, {"scheme": "bdf2", "capacity": "lumped"})
+    for name in ("example1_free_swelling", "example4_symmetric_load"):
+        sc = load(name)
+        out[name] = (sc.problem, sc.times(), sc.integrator_options())
+    return out
+
+
+VARIANTS = {"linear": ("linear", None), "rung 1, full Newton": ("log-small-strain", "full"),
+            "rung 1, modified Newton": ("log-small-strain", "modified")}
+
+
+def one_run(problem, times, options, model, newton):
+    log = []
+    p = dataclasses.replace(problem, model=model)
+    kw = dict(options, **({} if newton is None else {"newton": Newton(newton), "log": log}))
+    start = time.perf_counter()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", MonotonicityWarning)
+        try:
+            states = [s for _, s in integrate(p, times, **kw)]
+        except NewtonError as err:                  # reported, not hidden: the row says so
+            return None, str(err), log
+    return time.perf_counter() - start, states, log
+
+
+def measure(repeat: int) -> list[dict]:
+    rows = []
+    for name, (problem, times, options) in scenes().items():
+        walls, failures, mod_log = {v: [] for v in VARIANTS}, {}, []
+        for _ in range(repeat):                                   # interleaved rounds
+            for v, (model, newton) in VARIANTS.items():
+                wall, states, log = one_run(problem, times, options, model, newton)
+                walls[v].append(wall)
+                if wall is None:
+                    failures[v] = states
+                    continue
+                if v == "linear":
+                    lin = states
+                elif newton == "full":
+                    ref, ref_log = states, log
+                else:
+                    mod_log = log
+        steps = len(times) - 1
+        base = statistics.median(walls["linear"])
+        c_scale = max(np.abs(s.c).max() for s in lin)
+        u_scale = max(np.abs(s.u).max() for s in lin)
+        diff_c = max(np.abs(a.c - b.c).max() for a, b in zip(lin, ref)) / c_scale
+        diff_u = max(np.abs(a.u - b.u).max() for a, b in zip(lin, ref)) / u_scale
+        for v in VARIANTS:
+            log = {"rung 1, full Newton": ref_log, "rung 1, modified Newton": mod_log}.get(v, [])
+            its = [r["iterations"] for r in log] or [0]
+            row = dict(scene=name, variant=v, unknowns=problem.mesh.n_nodes * (problem.mesh.dim + 1),
+                       steps=steps, diff_c=diff_c, diff_u=diff_u, failed=failures.get(v))
+            if v not in failures:
+                wall = statistics.median(walls[v])
+                row.update(iters_mean=float(np.mean(its)), iters_max=int(max(its)),
+                           per_step=wall / steps, total=wall, ratio=wall / base)
+            rows.append(row)
+    return rows
+
+
+def table(rows) -> str:
+    head = ("| scene | unknowns | steps | variant | Newton its/step (mean, max) | time/step (ms) | "
+            "total (s) | / linear | linear vs rung 1: c, u |")
+    lines = [head, "|" + "---|" * 9]
+    for r in rows:
+        if r["failed"]:
+            lines.append(f"| {r['scene']} | {r['unknowns']} | {r['steps']} | {r['variant']} | "
+                         f"did not converge: {r['failed'].split(';')[0]} | — | — | — | — |")
+            continue
+        its = "—" if r["variant"] == "linear" else f"{r['iters_mean']:.1f}, {r['iters_max']}"
+        lines.append(f"| {r['scene']} | {r['unknowns']} | {r['steps']} | {r['variant']} | {its} | "
+                     f"{1e3 * r['per_step']:.2f} | {r['total']:.3f} | {r['ratio']:.2f} | "
+                     f"{r['diff_c']:.1%}, {r['diff_u']:.1%} |")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=3)
+    args = ap.parse_args(argv)
+    text = table(measure(args.repeat))
+    print(text)
+    OUT.parent.mkdir(exist_ok=True)
+    OUT.write_text("# Rung 1 against the linear model (benchmarks/ladder_cost.py)\n\n"
+                   f"Medians of {args.repeat} interleaved rounds, end to end, on this machine's 2 "
+                   "cores; the same mesh, time grid and linear solver for every variant.\n\n" + text + "\n")
+    print(f"wrote {OUT}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
