@@ -228,3 +228,18 @@ def test_a_closed_figure_is_not_kept_alive():
     del fig, axes
     gc.collect()
     assert ref() is None
+
+
+def test_the_indicator_reads_the_map_and_names_rung1_above_five_percent(figure):
+    """At c_b = 20 mol/m³ (c/c0 = 0.13) the linear model is within about 1 % of rung 1; at
+    c_b = 300 (c/c0 = 1.9) the estimate is above 5 % and the figure says which model serves."""
+    from hydrolab.post.validity import estimate
+    fig, axes = figure
+    low = ia.draw(fig, axes, ia.settings(c_b=20.0))
+    label = [t for t in fig.texts if t.get_gid() == ia.GID + "indicator"]
+    assert len(label) == 1 and "log-small-strain" not in label[0].get_text()
+    assert low["linear_error"] == pytest.approx(estimate(20.0 / 159.0, 0.0, 0.0, dim=1)[0], rel=1e-6)
+    assert low["linear_error"] < 0.02
+    high = ia.draw(fig, axes, ia.settings(c_b=300.0))
+    label = [t for t in fig.texts if t.get_gid() == ia.GID + "indicator"]
+    assert len(label) == 1 and "log-small-strain" in label[0].get_text() and high["linear_error"] > 0.05

@@ -15,6 +15,7 @@ from functools import lru_cache
 import numpy as np
 
 from ..fem.elements import get
+from ..io.linearisation import Tracker, advice
 from ..mesh import rectangle
 from ..model import Material
 from ..problem import Dirichlet, Problem, layer
@@ -56,13 +57,20 @@ TITLE_Y = 1.0
 
 @lru_cache(maxsize=64)
 def layer_run(s: Settings) -> dict:
-    """The half thickness (2 mm) as a 1D layer under c_b: x (n,), times (nt,), c (nt, n), u (nt, n)."""
+    """The half thickness (2 mm) as a 1D layer under c_b: x (n,), times (nt,), c (nt, n), u (nt, n),
+    and ``linearisation``, the run's :class:`~hydrolab.io.linearisation.Measures` (how far the
+    linear model is from rung 1 of the model ladder) with ``advice`` (a sentence, or None)."""
     m = Material(E=s.E, nu=s.nu, D=s.D, c0=s.c0, convention=s.convention)
     p = layer(m, THICKNESS / 2, s.n, "line2", c_b=s.c_b)
     t = s.times()
     states = list(integrate(p, t, s.scheme, capacity=s.capacity))
+    tracker = Tracker(p)
+    for _, st in states:
+        tracker.see(st.y)
+    measures = tracker.after()
     return {"x": p.mesh.nodes[:, 0], "times": t, "c": np.array([st.c for _, st in states]),
-            "u": np.array([st.u for _, st in states])}
+            "u": np.array([st.u for _, st in states]), "linearisation": measures,
+            "advice": advice(p, measures)}
 
 
 @lru_cache(maxsize=16)
@@ -108,8 +116,9 @@ def make_figure():
 
 
 def draw(fig, axes, s: Settings) -> dict:
-    """Solve (cached) and show the run; returns {"seconds", "message", "u_top"} (message: why
-    the settings were refused, else "").  The artists are made on the first draw into
+    """Solve (cached) and show the run; returns {"seconds", "message", "u_top", "linear_error"}
+    (message: why the settings were refused, else ""; linear_error: the linear model's
+    estimated difference from rung 1, shown in the figure's corner, red above 5 %).  The artists are made on the first draw into
     ``axes`` (and again after a refusal cleared them); later moves set their data, labels and
     limits in place.  The caller shows the figure (``plt.show()`` inline,
     ``fig.canvas.draw_idle()`` with an interactive backend)."""
@@ -124,7 +133,9 @@ def draw(fig, axes, s: Settings) -> dict:
     _show_history(axes["u"], view.history, one)
     _show_layer(axes["layer"], view, one)
     _show_plate(axes["plate"], view, two)
-    return {"seconds": time.perf_counter() - start, "message": "", "u_top": float(one["u"][-1, -1])}
+    _show_indicator(fig, one)
+    return {"seconds": time.perf_counter() - start, "message": "", "u_top": float(one["u"][-1, -1]),
+            "linear_error": one["linearisation"].error}
 
 
 @dataclass
@@ -197,6 +208,8 @@ def _refuse(axes: dict, message: str) -> None:
     rebuilds the artists)."""
     for ax in axes.values():
         ax.clear()
+    for label in [t for t in axes["c"].figure.texts if t.get_gid() == GID + "indicator"]:
+        label.remove()
     axes["c"].text(0.02, 0.5, message, wrap=True, fontsize=8, transform=axes["c"].transAxes)
 
 
@@ -254,6 +267,19 @@ def _show_plate(ax, view: _View, two: dict) -> None:
     view.boundary.set_segments(two["nodes"][plot.boundary_edges(two["cells"])] * 1e3)
     ax.set_title(f"plate at t = {two['t']:.3g} s (true scale)", fontsize=9, y=TITLE_Y)
     _rescale(ax)
+
+
+def _show_indicator(fig, one: dict) -> None:
+    """A line in the figure's top left corner: the layer's max|c|/c0 and the linear model's
+    estimated difference from rung 1 (red, naming the rung, above 5 %); one text artist,
+    found again by its group id."""
+    m = one["linearisation"]
+    text = f"max|c|/c0 = {m.c_ratio:.2f}: linear model ≈ {m.error:.1%} from rung 1"
+    text += " (use model = 'log-small-strain')" if one["advice"] else ""
+    found = [t for t in fig.texts if t.get_gid() == GID + "indicator"]
+    label = found[0] if found else fig.text(0.01, 0.985, "", fontsize=7, va="top", gid=GID + "indicator")
+    label.set_text(text)
+    label.set_color("C3" if one["advice"] else "0.3")
 
 
 def _rescale(ax) -> None:
