@@ -145,8 +145,10 @@ def render_mms_line() -> str:
     args = ", ".join(str(p) for p in manufactured_line.PARAMS)
     parts = [HEADER_MMS_LINE]
     for name, expr in manufactured_line.data().items():
+        # rung 2's data hold logarithms: simplify would take minutes, so they print as derived
+        tidy = expr if name.startswith("finite_") else sp.simplify(expr)
         parts.append(f"def {name}(x, t, *, {args}):\n"
-                     f"    return {_expr(sp.simplify(expr))} + 0 * (x + t)\n")
+                     f"    return {_expr(tidy)} + 0 * (x + t)\n")
     return "\n\n".join(parts)
 
 
@@ -156,7 +158,10 @@ hydrolab/derive/ladder.py. Do not edit.
 Each function takes the concentration increment c (mol/m³) and the volume strain ev (-) as
 arrays and returns an array of their broadcast shape: ``excess`` is m − (c + c0 ε_v), the part of
 the content m = (c0 + c)(1 + ε_v) − c0 (mol/m³) the linear model drops, ``excess_c`` and
-``excess_ev`` its partial derivatives.
+``excess_ev`` its partial derivatives.  Rung 2 (finite strain in 1D, ε = ∂u/∂X, stretch 1 + ε):
+``stress_excess(ev, lam, mu)`` = P_el − (λ + 2μ) ε (Pa) of the neo-Hookean solid with Lamé's
+constants lam, mu (Pa), ``mobility_excess`` = 1/(1 + ε) − 1, and their derivatives ``*_d``
+in ε.
 """
 import numpy
 
@@ -169,6 +174,9 @@ def render_content() -> str:
     for name, expr in ladder.generated().items():
         text = _expr(expr.subs(ladder.ev, sp.Symbol("ev")))
         parts.append(f"def {name}(c, ev):\n    return {text} + 0 * (c + ev)\n")
+    for name, expr in ladder.generated_finite().items():
+        text = _expr(sp.simplify(expr).subs(ladder.eps, sp.Symbol("ev")))
+        parts.append(f"def {name}(ev, lam, mu):\n    return {text} + 0 * ev\n")
     return "\n\n".join(parts)
 
 

@@ -80,3 +80,45 @@ def generated() -> dict[str, sp.Expr]:
     partial derivatives."""
     e = excess()
     return {"excess": e, "excess_c": sp.diff(e, c), "excess_ev": sp.diff(e, ev)}
+
+
+# ---------------------------------------------------------------------------------------------
+# Rung 2: finite strain in 1D (a layer in uniaxial strain: F = diag(λ, 1, 1), J = λ = 1 + ε)
+# ---------------------------------------------------------------------------------------------
+eps = sp.Symbol("epsilon", real=True)              # ε = ∂u/∂X, the stretch λ = 1 + ε
+lam_s, mu_s = sp.symbols("lam mu", positive=True)  # Lamé's constants (Pa)
+
+
+def neo_hookean_energy() -> sp.Expr:
+    """W(λ) of the compressible neo-Hookean solid, W = μ/2 (I1 − 3) − μ ln J + Λ/2 (ln J)²
+    (Holzapfel, *Nonlinear Solid Mechanics*, §6.5), in uniaxial strain: I1 = λ² + 2, J = λ.
+    Its small-strain limit is Hooke's law with the same Lamé constants, so Table 1's E and ν
+    carry over."""
+    stretch = 1 + eps
+    return mu_s / 2 * (stretch**2 - 1) - mu_s * sp.log(stretch) + lam_s / 2 * sp.log(stretch) ** 2
+
+
+def nominal_stress() -> sp.Expr:
+    """P_el = dW/dλ (Pa per reference area; the lateral area does not change)."""
+    return sp.diff(neo_hookean_energy(), eps)
+
+
+def nominal_osmotic_stress() -> sp.Expr:
+    """∂ψ_ion/∂λ with J = λ, in the true concentration: −RT c, exactly as at small strain."""
+    return sp.simplify(sp.diff(ion_free_energy(), J).subs(N, (c0 + c) * J))
+
+
+def reference_mobility() -> sp.Expr:
+    """The factor of D in the nominal flux, Q = −D (1/λ) ∂c/∂X: the current gradient is
+    (1/λ) ∂/∂X and the lateral area is unchanged (Fick's law of the paper in the current
+    configuration, pulled back)."""
+    return 1 / (1 + eps)
+
+
+def generated_finite() -> dict[str, sp.Expr]:
+    """What rung 2 adds to the linear model's rows, pointwise, and its derivatives in ε:
+    ``stress_excess`` = P_el − (Λ + 2μ) ε and ``mobility_excess`` = 1/λ − 1."""
+    p = nominal_stress() - (lam_s + 2 * mu_s) * eps
+    m = reference_mobility() - 1
+    return {"stress_excess": p, "stress_excess_d": sp.diff(p, eps),
+            "mobility_excess": m, "mobility_excess_d": sp.diff(m, eps)}

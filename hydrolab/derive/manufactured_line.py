@@ -43,11 +43,30 @@ def stress(f: dict) -> sp.Expr:
     return (lam + 2 * mu) * sp.diff(f["u"], x) + chi * RT * f["c"]
 
 
+def finite_strain(f: dict) -> dict[str, sp.Expr]:
+    """The data of rung 2 (finite strain, :mod:`hydrolab.derive.ladder`) for the same fields:
+    nominal stress P = P_el(1 + ∂u/∂X) + χ RT c with the neo-Hookean P_el, content
+    (c0 + c)(1 + ∂u/∂X) and nominal flux −D/(1 + ∂u/∂X) ∂c/∂X, written out here from the strong
+    form (the ladder's P_el is taken as derived there, with these Lamé constants)."""
+    from . import ladder
+    lam = E * nu / ((1 + nu) * (1 - 2 * nu))
+    mu = E / (2 * (1 + nu))
+    strain = sp.diff(f["u"], x)
+    p_el = ladder.nominal_stress().subs({ladder.lam_s: lam, ladder.mu_s: mu}).subs(ladder.eps, strain)
+    nominal = p_el + chi * RT * f["c"]
+    flux = -D / (1 + strain) * sp.diff(f["c"], x)
+    return {"finite_body_force": -sp.diff(nominal, x),
+            "finite_source": sp.diff((c0 + f["c"]) * (1 + strain), t) + sp.diff(flux, x),
+            "finite_traction": nominal.subs(x, L),
+            "finite_left_flux": (-flux).subs(x, 0)}
+
+
 def data() -> dict[str, sp.Expr]:
-    """Exact fields, body force, source, right-end traction and left-end outward flux."""
+    """Exact fields, body force, source, right-end traction and left-end outward flux (and
+    rung 2's, :func:`finite_strain`)."""
     f = fields()
     sigma = stress(f)
-    return {**f,
+    return {**f, **finite_strain(f),
             "body_force": -sp.diff(sigma, x),
             "source": sp.diff(f["c"] + c0 * sp.diff(f["u"], x), t) - D * sp.diff(f["c"], x, 2),
             "log_source": sp.diff(f["c"] * sp.diff(f["u"], x), t),

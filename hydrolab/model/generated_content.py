@@ -4,7 +4,10 @@ hydrolab/derive/ladder.py. Do not edit.
 Each function takes the concentration increment c (mol/m³) and the volume strain ev (-) as
 arrays and returns an array of their broadcast shape: ``excess`` is m − (c + c0 ε_v), the part of
 the content m = (c0 + c)(1 + ε_v) − c0 (mol/m³) the linear model drops, ``excess_c`` and
-``excess_ev`` its partial derivatives.
+``excess_ev`` its partial derivatives.  Rung 2 (finite strain in 1D, ε = ∂u/∂X, stretch 1 + ε):
+``stress_excess(ev, lam, mu)`` = P_el − (λ + 2μ) ε (Pa) of the neo-Hookean solid with Lamé's
+constants lam, mu (Pa), ``mobility_excess`` = 1/(1 + ε) − 1, and their derivatives ``*_d``
+in ε.
 """
 import numpy
 
@@ -20,3 +23,19 @@ def excess_c(c, ev):
 
 def excess_ev(c, ev):
     return c + 0 * (c + ev)
+
+
+def stress_excess(ev, lam, mu):
+    return (-ev**2*lam - ev**2*mu - ev*lam + lam*numpy.log(ev + 1))/(ev + 1) + 0 * ev
+
+
+def stress_excess_d(ev, lam, mu):
+    return (-lam*numpy.log(ev + 1) + lam + mu - (ev + 1)**2*(lam + mu))/(ev + 1)**2 + 0 * ev
+
+
+def mobility_excess(ev, lam, mu):
+    return -ev/(ev + 1) + 0 * ev
+
+
+def mobility_excess_d(ev, lam, mu):
+    return -1/(ev + 1)**2 + 0 * ev

@@ -6,12 +6,17 @@ model               the content conserved, per reference volume (mol/m³)
 =================== ===========================================================================
 "linear"            c + c0 ε_v (Eq. (20)): the linearised logarithm, the paper's model
 "log-small-strain"  (c0 + c)(1 + ε_v) − c0: the logarithmic potential kept, small strain
+"finite-strain"     (c0 + c) λ − c0, λ = 1 + ∂u/∂X: rung 2, a 1D layer at finite strain
 =================== ===========================================================================
 
 Both have the same equilibrium row (the osmotic pressure RT c is linear in c) and the same
 Fickian flux, so the discrete content of rung 1 is the linear one, ``capacity @ y`` (X c +
 c0 β Mᵀ u), plus n(y)_i = ∫ φ_i e(c_h, ε_v,h) dV with e = c ε_v.  ε_v is the 3D volume strain:
 β m·ε + (capacity factor − 1) c / c0 (the second term is plane stress's ε_zz; zero otherwise).
+
+Rung 2 (1D only) keeps that content, exact in 1D (J = λ), and adds to the equilibrium row the
+neo-Hookean stress's excess over Hooke's, ∫ φ' (P_el(λ) − (λ+2μ) ε), and to the diffusion row
+the pull-back of Fick's flux to the reference layer, ∫ φ' D (1/λ − 1) ∂c/∂X.
 """
 from __future__ import annotations
 
@@ -22,18 +27,29 @@ from ..fem import kernels
 from ..fem.geometry import geometry
 from ..model import generated_content as law
 
-MODELS = ("linear", "log-small-strain")
+MODELS = ("linear", "log-small-strain", "finite-strain")
+MODELS_2D = ("linear", "log-small-strain")
 
 
-def check_model(model) -> str:
-    """``model`` if it is one of :data:`MODELS`, else a ValueError naming it."""
-    if model not in MODELS:
-        raise ValueError(f"model = {model!r} is out of range: allowed one of {MODELS}")
+def check_model(model, dim: int = 1) -> str:
+    """``model`` if it is one of :data:`MODELS` (of :data:`MODELS_2D` on a 2D mesh), else a
+    ValueError naming it."""
+    allowed = MODELS if dim == 1 else MODELS_2D
+    if model not in allowed:
+        where = "" if model not in MODELS else f" for a {dim}D mesh"
+        raise ValueError(f"model = {model!r} is out of range{where}: allowed one of {allowed}")
     return model
 
 
+def excess_for(problem):
+    """The nonlinear part of ``problem``'s model (None for the linear model)."""
+    return {"linear": lambda p: None, "log-small-strain": ExcessContent,
+            "finite-strain": FiniteStrain1D}[problem.model](problem)
+
+
 class ExcessContent:
-    """n(y) (n_c,) and its Jacobian ∂n/∂y (n_c, n_u + n_c) for a problem, all cells at once.
+    """n(y) (n_c,) and its Jacobian ∂n/∂y (n_c, n_u + n_c) for a problem, all cells at once;
+    its excess equilibrium and diffusion rows are zero (``None``).
 
     ``scale`` multiplies e (1 for rung 1; 0 switches the nonlinear term off, which must give
     the linear model back exactly).  The rule is exact to degree 3·order (the integrand
@@ -75,9 +91,66 @@ class ExcessContent:
         n_q = self.geo.N
         block_c = np.einsum("eq,qa,qb->eab", w * d_c, n_q, n_q)
         block_u = self.beta * np.einsum("eq,qa,eqb->eab", w * d_ev, n_q, self.b_v)
-        rows = np.concatenate([np.repeat(self.cells, self.udofs.shape[1], axis=1).ravel(),
-                               np.repeat(self.cells, self.cells.shape[1], axis=1).ravel()])
-        cols = np.concatenate([np.tile(self.udofs, (1, self.cells.shape[1])).ravel(),
-                               self.n_u + np.tile(self.cells, (1, self.cells.shape[1])).ravel()])
-        data = np.concatenate([block_u.ravel(), block_c.ravel()])
-        return sp.coo_matrix((data, (rows, cols)), shape=(self.n_c, self.n_u + self.n_c)).tocsr()
+        return self._assemble([self.cells, self.cells], [self.udofs, self.n_u + self.cells],
+                              [block_u, block_c], (self.n_c, self.n_u + self.n_c))
+
+    def equilibrium(self, y: np.ndarray):
+        """The excess of the equilibrium row, (n_u,), or None (zero)."""
+        return None
+
+    def diffusion(self, y: np.ndarray):
+        """The excess of the diffusion row, (n_c,), or None (zero)."""
+        return None
+
+    def _assemble(self, rows, cols, blocks, shape) -> sp.csr_matrix:
+        r = np.concatenate([np.repeat(rd, cd.shape[1], axis=1).ravel() for rd, cd in zip(rows, cols)])
+        c = np.concatenate([np.tile(cd, (1, rd.shape[1])).ravel() for rd, cd in zip(rows, cols)])
+        return sp.coo_matrix((np.concatenate([b.ravel() for b in blocks]), (r, c)), shape=shape).tocsr()
+
+
+class FiniteStrain1D(ExcessContent):
+    """Rung 2 on a 1D layer: rung 1's content (exact in 1D) and the excess equilibrium and
+    diffusion rows of finite strain (module docstring), with their Jacobians; all cells at
+    once, on a rule exact to degree 3·order + 2 (the integrands are not polynomials)."""
+
+    def __init__(self, problem, scale: float = 1.0):
+        if problem.mesh.dim != 1:
+            raise ValueError(f"model = 'finite-strain' is out of range for a {problem.mesh.dim}D "
+                             "mesh: allowed on 1D layers")
+        super().__init__(problem, scale)
+        mat = problem.material
+        self.geo = geometry(problem.element, problem.mesh.nodes[problem.mesh.cells], 3 * problem.element.order + 2)
+        self.b_v = self.geo.G[..., 0]                                        # (n_el, nq, nen)
+        self.lame, self.D = (mat.lam, mat.mu), mat.D
+
+    def _strain(self, y):
+        """ε = ∂u/∂X and ∂c/∂X at the quadrature points, (n_el, nq) each."""
+        u_e, c_e = y[: self.n_u][self.udofs], y[self.n_u:][self.cells]
+        return (np.einsum("eqa,ea->eq", self.b_v, u_e), np.einsum("eqa,ea->eq", self.b_v, c_e))
+
+    def _rows(self, values: np.ndarray) -> np.ndarray:
+        """∫ φ_a' v dX for v at the quadrature points, summed into nodes (n_c,)."""
+        per_cell = np.einsum("eq,eqa,eq->ea", self.geo.wdet, self.b_v, values)
+        return np.bincount(self.cells.ravel(), per_cell.ravel(), minlength=self.n_c)
+
+    def equilibrium(self, y):
+        eps, _ = self._strain(y)
+        return self.scale * self._rows(law.stress_excess(eps, *self.lame))
+
+    def diffusion(self, y):
+        eps, dc = self._strain(y)
+        return self.scale * self._rows(self.D * law.mobility_excess(eps, *self.lame) * dc)
+
+    def equilibrium_jacobian(self, y) -> sp.csr_matrix:
+        eps, _ = self._strain(y)
+        w = self.scale * self.geo.wdet * law.stress_excess_d(eps, *self.lame)
+        block = np.einsum("eq,eqa,eqb->eab", w, self.b_v, self.b_v)
+        return self._assemble([self.udofs], [self.udofs], [block], (self.n_u, self.n_u + self.n_c))
+
+    def diffusion_jacobian(self, y) -> sp.csr_matrix:
+        eps, dc = self._strain(y)
+        w = self.scale * self.geo.wdet * self.D
+        block_c = np.einsum("eq,eqa,eqb->eab", w * law.mobility_excess(eps, *self.lame), self.b_v, self.b_v)
+        block_u = np.einsum("eq,eqa,eqb->eab", w * law.mobility_excess_d(eps, *self.lame) * dc, self.b_v, self.b_v)
+        return self._assemble([self.cells, self.cells], [self.udofs, self.n_u + self.cells],
+                              [block_u, block_c], (self.n_c, self.n_u + self.n_c))

@@ -57,9 +57,9 @@ class Problem:
         the paper; used by manufactured solutions); or None.
     integration : "full" or "selective" (the volumetric part λ (tr ε)² of K_s with the
         reduced rule, the cure for volumetric locking of Q4/Q9 as ν → 1/2).
-    model : "linear" (the paper's, default) or "log-small-strain" (the logarithmic chemical
-        potential kept, rung 1 of the model ladder, solved by Newton's method): see
-        :mod:`hydrolab.problem.ladder`.
+    model : "linear" (the paper's, default), "log-small-strain" (the logarithmic chemical
+        potential kept, rung 1 of the model ladder) or, in 1D, "finite-strain" (rung 2); the
+        nonlinear rungs are solved by Newton's method: see :mod:`hydrolab.problem.ladder`.
 
     The problem is validated when built: cells that do not fit the element, unknown fields
     or boundaries, a dof given two values, rigid motions left free, and the "printed"
@@ -80,7 +80,7 @@ class Problem:
     model: str = "linear"
 
     def __post_init__(self):
-        check_model(self.model)
+        check_model(self.model, self.mesh.dim)
         object.__setattr__(self, "plane", None if self.mesh.dim == 1 else (self.plane or "strain"))
         case_for(self.mesh.dim, self.plane)
         self._check_integration()

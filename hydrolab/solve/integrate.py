@@ -10,11 +10,11 @@ from typing import Iterator
 
 import numpy as np
 
-from ..problem.ladder import ExcessContent
+from ..problem.ladder import excess_for
 from ..problem.system import assemble_system
 from .bounds import warn_if_not_monotone
 from .dirichlet import DirichletSolver
-from .newton import Newton, NonlinearOperators, as_newton
+from .newton import Newton, NonlinearOperators, as_newton, equilibrate
 from .stepping import Operators, make_scheme
 
 
@@ -78,7 +78,7 @@ def operators(system, scheme, solver: str = "auto", newton="full", log=None) -> 
     check_scheme_for_model(scheme, problem.model)
     if problem.model == "linear":
         return Operators(system, solver)
-    return NonlinearOperators(system, ExcessContent(problem), newton, solver, log)
+    return NonlinearOperators(system, excess_for(problem), newton, solver, log)
 
 
 def integrate(problem, times, scheme="backward-euler", theta: float | None = None,
@@ -106,6 +106,9 @@ def integrate(problem, times, scheme="backward-euler", theta: float | None = Non
     warn_if_not_monotone(system, t, method.theta, capacity)
     ops = operators(system, method, solver, newton, log)
     state = initial_state(system, t[0])
+    if isinstance(ops, NonlinearOperators):               # a nonlinear equilibrium row
+        u = equilibrate(ops, state.y, t[0])
+        state = State(u.reshape(system.u_shape), state.c)
     yield t[0], state
     past = [(t[0], state.y)]
     ops.previous = state.y

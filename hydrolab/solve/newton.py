@@ -80,9 +80,14 @@ class NonlinearOperators(Operators):
     def content(self, *terms: tuple[float, np.ndarray]) -> np.ndarray:
         return sum(w * (self.capacity @ y + self.excess(y)) for w, y in terms)
 
+    def diffusion_of(self, y: np.ndarray) -> np.ndarray:
+        extra = self.excess.diffusion(y)
+        return self.diffusion @ y + (0.0 if extra is None else extra)
+
     def solve(self, key, build, rhs_u, rhs_c, t1: float, theta_u: float = 1.0, a: float = 1.0,
-              solver: str | None = None) -> np.ndarray:
+              solver: str | None = None, w_diffusion: float = 0.0) -> np.ndarray:
         rows = self.rows(theta_u, a)
+        weights = (theta_u, a, w_diffusion)
         rhs = np.concatenate([rhs_u, rhs_c])
         g = self.system.fixed_values(t1)
         lin = self.linear
@@ -91,26 +96,39 @@ class NonlinearOperators(Operators):
         a_mat = self._matrices[key]
         # predictor: one modified step from the last state, on the linear factorisation
         start = self.previous if self.previous is not None else np.zeros(rhs.size)
-        y = lin.solve(key, build, rhs - self._nonlinear(start, a), g, rows, solver)
-        residual = lambda v: (a_mat @ v + rows * (self._nonlinear(v, a) - rhs))[lin.free]
-        y, record = self._iterate(y, residual, key, build, rows, a, a_mat, t1)
+        y = lin.solve(key, build, rhs - self._nonlinear(start, weights), g, rows, solver)
+        residual = lambda v: (a_mat @ v + rows * (self._nonlinear(v, weights) - rhs))[lin.free]
+        y, record = self._iterate(y, residual, key, build, rows, weights, a_mat, t1)
         if self.log is not None:
             self.log.append(record)
         self.previous = y
         return y
 
-    def _nonlinear(self, y: np.ndarray, a: float) -> np.ndarray:
+    def _nonlinear(self, y: np.ndarray, weights) -> np.ndarray:
+        """[θ_u e(y); a n(y) + w_d d(y)]: the excess rows, weighted as the step matrix's
+        (the equilibrium row's 1/θ_u scale is in the row scales)."""
+        theta_u, a, w_d = weights
         out = np.zeros(y.size)
         out[self.n_u:] = a * self.excess(y)
+        e, d = self.excess.equilibrium(y), self.excess.diffusion(y)
+        if e is not None:
+            out[: self.n_u] = theta_u * e
+        if d is not None:
+            out[self.n_u:] += w_d * d
         return out
 
-    def _iterate(self, y, residual, key, build, rows, a, a_mat, t1):
+    def _iterate(self, y, residual, key, build, rows, weights, a_mat, t1):
         lin, opt, free = self.linear, self.newton, self.linear.free
         r = residual(y)
         norms, updates, n_fact = [float(np.linalg.norm(r))], [], 0
         for it in range(1, opt.max_iter + 1):
+            if not np.all(np.isfinite(r)):
+                raise NewtonError(f"step {self.step_index} (t = {t1:.6g} s): the residual is not "
+                                  f"finite at Newton iteration {it} (the state left the model's "
+                                  "range: at finite strain, a stretch 1 + ∂u/∂X at or below zero); "
+                                  "try smaller steps or a smaller load")
             if opt.method == "full":
-                jac = a_mat + sp.diags(rows) @ self._tangent(y, a)
+                jac = a_mat + sp.diags(rows) @ self._tangent(y, weights)
                 delta = -Factorized(jac.tocsc()[:, free].tocsr()[free], "lu").solve(r)
                 n_fact += 1
             else:
@@ -131,10 +149,16 @@ class NonlinearOperators(Operators):
                           + ("try smaller steps or more iterations" if opt.method == "full"
                              else "try smaller steps, more iterations or method='full'"))
 
-    def _tangent(self, y: np.ndarray, a: float) -> sp.csr_matrix:
-        """[0; a ∂n/∂y], (n, n)."""
-        jac = a * self.excess.jacobian(y)
-        return sp.vstack([sp.csr_matrix((self.n_u, jac.shape[1])), jac]).tocsr()
+    def _tangent(self, y: np.ndarray, weights) -> sp.csr_matrix:
+        """The derivative of :meth:`_nonlinear`, (n, n)."""
+        theta_u, a, w_d = weights
+        lower = a * self.excess.jacobian(y)
+        upper = sp.csr_matrix((self.n_u, lower.shape[1]))
+        if self.excess.equilibrium(y) is not None:
+            upper = theta_u * self.excess.equilibrium_jacobian(y)
+        if self.excess.diffusion(y) is not None:
+            lower = lower + w_d * self.excess.diffusion_jacobian(y)
+        return sp.vstack([upper, lower]).tocsr()
 
     def _search(self, y, delta, r, residual, line_search: bool):
         """y + α δ (δ on the free dofs) with α halved (at most 6 times) while ‖R‖ does not
@@ -158,3 +182,29 @@ class NonlinearOperators(Operators):
         du, dc = np.abs(step[:n_u]).max(initial=0.0), np.abs(step[n_u:]).max()
         u = np.abs(y[:n_u]).max(initial=0.0)
         return max(du / u if u > 0 else du, dc / (c0 + np.abs(y[n_u:]).max()))
+
+
+def equilibrate(ops: NonlinearOperators, y: np.ndarray, t0: float) -> np.ndarray:
+    """The displacement (n_u,) in equilibrium with y's concentration at t0 under a nonlinear
+    equilibrium row, by Newton from y's (linear) displacement; y's own if the row is linear."""
+    ex, n_u = ops.excess, ops.n_u
+    if ex.equilibrium(y) is None:
+        return y[:n_u].copy()
+    s = ops.system
+    fixed = s.fixed()
+    free = np.setdiff1d(np.arange(n_u), fixed[fixed < n_u])
+    f_s, _ = s.loads(t0)
+    y = y.copy()
+    for it in range(ops.newton.max_iter):
+        r = (s.K_s @ y[:n_u] + s.coupling * (s.M @ y[n_u:]) + ex.equilibrium(y) - f_s)[free]
+        jac = (s.K_s + ex.equilibrium_jacobian(y)[:, :n_u]).tocsc()[:, free].tocsr()[free]
+        delta = -Factorized(jac, "lu").solve(r)
+        y[free] += delta
+        u_max = np.abs(y[:n_u]).max()
+        if not np.all(np.isfinite(y)):
+            break
+        if np.abs(delta).max() <= ops.newton.tol * max(u_max, 1e-300):
+            return y[:n_u]
+    raise NewtonError(f"initial state (t = {t0:.6g} s): Newton did not find the equilibrium "
+                      f"in {ops.newton.max_iter} iteration(s) (a stretch at or below zero, or a load "
+                      "beyond what the material can carry)")

@@ -16,6 +16,22 @@ def c(x, t, *, L, T, U, C, K, Q, E, nu, c0, RT, chi, D):
     return -1/2*C*(2*T*(K*(numpy.cos(t/T) - 1) - 1) + t)*(L**2 + L*x - Q*x**2)/(L**2*T) + 0 * (x + t)
 
 
+def finite_body_force(x, t, *, L, T, U, C, K, Q, E, nu, c0, RT, chi, D):
+    return -C*RT*chi*(L**(-1.0) - 2*Q*x/L**2)*(K*(1 - numpy.cos(t/T)) + 1 - 1/2*t/T) + 2*E*Q*U*nu*(K*numpy.sin(t/T) + 1 + t/T)*numpy.log(U*(L**(-1.0) + 2*Q*x/L**2)*(K*numpy.sin(t/T) + 1 + t/T) + 1)/(L**2*(1 - 2*nu)*(nu + 1)*(U*(L**(-1.0) + 2*Q*x/L**2)*(K*numpy.sin(t/T) + 1 + t/T) + 1)**2) - 2*E*Q*U*nu*(K*numpy.sin(t/T) + 1 + t/T)/(L**2*(1 - 2*nu)*(nu + 1)*(U*(L**(-1.0) + 2*Q*x/L**2)*(K*numpy.sin(t/T) + 1 + t/T) + 1)**2) - 2*E*Q*U*(K*numpy.sin(t/T) + 1 + t/T)/(L**2*(2*nu + 2)) - 2*E*Q*U*(K*numpy.sin(t/T) + 1 + t/T)/(L**2*(2*nu + 2)*(U*(L**(-1.0) + 2*Q*x/L**2)*(K*numpy.sin(t/T) + 1 + t/T) + 1)**2) + 0 * (x + t)
+
+
+def finite_source(x, t, *, L, T, U, C, K, Q, E, nu, c0, RT, chi, D):
+    return 2*C*D*Q*U*(L**(-1.0) - 2*Q*x/L**2)*(K*(1 - numpy.cos(t/T)) + 1 - 1/2*t/T)*(K*numpy.sin(t/T) + 1 + t/T)/(L**2*(U*(L**(-1.0) + 2*Q*x/L**2)*(K*numpy.sin(t/T) + 1 + t/T) + 1)**2) + 2*C*D*Q*(K*(1 - numpy.cos(t/T)) + 1 - 1/2*t/T)/(L**2*(U*(L**(-1.0) + 2*Q*x/L**2)*(K*numpy.sin(t/T) + 1 + t/T) + 1)) + C*(K*numpy.sin(t/T)/T - (1/2)/T)*(U*(L**(-1.0) + 2*Q*x/L**2)*(K*numpy.sin(t/T) + 1 + t/T) + 1)*(1 + x/L - Q*x**2/L**2) + U*(L**(-1.0) + 2*Q*x/L**2)*(C*(1 + x/L - Q*x**2/L**2)*(K*(1 - numpy.cos(t/T)) + 1 - 1/2*t/T) + c0)*(K*numpy.cos(t/T)/T + T**(-1.0)) + 0 * (x + t)
+
+
+def finite_traction(x, t, *, L, T, U, C, K, Q, E, nu, c0, RT, chi, D):
+    return C*RT*chi*(2 - Q)*(K*(1 - numpy.cos(t/T)) + 1 - 1/2*t/T) + E*nu*numpy.log(U*(2*Q/L + L**(-1.0))*(K*numpy.sin(t/T) + 1 + t/T) + 1)/((1 - 2*nu)*(nu + 1)*(U*(2*Q/L + L**(-1.0))*(K*numpy.sin(t/T) + 1 + t/T) + 1)) + (1/2)*E*(2*U*(2*Q/L + L**(-1.0))*(K*numpy.sin(t/T) + 1 + t/T) + 2)/(2*nu + 2) - E/((2*nu + 2)*(U*(2*Q/L + L**(-1.0))*(K*numpy.sin(t/T) + 1 + t/T) + 1)) + 0 * (x + t)
+
+
+def finite_left_flux(x, t, *, L, T, U, C, K, Q, E, nu, c0, RT, chi, D):
+    return C*D*(K*(1 - numpy.cos(t/T)) + 1 - 1/2*t/T)/(L*(1 + U*(K*numpy.sin(t/T) + 1 + t/T)/L)) + 0 * (x + t)
+
+
 def body_force(x, t, *, L, T, U, C, K, Q, E, nu, c0, RT, chi, D):
     return (1/2)*(C*RT*chi*(L - 2*Q*x)*(nu + 1)*(2*nu - 1)*(2*T*(K*(numpy.cos(t/T) - 1) - 1) + t) + 4*E*Q*U*(1 - nu)*(K*T*numpy.sin(t/T) + T + t))/(L**2*T*(nu + 1)*(2*nu - 1)) + 0 * (x + t)
 

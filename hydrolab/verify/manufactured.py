@@ -24,6 +24,9 @@ def _constants(m: Material) -> dict:
     return dict(E=m.E, nu=m.nu, c0=m.c0, RT=m.R * m.T, chi=m.chi, D=m.D)
 
 
+_FINITE = {k: "finite_" + k for k in ("body_force", "traction", "left_flux")}
+
+
 def _source(module, name: str, model: str, prm: dict):
     """The ion source of ``model``: rung 1 adds ∂_t(c ε_v) (``log_<name>``)."""
     if model == "linear":
@@ -33,18 +36,23 @@ def _source(module, name: str, model: str, prm: dict):
 
 def line_case(element: str = "line3", n_el: int = 4, convention: str = "swelling",
               smooth: bool = True, material: Material | None = None, model: str = "linear",
-              amplitudes: tuple[float, float] = (1e-6, C_AMP)) -> Case:
+              amplitudes: tuple[float, float] = (1e-6, C_AMP), quadratic: bool | None = None) -> Case:
     """The 1D manufactured problem on ``n_el`` elements, every term of both equations active.
     Its fields lie in the element's space at every time, so the error is the time scheme's
     alone; ``smooth=False`` makes them linear in t (every scheme then reproduces them to
     round-off).  T = 0.05 L²/D; the case runs from 0 to T.  ``model`` is the problem's (its
-    source follows); ``amplitudes`` (U in m, C in mol/m³) scale u and c."""
+    source follows); ``amplitudes`` (U in m, C in mol/m³) scale u and c; ``quadratic`` fields
+    on linear elements (default: quadratic fields only for quadratic elements) make the
+    error the mesh's as well (a spatial study)."""
     m = material or Material(convention=convention)
     el = get(element, dim=1)
     prm = dict(L=L, T=0.05 * L**2 / m.D, U=amplitudes[0], C=amplitudes[1], K=1.0 if smooth else 0.0,
-               Q=1.0 if el.order == 2 else 0.0, **_constants(m))
+               Q=1.0 if (el.order == 2 if quadratic is None else quadratic) else 0.0, **_constants(m))
     field = lambda name: Field(lambda p, t: getattr(mms1, name)(p[:, 0], t, **prm))
     source = _source(mms1, "source", model, prm)
+    if model == "finite-strain":                     # rung 2: every load from its own data
+        field = lambda name: Field(lambda p, t: getattr(mms1, _FINITE.get(name, name))(p[:, 0], t, **prm))
+        source = lambda x, t: mms1.finite_source(*x, t, **prm)
     p = Problem(line(L, n_el, el.order), el, m,
                 dirichlet=(Dirichlet("u", "left", 0.0), Dirichlet("c", "right", field("c"))),
                 tractions=(Traction("right", field("traction")),),

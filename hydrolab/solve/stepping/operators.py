@@ -42,6 +42,10 @@ class Operators:
         content, (n_c,); linear, so it is one product (the nonlinear rungs override it)."""
         return self.capacity @ sum(w * y for w, y in terms)
 
+    def diffusion_of(self, y: np.ndarray) -> np.ndarray:
+        """The diffusion row of y, (n_c,): K_c c (the nonlinear rungs add to it)."""
+        return self.diffusion @ y
+
     def canonical(self, dt: float) -> float:
         """The step size under which ``dt``'s factorization is kept (see
         :meth:`DirichletSolver.canonical`)."""
@@ -58,8 +62,10 @@ class Operators:
         return np.concatenate([np.full(s.n_u, 1.0 / theta_u), np.full(s.n_c, s_c)])
 
     def solve(self, key, build, rhs_u, rhs_c, t1: float, theta_u: float = 1.0, a: float = 1.0,
-              solver: str | None = None) -> np.ndarray:
+              solver: str | None = None, w_diffusion: float = 0.0) -> np.ndarray:
         """y at t1 from the step matrix ``build()`` (factored once per ``key``) and the
-        right-hand sides of the two row blocks, with the prescribed values at t1."""
+        right-hand sides of the two row blocks, with the prescribed values at t1
+        (``w_diffusion``, the weight of the new level's diffusion row, serves the nonlinear
+        rungs)."""
         return self.linear.solve(key, build, np.concatenate([rhs_u, rhs_c]),
                                  self.system.fixed_values(t1), self.rows(theta_u, a), solver)
