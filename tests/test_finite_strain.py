@@ -165,5 +165,5 @@ def test_finite_strain_is_refused_on_a_plate_by_name():
 def test_a_stretch_through_zero_stops_newton_with_its_step():
     """A sudden compressive traction of 5 E would need λ ≤ 0: refused by Newton, naming the step."""
     p = dataclasses.replace(layer(c_b=0.0, traction=step(-5.0 * MAT.E), n_el=4), model=RUNG2)
-    with pytest.raises(NewtonError, match=r"step 1 \(t = 1 s\): the residual is not finite.*stretch"):
-        list(integrate(p, [0.0, 1.0], capacity="lumped"))
+    with pytest.raises(NewtonError, match=r"step 1 \(t = 20 s\): the residual is not finite.*stretch"):
+        list(integrate(p, [0.0, 20.0], capacity="lumped"))

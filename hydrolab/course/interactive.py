@@ -277,7 +277,7 @@ def _show_indicator(fig, one: dict) -> None:
     text = f"max|c|/c0 = {m.c_ratio:.2f}: linear model ≈ {m.error:.1%} from rung 1"
     text += " (use model = 'log-small-strain')" if one["advice"] else ""
     found = [t for t in fig.texts if t.get_gid() == GID + "indicator"]
-    label = found[0] if found else fig.text(0.01, 0.985, "", fontsize=7, va="top", gid=GID + "indicator")
+    label = found[0] if found else fig.text(0.01, 0.985, "", fontsize=8, va="top", gid=GID + "indicator")
     label.set_text(text)
     label.set_color("C3" if one["advice"] else "0.3")
 
