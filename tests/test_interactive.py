@@ -230,16 +230,18 @@ def test_a_closed_figure_is_not_kept_alive():
     assert ref() is None
 
 
-def test_the_indicator_reads_the_map_and_names_rung1_above_five_percent(figure):
-    """At c_b = 20 mol/m³ (c/c0 = 0.13) the linear model is within about 1 % of rung 1; at
-    c_b = 300 (c/c0 = 1.9) the estimate is above 5 % and the figure says which model serves."""
+def test_the_indicator_reads_the_map_and_names_the_rung_above_five_percent(figure):
+    """At c_b = 20 mol/m³ (c/c0 = 0.13) the linear model is within 5 % of rung 2, the richest
+    rung of a 1D layer; at c_b = 300 (c/c0 = 1.9) it is not, and the figure says which model
+    serves."""
     from hydrolab.post.validity import estimate
     fig, axes = figure
     low = ia.draw(fig, axes, ia.settings(c_b=20.0))
     label = [t for t in fig.texts if t.get_gid() == ia.GID + "indicator"]
-    assert len(label) == 1 and "log-small-strain" not in label[0].get_text()
-    assert low["linear_error"] == pytest.approx(estimate(20.0 / 159.0, 0.0, 0.0, dim=1)[0], rel=1e-6)
-    assert low["linear_error"] < 0.02
+    assert len(label) == 1 and "use model" not in label[0].get_text()
+    assert low["linear_error"] == pytest.approx(estimate(20.0 / 159.0, 0.0, 0.0, dim=1, pair="rung2")[0], rel=1e-6)
+    assert low["linear_error"] < 0.05
     high = ia.draw(fig, axes, ia.settings(c_b=300.0))
     label = [t for t in fig.texts if t.get_gid() == ia.GID + "indicator"]
-    assert len(label) == 1 and "log-small-strain" in label[0].get_text() and high["linear_error"] > 0.05
+    assert len(label) == 1 and "use model = 'finite-strain'" in label[0].get_text()
+    assert high["linear_error"] > 0.05

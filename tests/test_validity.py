@@ -7,6 +7,7 @@ from hydrolab import cli
 from hydrolab.course.examples import SCENES, load
 from hydrolab.io import Scene, run
 from hydrolab.io.linearisation import advice, before
+from hydrolab.problem import layer
 from hydrolab.post import fit_rate
 from hydrolab.post.validity import estimate
 from hydrolab.post.validity_table import MAP
@@ -27,8 +28,10 @@ def test_the_relative_difference_grows_linearly_with_small_loads(family):
     """The excess content c ε_v is quadratic in the load, so the difference relative to the
     linear fields grows as the load to the first power (first three points)."""
     pts = MAP[family][:3]
-    slope = fit_rate([p["load"] for p in pts], [max(p["c"], p["u"]) for p in pts])
-    assert abs(slope - 1.0) <= 0.05, slope
+    for keys in (("c", "u"), ("c2", "u2"), ("c12", "u12")):
+        if keys[0] in pts[0]:                            # rung 2: the 1D families only
+            slope = fit_rate([p["load"] for p in pts], [max(p[keys[0]], p[keys[1]]) for p in pts])
+            assert abs(slope - 1.0) <= 0.05, (keys, slope)
 
 
 def test_crossing_interpolates_log_log_and_says_none_when_never_reached():
@@ -69,20 +72,43 @@ def test_hydrolab_run_reports_before_and_after_and_warns_on_the_linear_model(tmp
     out, err = capsys.readouterr()
     assert "model = 'linear'" in out and err == ""
     assert "linearisation before the run" in out and "linearisation after the run" in out
-    assert out.count("warning: the linear model's estimated difference from rung 1") == 2
-    assert "model = 'log-small-strain' (rung 1" in out
+    assert out.count("warning: the linear model's estimated difference from rung 2") == 2
+    assert "model = 'finite-strain' (rung 2" in out
 
 
-def test_a_scene_chooses_rung1_and_is_not_warned(tmp_path, capsys):
-    path = _variant(tmp_path, "log-small-strain")
-    assert cli.main(["run", str(path), "--out", str(tmp_path / "out"), "--quiet"]) == 0
+def test_a_1d_scene_on_rung1_is_sent_to_rung2_and_on_rung2_is_not_warned(tmp_path, capsys):
+    """Example 2's 1D reduction (c/c0 = 0.63, ε ≈ 0.22): rung 1 is estimated 8 % from rung 2."""
+    assert cli.main(["run", str(_variant(tmp_path, "log-small-strain")), "--out", str(tmp_path / "a"),
+                     "--quiet"]) == 0
+    out, _ = capsys.readouterr()
+    assert "warning: rung 1's estimated difference from rung 2" in out and "model = 'finite-strain'" in out
+    path = _variant(tmp_path, "finite-strain")
+    assert cli.main(["run", str(path), "--out", str(tmp_path / "b"), "--quiet"]) == 0
     out, err = capsys.readouterr()
-    assert "model = 'log-small-strain'" in out and "warning" not in out + err
-    linear, rung1 = run(load("example2_reduced_1d")), run(Scene.from_toml(path))
-    assert np.abs(linear.c - rung1.c).max() > 1.0                  # mol/m³: the model ran
+    assert "model = 'finite-strain'" in out and "warning" not in out + err
+    linear, rung2 = run(load("example2_reduced_1d")), run(Scene.from_toml(path))
+    assert np.abs(linear.c - rung2.c).max() > 1.0                  # mol/m³: the model ran
 
 
 def test_a_bad_model_is_refused_by_key(tmp_path, capsys):
     path = _variant(tmp_path, "quadratic")
     assert cli.main(["run", str(path), "--out", str(tmp_path / "out"), "--quiet"]) == 2
     assert "model: 'quadratic' is out of range: allowed one of" in capsys.readouterr().err
+
+
+def test_the_model_that_serves_is_the_lowest_rung_within_five_percent_of_the_richest():
+    """A 1D layer: below the 5 % crossing of linear against rung 2 the linear model serves;
+    between it and rung 1's own 5 % crossing against rung 2, rung 1; above, rung 2.  In 2D,
+    rung 1 is the richest."""
+    from hydrolab.io.linearisation import serving, _measured
+    p1 = layer(c_b=1.0, n_el=4)
+    pts = MAP["swelling"]
+    lin2 = validity.crossing([q["load"] for q in pts], [max(q["c2"], q["u2"]) for q in pts], 0.05)
+    r12 = validity.crossing([q["load"] for q in pts], [max(q["c12"], q["u12"]) for q in pts], 0.05)
+    assert lin2 < r12
+    m = lambda r: _measured(p1, r, 0.0, "before")
+    assert serving(p1, m(0.5 * lin2)) is None
+    assert serving(p1, m(0.5 * (lin2 + r12))) == "log-small-strain"
+    assert serving(p1, m(2 * r12)) == "finite-strain"
+    p2 = load("example1_free_swelling").problem
+    assert serving(p2, before(p2)) == "log-small-strain"

@@ -15,7 +15,7 @@ from functools import lru_cache
 import numpy as np
 
 from ..fem.elements import get
-from ..io.linearisation import Tracker, advice
+from ..io.linearisation import Tracker, advice, serving
 from ..mesh import rectangle
 from ..model import Material
 from ..problem import Dirichlet, Problem, layer
@@ -70,7 +70,7 @@ def layer_run(s: Settings) -> dict:
     measures = tracker.after()
     return {"x": p.mesh.nodes[:, 0], "times": t, "c": np.array([st.c for _, st in states]),
             "u": np.array([st.u for _, st in states]), "linearisation": measures,
-            "advice": advice(p, measures)}
+            "advice": advice(p, measures), "serves": serving(p, measures)}
 
 
 @lru_cache(maxsize=16)
@@ -118,7 +118,8 @@ def make_figure():
 def draw(fig, axes, s: Settings) -> dict:
     """Solve (cached) and show the run; returns {"seconds", "message", "u_top", "linear_error"}
     (message: why the settings were refused, else ""; linear_error: the linear model's
-    estimated difference from rung 1, shown in the figure's corner, red above 5 %).  The artists are made on the first draw into
+    estimated difference from rung 2 of the model ladder, the richest for the 1D layer, shown
+    in the figure's corner, red above 5 %).  The artists are made on the first draw into
     ``axes`` (and again after a refusal cleared them); later moves set their data, labels and
     limits in place.  The caller shows the figure (``plt.show()`` inline,
     ``fig.canvas.draw_idle()`` with an interactive backend)."""
@@ -135,7 +136,7 @@ def draw(fig, axes, s: Settings) -> dict:
     _show_plate(axes["plate"], view, two)
     _show_indicator(fig, one)
     return {"seconds": time.perf_counter() - start, "message": "", "u_top": float(one["u"][-1, -1]),
-            "linear_error": one["linearisation"].error}
+            "linear_error": one["linearisation"].error2}
 
 
 @dataclass
@@ -271,11 +272,11 @@ def _show_plate(ax, view: _View, two: dict) -> None:
 
 def _show_indicator(fig, one: dict) -> None:
     """A line in the figure's top left corner: the layer's max|c|/c0 and the linear model's
-    estimated difference from rung 1 (red, naming the rung, above 5 %); one text artist,
-    found again by its group id."""
+    estimated difference from rung 2 (red, naming the model that serves, above 5 %); one
+    text artist, found again by its group id."""
     m = one["linearisation"]
-    text = f"max|c|/c0 = {m.c_ratio:.2f}: linear model ≈ {m.error:.1%} from rung 1"
-    text += " (use model = 'log-small-strain')" if one["advice"] else ""
+    text = f"max|c|/c0 = {m.c_ratio:.2f}: linear model ≈ {m.error2:.1%} from rung 2 (finite strain)"
+    text += f" (use model = {one['serves']!r})" if one["advice"] else ""
     found = [t for t in fig.texts if t.get_gid() == GID + "indicator"]
     label = found[0] if found else fig.text(0.01, 0.985, "", fontsize=8, va="top", gid=GID + "indicator")
     label.set_text(text)

@@ -17,25 +17,33 @@ from ..problem.timefunctions import bounds
 from ..post.validity import estimate
 
 WARN_ABOVE = 0.05
-RUNG1 = "log-small-strain"
+RUNG1, RUNG2 = "log-small-strain", "finite-strain"
+NAMES = {RUNG1: "rung 1, the logarithmic potential at small strain", RUNG2: "rung 2, finite strain"}
 
 
 @dataclass(frozen=True)
 class Measures:
     """max|c|/c0, max|ε_v|, how they were found ("before": from the data; "after": from the
-    states), and the estimate read from the map with the family it came from."""
+    states), and the estimates read from the map with the family each came from: the linear
+    model against rung 1 (``error``) and, for 1D scenes, against rung 2 (``error2``) and rung 1
+    against rung 2 (``error12``; None in 2D, where rung 2 does not exist)."""
 
     c_ratio: float
     ev: float
     when: str
     error: float
     family: str
+    error2: float | None = None
+    error12: float | None = None
 
     def __str__(self) -> str:
         how = "estimated from the loads" if self.when == "before" else "over the run"
-        return (f"linearisation {self.when} the run ({how}): max|c|/c0 = {self.c_ratio:.3g}, "
+        text = (f"linearisation {self.when} the run ({how}): max|c|/c0 = {self.c_ratio:.3g}, "
                 f"max|ε_v| = {self.ev:.3g}; the linear model's estimated difference from rung 1 "
-                f"({RUNG1}): {self.error:.1%} (read from the validity map's {self.family} family)")
+                f"({RUNG1}): {self.error:.1%}")
+        if self.error2 is not None:
+            text += f", from rung 2 ({RUNG2}): {self.error2:.1%}; rung 1 from rung 2: {self.error12:.1%}"
+        return text + f" (read from the validity map's {self.family} family)"
 
 
 def _measured(problem, c_ratio: float, ev: float, when: str) -> Measures:
@@ -43,8 +51,12 @@ def _measured(problem, c_ratio: float, ev: float, when: str) -> Measures:
     RT max|c|/M (M the case's modulus), is not read as a mechanical load."""
     m = problem.material
     modulus, _ = problem.case.continuum_modulus(m)
-    error, family = estimate(c_ratio, ev, m.RT * c_ratio * m.c0 / modulus, problem.mesh.dim)
-    return Measures(float(c_ratio), float(ev), when, error, family)
+    args = (c_ratio, ev, m.RT * c_ratio * m.c0 / modulus, problem.mesh.dim)
+    error, family = estimate(*args)
+    if problem.mesh.dim != 1:
+        return Measures(float(c_ratio), float(ev), when, error, family)
+    return Measures(float(c_ratio), float(ev), when, error, family,
+                    estimate(*args, pair="rung2")[0], estimate(*args, pair="rung1-rung2")[0])
 
 
 def before(problem) -> Measures:
@@ -78,11 +90,26 @@ class Tracker:
         return _measured(self.problem, self.c_max / self.problem.material.c0, self.ev_max, "after")
 
 
+def serving(problem, measures: Measures) -> str | None:
+    """The lowest rung whose estimated difference from the richest one available is at most
+    :data:`WARN_ABOVE`, if it is above ``problem``'s model; else None (the model serves)."""
+    ladder = ["linear", RUNG1] + ([RUNG2] if measures.error2 is not None else [])
+    richest = ladder[-1]
+    off = {"linear": measures.error2 if richest == RUNG2 else measures.error,
+           RUNG1: measures.error12 if richest == RUNG2 else 0.0, RUNG2: 0.0}
+    needed = next(m for m in ladder if off[m] <= WARN_ABOVE)
+    return needed if ladder.index(needed) > ladder.index(problem.model) else None
+
+
 def advice(problem, measures: Measures) -> str | None:
-    """What to tell a user whose ``problem`` runs the linear model with an estimate above
-    :data:`WARN_ABOVE`, or None."""
-    if problem.model == "linear" and measures.error > WARN_ABOVE:
-        return (f"the linear model's estimated difference from rung 1 is {measures.error:.1%} "
-                f"(above {WARN_ABOVE:.0%}, {measures.when} the run): model = {RUNG1!r} (rung 1, "
-                "the logarithmic potential at small strain) would serve")
-    return None
+    """What to tell a user whose ``problem``'s model is estimated above :data:`WARN_ABOVE`
+    from the richest rung, and which model would serve; or None."""
+    needed = serving(problem, measures)
+    if needed is None:
+        return None
+    richest = RUNG2 if measures.error2 is not None else RUNG1
+    off = {"linear": measures.error2 if richest == RUNG2 else measures.error,
+           RUNG1: measures.error12}[problem.model]
+    who = {"linear": "the linear model", RUNG1: "rung 1"}[problem.model]
+    return (f"{who}'s estimated difference from {NAMES[richest].split(',')[0]} is {off:.1%} (above "
+            f"{WARN_ABOVE:.0%}, {measures.when} the run): model = {needed!r} ({NAMES[needed]}) would serve")

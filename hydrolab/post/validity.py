@@ -6,11 +6,16 @@ from __future__ import annotations
 import numpy as np
 
 
-def _read(points: list[dict], key: str, value: float) -> float:
-    """The point's difference interpolated (log-log) at ``value`` of measure ``key``,
-    extrapolated linearly in the measure below the first point, held above the last."""
+#: the difference read for each comparison: its keys in the map's points
+PAIRS = {"rung1": ("c", "u"), "rung2": ("c2", "u2"), "rung1-rung2": ("c12", "u12")}
+
+
+def _read(points: list[dict], key: str, value: float, fields=("c", "u")) -> float:
+    """The points' difference (the larger of ``fields``) interpolated (log-log) at ``value``
+    of measure ``key``, extrapolated linearly in the measure below the first point, held above
+    the last."""
     xs = np.array([p[key] for p in points])
-    ds = np.array([max(p["c"], p["u"]) for p in points])
+    ds = np.array([max(p[fields[0]], p[fields[1]]) for p in points])
     if value <= 0:
         return 0.0
     if value < xs[0]:
@@ -19,18 +24,21 @@ def _read(points: list[dict], key: str, value: float) -> float:
 
 
 def estimate(c_ratio: float, ev: float, ev_chemical: float = 0.0, dim: int = 2,
-             table: dict | None = None) -> tuple[float, str]:
-    """The linear model's estimated difference from rung 1 for a scene with measures
-    max|c|/c0 = ``c_ratio`` and max|ε_v| = ``ev``, of which ``ev_chemical`` is what the
-    concentration alone would cause: the largest of the map's families read at the matching
-    measure (the swelling families at c_ratio, consolidation at the mechanical part
-    ev − ev_chemical; the plate family for 2D scenes only), and the family it came from."""
+             table: dict | None = None, pair: str = "rung1") -> tuple[float, str]:
+    """The estimated difference of ``pair`` ("rung1": the linear model against rung 1;
+    "rung2": against rung 2; "rung1-rung2": rung 1 against rung 2, 1D families only) for a
+    scene with measures max|c|/c0 = ``c_ratio`` and max|ε_v| = ``ev``, of which
+    ``ev_chemical`` is what the concentration alone would cause: the largest of the map's
+    families read at the matching measure (the swelling families at c_ratio, consolidation
+    at the mechanical part ev − ev_chemical; the plate family for 2D scenes only), and the
+    family it came from."""
     if table is None:
         from .validity_table import MAP as table
-    reads = {"swelling": _read(table["swelling"], "c_ratio", c_ratio),
-             "plate": _read(table["plate"], "c_ratio", c_ratio),
-             "consolidation": _read(table["consolidation"], "ev", max(ev - ev_chemical, 0.0))}
+    fields = PAIRS[pair]
+    keys = {"swelling": ("c_ratio", c_ratio), "plate": ("c_ratio", c_ratio),
+            "consolidation": ("ev", max(ev - ev_chemical, 0.0))}
     if dim == 1:
-        del reads["plate"]
+        del keys["plate"]
+    reads = {f: _read(table[f], k, v, fields) for f, (k, v) in keys.items() if fields[0] in table[f][0]}
     family = max(reads, key=reads.get)
     return reads[family], family

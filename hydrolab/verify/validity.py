@@ -9,6 +9,8 @@ same mesh and time grid (lumped capacity, backward Euler on a geometric grid to 
 * ``plate``: a quarter of a free square plate (1 mm, 8 × 8 Q4, plane strain; rollers on the
   two symmetry edges) swelling to c_b on its two outer edges, load c_b/c0.
 
+The 1D families also run rung 2 (finite strain).
+
 The *difference* of a field is max_t,x |f₁ − f_lin| / max_t,x |f_lin|; a point's difference is
 the larger of those of u and c.  Each point also records the linearisation measures of the
 linear run, max|c|/c0 and max|ε_v| (at the quadrature points), by which a scene's own
@@ -73,19 +75,31 @@ def measures(problem, states) -> tuple[float, float]:
 
 
 def difference(problem, grid) -> dict:
-    """Run ``problem`` with the linear model and with rung 1; the differences of c and u and
-    the linear run's measures."""
+    """Run ``problem`` with the linear model, rung 1 and (1D) rung 2; the differences of c and
+    u, linear against rung 1 (``c``, ``u``), against rung 2 (``c2``, ``u2``) and rung 1 against
+    rung 2 (``c12``, ``u12``), each relative to the first model's largest value, and the
+    linear run's measures."""
+    models = ("linear", "log-small-strain") + (("finite-strain",) if problem.mesh.dim == 1 else ())
     runs = {}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", MonotonicityWarning)      # lumped: it does not fire
-        for model in ("linear", "log-small-strain"):
+        for model in models:
             p = dataclasses.replace(problem, model=model)
             runs[model] = [s for _, s in integrate(p, grid, capacity="lumped")]
-    lin, non = runs["linear"], runs["log-small-strain"]
-    rel = lambda f: (max(np.abs(f(a) - f(b)).max() for a, b in zip(lin, non))
-                     / max(max(np.abs(f(a)).max() for a in lin), 1e-300))
-    c_ratio, ev = measures(problem, lin)
-    return dict(c=rel(lambda s: s.c), u=rel(lambda s: s.u), c_ratio=c_ratio, ev=ev)
+
+    def rel(first, second, f):
+        a_, b_ = runs[first], runs[second]
+        return (max(np.abs(f(a) - f(b)).max() for a, b in zip(a_, b_))
+                / max(max(np.abs(f(a)).max() for a in a_), 1e-300))
+    pairs = {"": ("linear", "log-small-strain"), "2": ("linear", "finite-strain"),
+             "12": ("log-small-strain", "finite-strain")}
+    out = {}
+    for suffix, (first, second) in pairs.items():
+        if second in runs:
+            out[f"c{suffix}"] = rel(first, second, lambda s: s.c)
+            out[f"u{suffix}"] = rel(first, second, lambda s: s.u)
+    c_ratio, ev = measures(problem, runs["linear"])
+    return dict(out, c_ratio=c_ratio, ev=ev)
 
 
 def sweep(family: str, loads=None) -> list[dict]:
