@@ -1,11 +1,13 @@
 """What rung 1 of the model ladder costs against the linear model, on the same mesh and time grid.
 
-For each scene, the linear model, rung 1 with full Newton and rung 1 with modified Newton run
+For each scene, the linear model, rung 1 with full Newton, rung 1 with modified Newton and, on
+1D layers, rung 2 with full Newton run
 interleaved (``--repeat`` rounds, medians reported), each timed end to end: assembly, the initial
 state, every step and every factorisation.  Reported: Newton iterations per step (mean and
 largest), time per step, the total and its ratio to the linear run, and what the extra cost buys,
 the linear model's largest difference from rung 1 (of c relative to max|c|, of u relative to
-max|u|).  Results are printed and written to ``benchmarks/results/ladder.md``.
+max|u|; on the linear row, against rung 1).  Results are printed and written to
+``benchmarks/results/ladder.md``.
 
     .venv/bin/python benchmarks/ladder_cost.py [--repeat 3]
 """
@@ -42,7 +44,13 @@ def scenes() -> dict:
 
 
 VARIANTS = {"linear": ("linear", None), "rung 1, full Newton": ("log-small-strain", "full"),
-            "rung 1, modified Newton": ("log-small-strain", "modified")}
+            "rung 1, modified Newton": ("log-small-strain", "modified"),
+            "rung 2, full Newton": ("finite-strain", "full")}
+
+
+def variants(problem) -> dict:
+    """The variants a problem can run: rung 2 on 1D layers only."""
+    return {k: v for k, v in VARIANTS.items() if v[0] != "finite-strain" or problem.mesh.dim == 1}
 
 
 def one_run(problem, times, options, model, newton):
@@ -62,29 +70,26 @@ def one_run(problem, times, options, model, newton):
 def measure(repeat: int) -> list[dict]:
     rows = []
     for name, (problem, times, options) in scenes().items():
-        walls, failures, mod_log = {v: [] for v in VARIANTS}, {}, []
+        runs_of = variants(problem)
+        walls, failures, logs, states_of = {v: [] for v in runs_of}, {}, {}, {}
         for _ in range(repeat):                                   # interleaved rounds
-            for v, (model, newton) in VARIANTS.items():
+            for v, (model, newton) in runs_of.items():
                 wall, states, log = one_run(problem, times, options, model, newton)
                 walls[v].append(wall)
                 if wall is None:
                     failures[v] = states
                     continue
-                if v == "linear":
-                    lin = states
-                elif newton == "full":
-                    ref, ref_log = states, log
-                else:
-                    mod_log = log
+                states_of[v], logs[v] = states, log
         steps = len(times) - 1
         base = statistics.median(walls["linear"])
+        lin = states_of["linear"]
         c_scale = max(np.abs(s.c).max() for s in lin)
         u_scale = max(np.abs(s.u).max() for s in lin)
-        diff_c = max(np.abs(a.c - b.c).max() for a, b in zip(lin, ref)) / c_scale
-        diff_u = max(np.abs(a.u - b.u).max() for a, b in zip(lin, ref)) / u_scale
-        for v in VARIANTS:
-            log = {"rung 1, full Newton": ref_log, "rung 1, modified Newton": mod_log}.get(v, [])
-            its = [r["iterations"] for r in log] or [0]
+        for v in runs_of:
+            its = [r["iterations"] for r in logs.get(v, [])] or [0]
+            other = states_of.get(v if v != "linear" else "rung 1, full Newton")
+            diff_c = max(np.abs(a.c - b.c).max() for a, b in zip(lin, other)) / c_scale if other else np.nan
+            diff_u = max(np.abs(a.u - b.u).max() for a, b in zip(lin, other)) / u_scale if other else np.nan
             row = dict(scene=name, variant=v, unknowns=problem.mesh.n_nodes * (problem.mesh.dim + 1),
                        steps=steps, diff_c=diff_c, diff_u=diff_u, failed=failures.get(v))
             if v not in failures:
@@ -97,7 +102,7 @@ def measure(repeat: int) -> list[dict]:
 
 def table(rows) -> str:
     head = ("| scene | unknowns | steps | variant | Newton its/step (mean, max) | time/step (ms) | "
-            "total (s) | / linear | linear vs rung 1: c, u |")
+            "total (s) | / linear | linear vs this variant: c, u |")
     lines = [head, "|" + "---|" * 9]
     for r in rows:
         if r["failed"]:
