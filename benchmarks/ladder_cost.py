@@ -1,7 +1,7 @@
 """What rung 1 of the model ladder costs against the linear model, on the same mesh and time grid.
 
-For each scene, the linear model, rung 1 with full Newton, rung 1 with modified Newton and, on
-1D layers, rung 2 with full Newton run
+For each scene, the linear model, rung 1 with full, chord and modified Newton and, on 1D
+layers, rung 2 with full Newton run
 interleaved (``--repeat`` rounds, medians reported), each timed end to end: assembly, the initial
 state, every step and every factorisation.  Reported: Newton iterations per step (mean and
 largest), time per step, the total and its ratio to the linear run, and what the extra cost buys,
@@ -44,6 +44,7 @@ def scenes() -> dict:
 
 
 VARIANTS = {"linear": ("linear", None), "rung 1, full Newton": ("log-small-strain", "full"),
+            "rung 1, chord Newton": ("log-small-strain", "chord"),
             "rung 1, modified Newton": ("log-small-strain", "modified"),
             "rung 2, full Newton": ("finite-strain", "full")}
 

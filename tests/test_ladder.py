@@ -182,3 +182,23 @@ def test_bad_model_and_newton_options_are_refused_by_name():
         Newton(tol=0)
     with pytest.raises(ValueError, match=r"scheme = 'paper-printed' is out of range for model"):
         list(integrate(dataclasses.replace(p, model=RUNG1), [0.0, 1.0], "paper-printed"))
+
+
+def test_chord_newton_factors_once_per_step_and_converges_where_modified_stalls():
+    """At c_b/c0 = 2.8 the linear factor (coupling c0) understates the tangent's (c0 + c) by
+    up to 3.8 and modified Newton stops contracting; the chord method's tangent, factored once
+    per step, converges, to the full method's states."""
+    p = dataclasses.replace(layer(c_b=2.8 * 159.0, n_el=16, element="line3"), model=RUNG1)
+    times = np.concatenate([[0.0], np.geomspace(1.0, 4e3, 20)])
+    runs, logs = {}, {}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", MonotonicityWarning)
+        for method in ("full", "chord"):
+            logs[method] = []
+            runs[method] = [s.y for _, s in integrate(p, times, "bdf2", newton=Newton(method, tol=1e-12),
+                                                      log=logs[method])]
+        with pytest.raises(NewtonError, match="modified"):
+            list(integrate(p, times, "bdf2", newton="modified"))
+    assert all(r["factorizations"] == 1 for r in logs["chord"])
+    assert max(np.abs(a - b).max() / np.abs(a).max() for a, b in zip(runs["full"], runs["chord"])) < 1e-9
+    assert np.mean([r["iterations"] for r in logs["chord"]]) > np.mean([r["iterations"] for r in logs["full"]])

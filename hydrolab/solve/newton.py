@@ -9,8 +9,9 @@ step solves
 
 n the excess content (:class:`~hydrolab.problem.ladder.ExcessContent`) and a the scheme's
 capacity coefficient (1 for θ, a0 for BDF2).  ``method="full"`` factors the tangent
-A + [0; a ∂n/∂y] at every iteration (quadratic convergence); ``"modified"`` reuses A's
-factorisation (no new factorisation; linear convergence, at a rate that grows with
+A + [0; a ∂n/∂y] at every iteration (quadratic convergence); ``"chord"`` factors it once per
+step, at the step's first iterate, and reuses it (linear convergence, fast: the tangent moves
+little within a step); ``"modified"`` reuses A's factorisation (no new factorisation; linear convergence, at a rate that grows with
 |c|/c0 and |ε_v|).  Far from the root (relative update above :data:`FAR`) a backtracking line
 search halves the step while ‖R‖ does not fall.
 """
@@ -25,7 +26,7 @@ import scipy.sparse as sp
 from .linsolve import Factorized
 from .stepping import Operators
 
-METHODS = ("full", "modified")
+METHODS = ("full", "chord", "modified")
 #: relative updates above this are "far" from the root: only there does the line search act
 #: (near it, the residual's round-off floor, ~1e-8 of its first value, would stall it)
 FAR = 1e-4
@@ -38,7 +39,8 @@ class NewtonError(RuntimeError):
 
 @dataclass(frozen=True)
 class Newton:
-    """Options: ``method`` "full" or "modified"; ``tol`` on the relative update
+    """Options: ``method`` "full", "chord" or "modified" (module docstring); ``tol`` on the
+    relative update
     (max of ‖δu‖∞/‖u‖∞ and ‖δc‖∞/(c0 + ‖c‖∞)); ``max_iter`` iterations per step;
     ``line_search`` backtracking (at most 6 halvings)."""
 
@@ -120,17 +122,19 @@ class NonlinearOperators(Operators):
     def _iterate(self, y, residual, key, build, rows, weights, a_mat, t1):
         lin, opt, free = self.linear, self.newton, self.linear.free
         r = residual(y)
-        norms, updates, n_fact = [float(np.linalg.norm(r))], [], 0
+        norms, updates, n_fact, chord = [float(np.linalg.norm(r))], [], 0, None
         for it in range(1, opt.max_iter + 1):
             if not np.all(np.isfinite(r)):
                 raise NewtonError(f"step {self.step_index} (t = {t1:.6g} s): the residual is not "
                                   f"finite at Newton iteration {it} (the state left the model's "
                                   "range: at finite strain, a stretch 1 + ∂u/∂X at or below zero); "
                                   "try smaller steps or a smaller load")
-            if opt.method == "full":
+            if opt.method == "full" or (opt.method == "chord" and chord is None):
                 jac = a_mat + sp.diags(rows) @ self._tangent(y, weights)
-                delta = -Factorized(jac.tocsc()[:, free].tocsr()[free], "lu").solve(r)
+                chord = Factorized(jac.tocsc()[:, free].tocsr()[free], "lu")
                 n_fact += 1
+            if opt.method in ("full", "chord"):
+                delta = -chord.solve(r)
             else:
                 delta = -lin.factored(key, build, rows)[0].solve(r)
             updates.append(self._relative(delta, y))
