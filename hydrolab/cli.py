@@ -40,11 +40,10 @@ def memory_size(text: str) -> float:
 
 
 def _run(args) -> int:
-    from .io import Scene, run, write_results
+    from .io import Scene, linearisation, run, write_results
     from .io.outputs import ResultsLock, check_output_dir
     out = check_output_dir(args.out)
     scene = Scene.from_toml(args.scene, memory_limit=args.memory_limit)
-    from .io import linearisation
     first = linearisation.before(scene.problem)
     print(f"{scene.name}: model = {scene.problem.model!r}; {first}")
     _advise(scene, first)

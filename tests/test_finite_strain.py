@@ -4,6 +4,7 @@ content it conserves and the linear model it must contain."""
 import dataclasses
 import warnings
 
+import hand_stepping
 import numpy as np
 import pytest
 import sympy as sp
@@ -16,9 +17,8 @@ from hydrolab.model import Material
 from hydrolab.problem import Dirichlet, Problem, layer, step
 from hydrolab.problem.ladder import FiniteStrain1D
 from hydrolab.problem.system import assemble_system
-from hydrolab.solve import MonotonicityWarning, Newton, NewtonError, initial_state, integrate
+from hydrolab.solve import MonotonicityWarning, Newton, NewtonError, integrate
 from hydrolab.solve.newton import NonlinearOperators
-from hydrolab.solve.stepping import make_scheme
 from hydrolab.post import fit_rate
 from hydrolab.verify.manufactured import L, line_case, nodal_errors
 from hydrolab.verify.studies import spatial_study
@@ -134,14 +134,9 @@ def test_the_linear_model_is_recovered_with_the_excess_switched_off():
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", MonotonicityWarning)
         linear = [s.y for _, s in integrate(dataclasses.replace(p, model="linear"), times, "bdf2")]
-        system = assemble_system(p)
-        ops = NonlinearOperators(system, FiniteStrain1D(p, scale=0.0), Newton())
-        method, y = make_scheme("bdf2"), initial_state(system).y
-        past, ops.previous = [(times[0], y)], y
-        for k, t1 in enumerate(times[1:], start=1):
-            y = method.step(ops, past, t1, k)
-            past, ops.previous = (past + [(t1, y)])[-2:], y
-            assert np.abs(y - linear[k]).max() <= 1e3 * EPS * np.abs(linear[k]).max()
+        ops = NonlinearOperators(assemble_system(p), FiniteStrain1D(p, scale=0.0), Newton())
+        for y, y_lin in zip(hand_stepping.states(ops, times, "bdf2"), linear):
+            assert np.abs(y - y_lin).max() <= 1e3 * EPS * np.abs(y_lin).max()
 
 
 def test_the_difference_from_the_linear_model_scales_as_the_load_squared():

@@ -4,6 +4,7 @@ the linear model recovered with the nonlinear term switched off."""
 import dataclasses
 import warnings
 
+import hand_stepping
 import numpy as np
 import pytest
 import sympy as sp
@@ -15,9 +16,8 @@ from hydrolab.model import Material
 from hydrolab.problem import Dirichlet, Problem, layer
 from hydrolab.problem.ladder import ExcessContent
 from hydrolab.problem.system import assemble_system
-from hydrolab.solve import MonotonicityWarning, Newton, NewtonError, initial_state, integrate
+from hydrolab.solve import MonotonicityWarning, Newton, NewtonError, integrate
 from hydrolab.solve.newton import NonlinearOperators
-from hydrolab.solve.stepping import make_scheme
 from hydrolab.verify.manufactured import line_case, nodal_errors, plane_case
 from hydrolab.post import fit_rate
 from hydrolab.verify.studies import SIDE, spatial_study
@@ -74,17 +74,9 @@ def test_the_linear_model_is_recovered_with_the_nonlinear_term_switched_off():
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", MonotonicityWarning)
         linear = [s.y for _, s in integrate(dataclasses.replace(p, model="linear"), times, "bdf2")]
-    system = assemble_system(p)
-    ops = NonlinearOperators(system, ExcessContent(p, scale=0.0), Newton())
-    method = make_scheme("bdf2")
-    y = initial_state(system).y
-    past, ops.previous = [(times[0], y)], y
-    for k, t1 in enumerate(times[1:], start=1):
-        ops.step_index = k
-        y = method.step(ops, past, t1, k)
-        past, ops.previous = (past + [(t1, y)])[-2:], y
-        scale = np.abs(linear[k]).max()
-        assert np.abs(y - linear[k]).max() <= 1e3 * EPS * scale
+    ops = NonlinearOperators(assemble_system(p), ExcessContent(p, scale=0.0), Newton())
+    for y, y_lin in zip(hand_stepping.states(ops, times, "bdf2"), linear):
+        assert np.abs(y - y_lin).max() <= 1e3 * EPS * np.abs(y_lin).max()
     assert np.abs(linear[-1] - linear[0]).max() > 1e-3 * np.abs(linear[0]).max()   # it moved
 
 

@@ -46,8 +46,9 @@ class Measures:
         return text + f" (read from the validity map's {self.family} family)"
 
 
-def _measured(problem, c_ratio: float, ev: float, when: str) -> Measures:
-    """The measures and their estimate; the volume strain the concentration alone would cause,
+def measured(problem, c_ratio: float, ev: float, when: str) -> Measures:
+    """:class:`Measures` of ``problem`` from max|c|/c0 = ``c_ratio`` and max|ε_v| = ``ev``,
+    with the map's estimates; the volume strain the concentration alone would cause,
     RT max|c|/M (M the case's modulus), is not read as a mechanical load."""
     m = problem.material
     modulus, _ = problem.case.continuum_modulus(m)
@@ -71,7 +72,7 @@ def before(problem) -> Measures:
     c_max = max(values)
     modulus, _ = problem.case.continuum_modulus(m)
     ev = (m.RT * c_max + max(traction, default=0.0)) / modulus
-    return _measured(problem, c_max / m.c0, ev, "before")
+    return measured(problem, c_max / m.c0, ev, "before")
 
 
 class Tracker:
@@ -87,16 +88,21 @@ class Tracker:
         self.ev_max = max(self.ev_max, float(np.abs(ev_q).max()))
 
     def after(self) -> Measures:
-        return _measured(self.problem, self.c_max / self.problem.material.c0, self.ev_max, "after")
+        return measured(self.problem, self.c_max / self.problem.material.c0, self.ev_max, "after")
+
+
+def _ladder(measures: Measures) -> tuple[list, dict]:
+    """The rungs a scene can run, lowest first (rung 2 where the map has it: 1D), and each
+    rung's estimated difference from the richest of them."""
+    if measures.error2 is None:
+        return ["linear", RUNG1], {"linear": measures.error, RUNG1: 0.0}
+    return ["linear", RUNG1, RUNG2], {"linear": measures.error2, RUNG1: measures.error12, RUNG2: 0.0}
 
 
 def serving(problem, measures: Measures) -> str | None:
     """The lowest rung whose estimated difference from the richest one available is at most
     :data:`WARN_ABOVE`, if it is above ``problem``'s model; else None (the model serves)."""
-    ladder = ["linear", RUNG1] + ([RUNG2] if measures.error2 is not None else [])
-    richest = ladder[-1]
-    off = {"linear": measures.error2 if richest == RUNG2 else measures.error,
-           RUNG1: measures.error12 if richest == RUNG2 else 0.0, RUNG2: 0.0}
+    ladder, off = _ladder(measures)
     needed = next(m for m in ladder if off[m] <= WARN_ABOVE)
     return needed if ladder.index(needed) > ladder.index(problem.model) else None
 
@@ -107,9 +113,8 @@ def advice(problem, measures: Measures) -> str | None:
     needed = serving(problem, measures)
     if needed is None:
         return None
-    richest = RUNG2 if measures.error2 is not None else RUNG1
-    off = {"linear": measures.error2 if richest == RUNG2 else measures.error,
-           RUNG1: measures.error12}[problem.model]
+    ladder, off = _ladder(measures)
     who = {"linear": "the linear model", RUNG1: "rung 1"}[problem.model]
-    return (f"{who}'s estimated difference from {NAMES[richest].split(',')[0]} is {off:.1%} (above "
-            f"{WARN_ABOVE:.0%}, {measures.when} the run): model = {needed!r} ({NAMES[needed]}) would serve")
+    return (f"{who}'s estimated difference from {NAMES[ladder[-1]].split(',')[0]} is "
+            f"{off[problem.model]:.1%} (above {WARN_ABOVE:.0%}, {measures.when} the run): "
+            f"model = {needed!r} ({NAMES[needed]}) would serve")

@@ -24,6 +24,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..fem import kernels
+from ..fem.assembly import assemble_rect
 from ..fem.geometry import geometry
 from ..model import generated_content as law
 
@@ -43,25 +44,27 @@ def check_model(model, dim: int = 1) -> str:
 
 def excess_for(problem):
     """The nonlinear part of ``problem``'s model (None for the linear model)."""
-    return {"linear": lambda p: None, "log-small-strain": ExcessContent,
-            "finite-strain": FiniteStrain1D}[problem.model](problem)
+    return None if problem.model == "linear" else EXCESS[problem.model](problem)
 
 
 class ExcessContent:
     """n(y) (n_c,) and its Jacobian ∂n/∂y (n_c, n_u + n_c) for a problem, all cells at once;
-    its excess equilibrium and diffusion rows are zero (``None``).
+    its excess equilibrium and diffusion rows are zero (``has_equilibrium`` and
+    ``has_diffusion`` False; :class:`FiniteStrain1D` adds them).
 
     ``scale`` multiplies e (1 for rung 1; 0 switches the nonlinear term off, which must give
-    the linear model back exactly).  The rule is exact to degree 3·order (the integrand
-    φ c ε_v on affine cells).
+    the linear model back exactly).  The rule is exact to ``degree`` (default 3·order: the
+    integrand φ c ε_v on affine cells).
     """
 
-    def __init__(self, problem, scale: float = 1.0):
+    has_equilibrium = has_diffusion = False
+
+    def __init__(self, problem, scale: float = 1.0, degree: int | None = None):
         mesh, el, mat = problem.mesh, problem.element, problem.material
         _, self.beta, cap = problem.case.factors(mat)
         self.c_factor = (cap - 1.0) / mat.c0            # ∂ε_v/∂c: plane stress's ε_zz
         self.scale = float(scale)
-        self.geo = geometry(el, mesh.nodes[mesh.cells], 3 * el.order)
+        self.geo = geometry(el, mesh.nodes[mesh.cells], 3 * el.order if degree is None else degree)
         self.b_v = np.einsum("i,eqia->eqa", np.asarray(problem.case.trace, dtype=float),
                              kernels.strain_matrix(self.geo))                # (n_el, nq, dim·nen)
         dim, n = mesh.dim, mesh.n_nodes
@@ -91,37 +94,29 @@ class ExcessContent:
         n_q = self.geo.N
         block_c = np.einsum("eq,qa,qb->eab", w * d_c, n_q, n_q)
         block_u = self.beta * np.einsum("eq,qa,eqb->eab", w * d_ev, n_q, self.b_v)
-        return self._assemble([self.cells, self.cells], [self.udofs, self.n_u + self.cells],
-                              [block_u, block_c], (self.n_c, self.n_u + self.n_c))
+        return self._rows_by_field(block_u, block_c)
 
-    def equilibrium(self, y: np.ndarray):
-        """The excess of the equilibrium row, (n_u,), or None (zero)."""
-        return None
-
-    def diffusion(self, y: np.ndarray):
-        """The excess of the diffusion row, (n_c,), or None (zero)."""
-        return None
-
-    def _assemble(self, rows, cols, blocks, shape) -> sp.csr_matrix:
-        r = np.concatenate([np.repeat(rd, cd.shape[1], axis=1).ravel() for rd, cd in zip(rows, cols)])
-        c = np.concatenate([np.tile(cd, (1, rd.shape[1])).ravel() for rd, cd in zip(rows, cols)])
-        return sp.coo_matrix((np.concatenate([b.ravel() for b in blocks]), (r, c)), shape=shape).tocsr()
+    def _rows_by_field(self, block_u: np.ndarray, block_c: np.ndarray) -> sp.csr_matrix:
+        """The (n_c, n_u + n_c) matrix of conservation-row element blocks against u and c."""
+        shape = (self.n_c, self.n_u + self.n_c)
+        return (assemble_rect(self.cells, self.udofs, block_u, shape)
+                + assemble_rect(self.cells, self.n_u + self.cells, block_c, shape))
 
 
 class FiniteStrain1D(ExcessContent):
     """Rung 2 on a 1D layer: rung 1's content (exact in 1D) and the excess equilibrium and
     diffusion rows of finite strain (module docstring), with their Jacobians; all cells at
-    once, on a rule exact to degree 3·order + 2 (the integrands are not polynomials)."""
+    once, on a rule exact to degree 3·order + 2 (the integrands are not polynomials).  In 1D
+    the volume-strain row ``b_v`` (n_el, nq, nen) is ∂φ/∂X."""
+
+    has_equilibrium = has_diffusion = True
 
     def __init__(self, problem, scale: float = 1.0):
         if problem.mesh.dim != 1:
             raise ValueError(f"model = 'finite-strain' is out of range for a {problem.mesh.dim}D "
                              "mesh: allowed on 1D layers")
-        super().__init__(problem, scale)
-        mat = problem.material
-        self.geo = geometry(problem.element, problem.mesh.nodes[problem.mesh.cells], 3 * problem.element.order + 2)
-        self.b_v = self.geo.G[..., 0]                                        # (n_el, nq, nen)
-        self.lame, self.D = (mat.lam, mat.mu), mat.D
+        super().__init__(problem, scale, 3 * problem.element.order + 2)
+        self.lame, self.D = (problem.material.lam, problem.material.mu), problem.material.D
 
     def _strain(self, y):
         """ε = ∂u/∂X and ∂c/∂X at the quadrature points, (n_el, nq) each."""
@@ -145,12 +140,15 @@ class FiniteStrain1D(ExcessContent):
         eps, _ = self._strain(y)
         w = self.scale * self.geo.wdet * law.stress_excess_d(eps, *self.lame)
         block = np.einsum("eq,eqa,eqb->eab", w, self.b_v, self.b_v)
-        return self._assemble([self.udofs], [self.udofs], [block], (self.n_u, self.n_u + self.n_c))
+        return assemble_rect(self.udofs, self.udofs, block, (self.n_u, self.n_u + self.n_c))
 
     def diffusion_jacobian(self, y) -> sp.csr_matrix:
         eps, dc = self._strain(y)
         w = self.scale * self.geo.wdet * self.D
         block_c = np.einsum("eq,eqa,eqb->eab", w * law.mobility_excess(eps, *self.lame), self.b_v, self.b_v)
         block_u = np.einsum("eq,eqa,eqb->eab", w * law.mobility_excess_d(eps, *self.lame) * dc, self.b_v, self.b_v)
-        return self._assemble([self.cells, self.cells], [self.udofs, self.n_u + self.cells],
-                              [block_u, block_c], (self.n_c, self.n_u + self.n_c))
+        return self._rows_by_field(block_u, block_c)
+
+
+#: the nonlinear part of each nonlinear model
+EXCESS = {"log-small-strain": ExcessContent, "finite-strain": FiniteStrain1D}

@@ -70,15 +70,13 @@ def check_scheme_for_model(scheme, model: str) -> None:
                          "allowed the theta family and bdf2")
 
 
-def operators(system, scheme, solver: str = "auto", newton="full", log=None) -> Operators:
+def _operators(system, solver: str, newton: Newton, log) -> Operators:
     """The linear :class:`Operators` of ``system``, or Newton's for a nonlinear model (see
-    :mod:`hydrolab.problem.ladder`), refusing the schemes Newton does not serve."""
-    problem = system.problem
-    newton = as_newton(newton)
-    check_scheme_for_model(scheme, problem.model)
-    if problem.model == "linear":
+    :mod:`hydrolab.problem.ladder`)."""
+    excess = excess_for(system.problem)
+    if excess is None:
         return Operators(system, solver)
-    return NonlinearOperators(system, excess_for(problem), newton, solver, log)
+    return NonlinearOperators(system, excess, newton, solver, log)
 
 
 def integrate(problem, times, scheme="backward-euler", theta: float | None = None,
@@ -104,19 +102,17 @@ def integrate(problem, times, scheme="backward-euler", theta: float | None = Non
     check_scheme_for_model(method, problem.model)
     system = assemble_system(problem, capacity)
     warn_if_not_monotone(system, t, method.theta, capacity)
-    ops = operators(system, method, solver, newton, log)
+    ops = _operators(system, solver, newton, log)
     state = initial_state(system, t[0])
     if isinstance(ops, NonlinearOperators):               # a nonlinear equilibrium row
         u = equilibrate(ops, state.y, t[0])
         state = State(u.reshape(system.u_shape), state.c)
     yield t[0], state
     past = [(t[0], state.y)]
-    ops.previous = state.y
     for k in range(1, t.size):
         ops.step_index = k
         with np.errstate(over="ignore", invalid="ignore"):      # check_finite reports it
             y = method.step(ops, past, t[k], k)
         check_finite(y, system.n_u, k, t[k])
-        ops.previous = y
         past = (past + [(t[k], y)])[-max(method.history, 1):]
         yield t[k], State(y[:system.n_u].reshape(system.u_shape).copy(), y[system.n_u:].copy())

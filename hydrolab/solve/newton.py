@@ -75,51 +75,49 @@ class NonlinearOperators(Operators):
     def __init__(self, system, excess, newton: Newton, solver: str = "auto", log=None):
         super().__init__(system, solver)
         self.excess, self.newton, self.log = excess, newton, log
-        self.previous: np.ndarray | None = None
-        self.step_index = 0
         self._matrices: dict = {}
 
     def content(self, *terms: tuple[float, np.ndarray]) -> np.ndarray:
         return sum(w * (self.capacity @ y + self.excess(y)) for w, y in terms)
 
     def diffusion_of(self, y: np.ndarray) -> np.ndarray:
-        extra = self.excess.diffusion(y)
-        return self.diffusion @ y + (0.0 if extra is None else extra)
+        return self.diffusion @ y + (self.excess.diffusion(y) if self.excess.has_diffusion else 0.0)
 
     def solve(self, key, build, rhs_u, rhs_c, t1: float, theta_u: float = 1.0, a: float = 1.0,
-              solver: str | None = None, w_diffusion: float = 0.0) -> np.ndarray:
+              solver: str | None = None, w_diffusion: float = 0.0, guess=None) -> np.ndarray:
         rows = self.rows(theta_u, a)
         weights = (theta_u, a, w_diffusion)
-        rhs = np.concatenate([rhs_u, rhs_c])
+        rhs = rows * np.concatenate([rhs_u, rhs_c])
         g = self.system.fixed_values(t1)
         lin = self.linear
-        if key not in self._matrices:
+        if key not in self._matrices:               # the row-scaled step matrix, built once
             self._matrices[key] = (sp.diags(rows) @ build()).tocsr()
         a_mat = self._matrices[key]
+        scaled = lambda: a_mat                      # what the linear factorisation factors
+        ones = np.ones(rhs.size)
         # predictor: one modified step from the last state, on the linear factorisation
-        start = self.previous if self.previous is not None else np.zeros(rhs.size)
-        y = lin.solve(key, build, rhs - self._nonlinear(start, weights), g, rows, solver)
-        residual = lambda v: (a_mat @ v + rows * (self._nonlinear(v, weights) - rhs))[lin.free]
-        y, record = self._iterate(y, residual, key, build, rows, weights, a_mat, t1)
+        start = np.zeros(rhs.size) if guess is None else guess
+        y = lin.solve(key, scaled, rhs - rows * self._nonlinear(start, weights), g, ones, solver)
+        residual = lambda v: (a_mat @ v + rows * self._nonlinear(v, weights) - rhs)[lin.free]
+        y, record = self._iterate(y, residual, key, scaled, ones, rows, weights, a_mat, t1)
         if self.log is not None:
             self.log.append(record)
-        self.previous = y
         return y
 
     def _nonlinear(self, y: np.ndarray, weights) -> np.ndarray:
         """[θ_u e(y); a n(y) + w_d d(y)]: the excess rows, weighted as the step matrix's
         (the equilibrium row's 1/θ_u scale is in the row scales)."""
         theta_u, a, w_d = weights
+        ex = self.excess
         out = np.zeros(y.size)
-        out[self.n_u:] = a * self.excess(y)
-        e, d = self.excess.equilibrium(y), self.excess.diffusion(y)
-        if e is not None:
-            out[: self.n_u] = theta_u * e
-        if d is not None:
-            out[self.n_u:] += w_d * d
+        out[self.n_u:] = a * ex(y)
+        if ex.has_equilibrium:
+            out[: self.n_u] = theta_u * ex.equilibrium(y)
+        if ex.has_diffusion:
+            out[self.n_u:] += w_d * ex.diffusion(y)
         return out
 
-    def _iterate(self, y, residual, key, build, rows, weights, a_mat, t1):
+    def _iterate(self, y, residual, key, scaled, ones, rows, weights, a_mat, t1):
         lin, opt, free = self.linear, self.newton, self.linear.free
         r = residual(y)
         norms, updates, n_fact, chord = [float(np.linalg.norm(r))], [], 0, None
@@ -136,7 +134,7 @@ class NonlinearOperators(Operators):
             if opt.method in ("full", "chord"):
                 delta = -chord.solve(r)
             else:
-                delta = -lin.factored(key, build, rows)[0].solve(r)
+                delta = -lin.factored(key, scaled, ones)[0].solve(r)
             updates.append(self._relative(delta, y))
             done = updates[-1] <= opt.tol                     # judged on the full step
             far = updates[-1] > FAR                           # search only far from the root
@@ -156,12 +154,13 @@ class NonlinearOperators(Operators):
     def _tangent(self, y: np.ndarray, weights) -> sp.csr_matrix:
         """The derivative of :meth:`_nonlinear`, (n, n)."""
         theta_u, a, w_d = weights
-        lower = a * self.excess.jacobian(y)
+        ex = self.excess
+        lower = a * ex.jacobian(y)
         upper = sp.csr_matrix((self.n_u, lower.shape[1]))
-        if self.excess.equilibrium(y) is not None:
-            upper = theta_u * self.excess.equilibrium_jacobian(y)
-        if self.excess.diffusion(y) is not None:
-            lower = lower + w_d * self.excess.diffusion_jacobian(y)
+        if ex.has_equilibrium:
+            upper = theta_u * ex.equilibrium_jacobian(y)
+        if ex.has_diffusion:
+            lower = lower + w_d * ex.diffusion_jacobian(y)
         return sp.vstack([upper, lower]).tocsr()
 
     def _search(self, y, delta, r, residual, line_search: bool):
@@ -192,7 +191,7 @@ def equilibrate(ops: NonlinearOperators, y: np.ndarray, t0: float) -> np.ndarray
     """The displacement (n_u,) in equilibrium with y's concentration at t0 under a nonlinear
     equilibrium row, by Newton from y's (linear) displacement; y's own if the row is linear."""
     ex, n_u = ops.excess, ops.n_u
-    if ex.equilibrium(y) is None:
+    if not ex.has_equilibrium:
         return y[:n_u].copy()
     s = ops.system
     fixed = s.fixed()

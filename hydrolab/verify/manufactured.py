@@ -24,11 +24,11 @@ def _constants(m: Material) -> dict:
     return dict(E=m.E, nu=m.nu, c0=m.c0, RT=m.R * m.T, chi=m.chi, D=m.D)
 
 
-_FINITE = {k: "finite_" + k for k in ("body_force", "traction", "left_flux")}
-
-
 def _source(module, name: str, model: str, prm: dict):
-    """The ion source of ``model``: rung 1 adds ∂_t(c ε_v) (``log_<name>``)."""
+    """The ion source of ``model``: rung 1 adds ∂_t(c ε_v) (``log_<name>``); rung 2 has its
+    own (``finite_<name>``)."""
+    if model == "finite-strain":
+        return lambda x, t: getattr(module, "finite_" + name)(*x, t, **prm)
     if model == "linear":
         return lambda x, t: getattr(module, name)(*x, t, **prm)
     return lambda x, t: getattr(module, name)(*x, t, **prm) + getattr(module, "log_" + name)(*x, t, **prm)
@@ -49,16 +49,14 @@ def line_case(element: str = "line3", n_el: int = 4, convention: str = "swelling
     prm = dict(L=L, T=0.05 * L**2 / m.D, U=amplitudes[0], C=amplitudes[1], K=1.0 if smooth else 0.0,
                Q=1.0 if (el.order == 2 if quadratic is None else quadratic) else 0.0, **_constants(m))
     field = lambda name: Field(lambda p, t: getattr(mms1, name)(p[:, 0], t, **prm))
+    load = lambda name: field(("finite_" if model == "finite-strain" else "") + name)  # rung 2's own
     source = _source(mms1, "source", model, prm)
-    if model == "finite-strain":                     # rung 2: every load from its own data
-        field = lambda name: Field(lambda p, t: getattr(mms1, _FINITE.get(name, name))(p[:, 0], t, **prm))
-        source = lambda x, t: mms1.finite_source(*x, t, **prm)
     p = Problem(line(L, n_el, el.order), el, m,
                 dirichlet=(Dirichlet("u", "left", 0.0), Dirichlet("c", "right", field("c"))),
-                tractions=(Traction("right", field("traction")),),
-                fluxes=(Flux("left", field("left_flux")),),
+                tractions=(Traction("right", load("traction")),),
+                fluxes=(Flux("left", load("left_flux")),),
                 initial_c=lambda x: mms1.c(x, 0.0, **prm),
-                body_force=field("body_force"), source=Field(lambda p, t: source((p[:, 0],), t)),
+                body_force=load("body_force"), source=Field(lambda p, t: source((p[:, 0],), t)),
                 model=model)
     exact = lambda name, t: (lambda x: getattr(mms1, name)(x, t, **prm))
     return Case(p, 0.0, prm["T"], exact, prm)

@@ -32,7 +32,7 @@ from ..fem.elements import get
 from ..mesh import rectangle
 from ..model import Material
 from ..problem import Dirichlet, Problem, layer, step
-from ..problem.ladder import ExcessContent
+from ..io.linearisation import Tracker
 from ..solve import MonotonicityWarning, integrate
 
 LENGTH = 1e-3                                 # m
@@ -64,16 +64,6 @@ def times(material: Material | None = None) -> np.ndarray:
     return np.concatenate([[0.0], np.geomspace(1e-3 * tau, 2 * tau, 40)])
 
 
-def measures(problem, states) -> tuple[float, float]:
-    """max|c|/c0 and max|ε_v| over ``states`` (at the quadrature points)."""
-    excess = ExcessContent(problem)
-    c_max = ev_max = 0.0
-    for s in states:
-        c_q, ev_q = excess.at_points(s.y)
-        c_max, ev_max = max(c_max, np.abs(c_q).max()), max(ev_max, np.abs(ev_q).max())
-    return c_max / problem.material.c0, ev_max
-
-
 def difference(problem, grid) -> dict:
     """Run ``problem`` with the linear model, rung 1 and (1D) rung 2; the differences of c and
     u, linear against rung 1 (``c``, ``u``), against rung 2 (``c2``, ``u2``) and rung 1 against
@@ -98,8 +88,10 @@ def difference(problem, grid) -> dict:
         if second in runs:
             out[f"c{suffix}"] = rel(first, second, lambda s: s.c)
             out[f"u{suffix}"] = rel(first, second, lambda s: s.u)
-    c_ratio, ev = measures(problem, runs["linear"])
-    return dict(out, c_ratio=c_ratio, ev=ev)
+    tracker = Tracker(problem)
+    for s in runs["linear"]:
+        tracker.see(s.y)
+    return dict(out, c_ratio=tracker.c_max / problem.material.c0, ev=tracker.ev_max)
 
 
 def sweep(family: str, loads=None) -> list[dict]:

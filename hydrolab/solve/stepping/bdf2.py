@@ -37,4 +37,4 @@ class BDF2:
         fs1, fc1 = ops.loads(t1)
         rhs_c = ops.content((a1, y0), (-a2, y_prev)) + dt * fc1
         build = lambda: sp.vstack([ops.equilibrium, a0 * ops.capacity + dt * ops.diffusion])
-        return ops.solve(("bdf2", dt, w), build, fs1, rhs_c, t1, a=a0, w_diffusion=dt)
+        return ops.solve(("bdf2", dt, w), build, fs1, rhs_c, t1, a=a0, w_diffusion=dt, guess=y0)

@@ -19,8 +19,7 @@ class Operators:
     """Row blocks (n, n_u + n_c) of a :class:`~hydrolab.problem.System`:
     ``equilibrium`` [K_s, χRTβ M], ``capacity`` [c0β Mᵀ, X], ``diffusion`` [0, K_c]."""
 
-    step_index = 0                    # the step being taken (for messages)
-    previous = None                   # the last state vector y, set by the integrator
+    step_index = 0                    # the step being taken (for messages), set by the integrator
 
     def __init__(self, system, solver: str = "auto"):
         s = system
@@ -62,10 +61,10 @@ class Operators:
         return np.concatenate([np.full(s.n_u, 1.0 / theta_u), np.full(s.n_c, s_c)])
 
     def solve(self, key, build, rhs_u, rhs_c, t1: float, theta_u: float = 1.0, a: float = 1.0,
-              solver: str | None = None, w_diffusion: float = 0.0) -> np.ndarray:
+              solver: str | None = None, w_diffusion: float = 0.0, guess=None) -> np.ndarray:
         """y at t1 from the step matrix ``build()`` (factored once per ``key``) and the
         right-hand sides of the two row blocks, with the prescribed values at t1
-        (``w_diffusion``, the weight of the new level's diffusion row, serves the nonlinear
-        rungs)."""
+        (``w_diffusion``, the weight of the new level's diffusion row, and ``guess``, the state
+        Newton starts from, serve the nonlinear rungs)."""
         return self.linear.solve(key, build, np.concatenate([rhs_u, rhs_c]),
                                  self.system.fixed_values(t1), self.rows(theta_u, a), solver)

@@ -30,7 +30,8 @@ class Theta:
         rhs_c = (ops.content((1.0, y0)) - (1 - th) * dt * ops.diffusion_of(y0)
                  + dt * (th * fc1 + (1 - th) * fc0))
         build = lambda: sp.vstack([ops.equilibrium, ops.capacity + th * dt * ops.diffusion])
-        return ops.solve(("theta", th, dt), build, fs1, rhs_c, t0 + dt, w_diffusion=th * dt)
+        return ops.solve(("theta", th, dt), build, fs1, rhs_c, t0 + dt, w_diffusion=th * dt,
+                         guess=y0)
 
 
 BACKWARD_EULER = Theta(1.0, "backward-euler")
