@@ -100,15 +100,40 @@ def test_the_model_that_serves_is_the_lowest_rung_within_five_percent_of_the_ric
     """A 1D layer: below the 5 % crossing of linear against rung 2 the linear model serves;
     between it and rung 1's own 5 % crossing against rung 2, rung 1; above, rung 2.  In 2D,
     rung 1 is the richest."""
-    from hydrolab.io.linearisation import serving, _measured
+    from hydrolab.io.linearisation import measured, serving
     p1 = layer(c_b=1.0, n_el=4)
     pts = MAP["swelling"]
     lin2 = validity.crossing([q["load"] for q in pts], [max(q["c2"], q["u2"]) for q in pts], 0.05)
     r12 = validity.crossing([q["load"] for q in pts], [max(q["c12"], q["u12"]) for q in pts], 0.05)
     assert lin2 < r12
-    m = lambda r: _measured(p1, r, 0.0, "before")
+    m = lambda r: measured(p1, r, 0.0, "before")
     assert serving(p1, m(0.5 * lin2)) is None
     assert serving(p1, m(0.5 * (lin2 + r12))) == "log-small-strain"
     assert serving(p1, m(2 * r12)) == "finite-strain"
     p2 = load("example1_free_swelling").problem
     assert serving(p2, before(p2)) == "log-small-strain"
+
+
+def test_the_readme_states_the_maps_crossings():
+    """The README's table of crossing loads is the map's, to the digits it prints; a crossing
+    beyond the map is written "not by <largest load> (<difference there>)"."""
+    import re
+    from pathlib import Path
+    names = {"swelling layer": "swelling", "free plate": "plate", "consolidation": "consolidation"}
+    pairs = {"linear vs rung 1": ("c", "u"), "linear vs rung 2": ("c2", "u2"), "rung 1 vs rung 2": ("c12", "u12")}
+    text = (Path(__file__).resolve().parent.parent / "README.md").read_text()
+    rows = re.findall(r"^\| (swelling layer|free plate|consolidation) \| ([^|]+?) \| [^|]+ \| ([^|]+) \| ([^|]+) \| ([^|]+) \|$",
+                      text, flags=re.M)
+    assert len(rows) == 7
+    for family, pair, *cells in rows:
+        pts = MAP[names[family]]
+        loads, diffs = [p["load"] for p in pts], [max(p[k] for k in pairs[pair]) for p in pts]
+        for level, cell in zip(validity.LEVELS, cells):
+            value = validity.crossing(loads, diffs, level)
+            if value is None:
+                assert cell.startswith(f"not by {loads[-1]:.2g}"), (family, pair, cell)
+                percent = re.search(r"\((\d+) %\)", cell)
+                assert percent is None or round(100 * diffs[-1]) == int(percent.group(1))
+            else:
+                digits = len(cell.split(".")[1])
+                assert round(value, digits) == float(cell), (family, pair, level, value, cell)
