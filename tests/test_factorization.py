@@ -41,3 +41,28 @@ def test_linspace_grids_share_one_factorization(count_splu):
     assert len(set(np.diff(times))) > 1                         # the grid is not bit-uniform
     list(integrate(layer(c_b=1.0), times, "bdf2"))
     assert len([s for s in count_splu if s[0] > 17]) == 2
+
+
+def test_initial_state_skips_the_factorization_when_everything_vanishes(count_splu):
+    """c0 = 0, c_b applied from t = 0+, no load, u = 0 prescribed: u0 = 0 without factoring
+    K_s; with c_b present at t = 0 the same call factors K_s once and finds the swelling
+    displacement."""
+    from hydrolab.problem import assemble_system
+    from hydrolab.problem.timefunctions import step
+    from hydrolab.solve import initial_state
+    s0 = initial_state(assemble_system(layer(c_b=step(1.0))))
+    assert count_splu == [] and not s0.u.any()
+    s1 = initial_state(assemble_system(layer(c_b=1.0)))
+    assert count_splu == [(16, 16)] and np.abs(s1.u).max() > 0
+
+
+def test_bdf2_releases_its_start_up_factor():
+    """After the first BDF2 step only BDF2's own factor is kept: peak memory of one factor."""
+    from hydrolab.problem import assemble_system
+    from hydrolab.solve.stepping import BDF2, Operators
+    ops = Operators(assemble_system(layer(c_b=1.0)))
+    past = [(0.0, np.zeros(34))]
+    for k, t in enumerate((1.0, 2.0, 3.0, 4.0), start=1):
+        past = (past + [(t, BDF2().step(ops, past, t, k))])[-2:]
+        assert len(ops.linear.factors) == 1
+    assert ops.linear.n_factorizations == 2

@@ -330,7 +330,7 @@ def test_the_estimate_brackets_a_measured_run():
     y0 = np.zeros(ops.n_u + scene.problem.mesh.n_nodes)
     BDF2().step(ops, [(0.0, y0)], 1.0, 1)
     stored = sum(16.0 * f.nnz_factors for f in ops.linear.factors)
-    assumed = memory.estimate(data)["factors"] / 2               # one of BDF2's two factors
+    assumed = memory.estimate(data)["factors"]                   # the one factor kept
     assert stored <= assumed <= 10 * stored
 
 

@@ -3,8 +3,8 @@
 Parts (bytes): the mesh (coordinates, cells), assembly (one COO triplet per pair of element
 dofs: 24 bytes each, the peak while a block is summed), the step matrices' factors
 (nested-dissection fill of a 2D mesh, measured on Q4/Q9/T3 meshes of 10³–3·10⁵ unknowns at
-5–8 N log2 N entries: 10 N log2 N at 16 bytes, and two of them for BDF2's start-up and
-main step), and the kept time levels (u and c at each, twice: the run's lists and the
+5–8 N log2 N entries: 10 N log2 N at 16 bytes; one factor is kept at a time, BDF2 releasing
+its backward-Euler start before its own step is factored), and the kept time levels (u and c at each, twice: the run's lists and the
 result's arrays).  The estimate is meant to be within a factor of two, on the high side.
 """
 from __future__ import annotations
@@ -57,11 +57,10 @@ def estimate(data: dict) -> dict:
         return {}
     unknowns = (dim + 1) * n_nodes
     pairs = ((dim + 1) * nen) ** 2 * n_cells
-    factors = 2 if t.get("scheme", "bdf2") == "bdf2" else 1
     kept = n_steps // every + 2
     return {"mesh": 8.0 * (dim * n_nodes + nen * n_cells),
             "assembly": 24.0 * pairs,
-            "factors": factors * 16.0 * 10 * unknowns * math.log2(max(unknowns, 2)),
+            "factors": 16.0 * 10 * unknowns * math.log2(max(unknowns, 2)),
             "time levels": 2 * 8.0 * kept * unknowns}
 
 

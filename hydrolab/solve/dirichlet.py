@@ -63,6 +63,11 @@ class DirichletSolver:
             self.n_factorizations += 1
         return self._factors[key]
 
+    def release(self, key) -> None:
+        """Drop the factor kept under ``key`` (if any): a factor that will not be used again
+        (BDF2's backward-Euler start, the undrained start) need not stay in memory."""
+        self._factors.pop(key, None)
+
     def solve(self, key, build, rhs: np.ndarray, g: np.ndarray, rows=None,
               solver: str | None = None) -> np.ndarray:
         """y with y[fixed] = g and the free rows of (rows·A) y = rows·b; ``build()`` makes A

@@ -34,14 +34,21 @@ class State:
 
 def initial_state(system, t0: float = 0.0) -> State:
     """c from the problem's initial concentration (Dirichlet values at t0 imposed) and the
-    displacement in equilibrium with it, K_s u = F_s(t0) − χ RT β M c (Eq. (31))."""
+    displacement in equilibrium with it, K_s u = F_s(t0) − χ RT β M c (Eq. (31)).
+
+    When that right-hand side and the prescribed displacements all vanish, u = 0 without
+    factoring K_s (the problem is well posed, checked when it was built, so 0 is the
+    solution)."""
     n = system.n_u
     c = system.initial_c()
     fixed, g = system.fixed(), system.fixed_values(t0)
     c[fixed[fixed >= n] - n] = g[fixed >= n]
     f_s, _ = system.loads(t0)
+    rhs, g_u = f_s - system.coupling * (system.M @ c), g[fixed < n]
+    if not (rhs.any() or g_u.any()):
+        return State(np.zeros(system.u_shape), c)
     solver = DirichletSolver(n, fixed[fixed < n], ties=system.ties())
-    u = solver.solve("u", lambda: system.K_s, f_s - system.coupling * (system.M @ c), g[fixed < n])
+    u = solver.solve("u", lambda: system.K_s, rhs, g_u)
     return State(u.reshape(system.u_shape), c)
 
 
@@ -93,7 +100,9 @@ def undrained_jump(ops: Operators, y0: np.ndarray, t0: float) -> np.ndarray:
     t_plus = np.nextafter(t0, np.inf)
     f_s, _ = ops.loads(t_plus)
     build = lambda: sp.vstack([ops.equilibrium, ops.capacity])
-    return ops.solve(("undrained",), build, f_s, ops.content((1.0, y0)), t_plus, guess=y0)
+    y = ops.solve(("undrained",), build, f_s, ops.content((1.0, y0)), t_plus, guess=y0)
+    ops.linear.release(("undrained",))                # used once
+    return y
 
 
 def _operators(system, solver: str, newton: Newton, log) -> Operators:

@@ -20,7 +20,8 @@ def coefficients(w: float) -> tuple[float, float, float]:
 
 @dataclass(frozen=True)
 class BDF2:
-    """Second order, L-stable; the first step is backward Euler."""
+    """Second order, L-stable; the first step is backward Euler, whose factor is released
+    before the first BDF2 step is factored (peak memory: one step matrix's factor)."""
 
     name: str = "bdf2"
     theta: float = 1.0
@@ -34,6 +35,7 @@ class BDF2:
         dt, dt_prev = ops.canonical(t1 - t0), ops.canonical(t0 - t_prev)
         w = dt / dt_prev
         a0, a1, a2 = coefficients(w)
+        ops.linear.release(("theta", 1.0, dt_prev))   # the start-up factor, not needed again
         fs1, fc1 = ops.loads(t1)
         rhs_c = ops.content((a1, y0), (-a2, y_prev)) + dt * fc1
         build = lambda: sp.vstack([ops.equilibrium, a0 * ops.capacity + dt * ops.diffusion])
