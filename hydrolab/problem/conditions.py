@@ -163,6 +163,8 @@ class DirichletDofs:
         again = np.flatnonzero(first[self._where] != np.arange(every.size))   # repeats of a dof
         self._repeat, self._first = again, first[self._where[again]]
         self._check_time_functions()
+        self._fields = any(isinstance(d.value, Field) for d in self._conditions)
+        self._by_id = self._owner[first] if every.size else np.zeros(0, dtype=int)
 
     def _describe(self, k: int) -> str:
         d = self._conditions[k]
@@ -185,6 +187,8 @@ class DirichletDofs:
 
     def values(self, t: float) -> np.ndarray:
         """Prescribed values at time t (s), (n_fixed,), in the order of :attr:`ids`."""
+        if not self._fields:          # time functions only: agreement was checked at build
+            return np.array([float(d.value(t)) for d in self._conditions] + [0.0])[self._by_id]
         parts = [evaluate(d.value, self._points[n], t) for d, n in zip(self._conditions, self._nodes)]
         every = np.concatenate(parts) if parts else np.zeros(0)
         a, b = every[self._first], every[self._repeat]

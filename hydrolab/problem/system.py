@@ -22,7 +22,7 @@ from ..fem.geometry import congruent_cells, facet_geometry, geometry
 from ..fem.normals import outward_normals
 from .conditions import DirichletDofs, dof_map
 from .plates import plate_dofs
-from .timefunctions import evaluate
+from .timefunctions import Field, evaluate
 
 CAPACITIES = ("consistent", "lumped")
 
@@ -124,24 +124,61 @@ class System:
 
     def loads(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """F_s (n_u,) and F_c (n_c,) at time t (s), Eq. (35): tractions and fluxes on facets,
-        the body force and the ion source over the cells."""
-        dim = self.problem.mesh.dim
+        the body force and the ion source over the cells.  A load uniform in space is its
+        time function's value times a vector assembled once."""
         f_s, f_c = np.zeros(self.n_u), np.zeros(self.n_c)
-        for load in self.problem.tractions:
-            for comp, value in enumerate(load.components()):
-                nodes, w = self._facet_weights(load.boundary, value, t)
-                np.add.at(f_s, dim * nodes + comp, w)
-        for load in self.problem.fluxes:
-            nodes, w = self._facet_weights(load.boundary, load.value, t)
-            np.add.at(f_c, nodes, -w)
-        for load in self.problem.pressures:
-            nodes, w = self._facet_weights(load.boundary, load.value, t, self._normals(load.boundary))
-            for comp in range(dim):
-                np.add.at(f_s, dim * nodes + comp, -w[:, comp])
+        for fn, target, unit in self._uniform_loads:
+            v = fn(t)
+            if v:
+                (f_s if target == "s" else f_c)[:] += v * unit
+        for term in self._field_loads:
+            self._add_facet_term(f_s, f_c, t, *term)
         for group, pl in zip(self.ties(), self.problem.plates):
             f_s[group[0]] += pl.force(t)              # the resultant, on the plate's unknown
         self._add_volume_loads(t, f_s, f_c)
         return f_s, f_c
+
+    def _facet_terms(self):
+        """(value, target "s" | "c", sign, boundary, component | "normal" | None) of each
+        facet load: traction components, fluxes (outward, so −), pressures (along −n)."""
+        for load in self.problem.tractions:
+            for comp, value in enumerate(load.components()):
+                yield value, "s", 1.0, load.boundary, comp
+        for load in self.problem.fluxes:
+            yield load.value, "c", -1.0, load.boundary, None
+        for load in self.problem.pressures:
+            yield load.value, "s", -1.0, load.boundary, "normal"
+
+    def _add_facet_term(self, f_s, f_c, t, value, target, sign, boundary, comp) -> None:
+        """Add sign·∫ N v dS of one facet term (v = ``value`` at t) into F_s or F_c."""
+        dim = self.problem.mesh.dim
+        if comp == "normal":
+            nodes, w = self._facet_weights(boundary, value, t, self._normals(boundary))
+            for k in range(dim):
+                np.add.at(f_s, dim * nodes + k, sign * w[:, k])
+        elif target == "s":
+            nodes, w = self._facet_weights(boundary, value, t)
+            np.add.at(f_s, dim * nodes + comp, sign * w)
+        else:
+            nodes, w = self._facet_weights(boundary, value, t)
+            np.add.at(f_c, nodes, sign * w)
+
+    @cached_property
+    def _field_loads(self) -> list:
+        """The facet terms whose value is a Field (evaluated at the facet points each time)."""
+        return [term for term in self._facet_terms() if isinstance(term[0], Field)]
+
+    @cached_property
+    def _uniform_loads(self) -> list:
+        """(time function, target, unit vector) of each facet load uniform in space: the
+        load of value 1 assembled once."""
+        out = []
+        for value, target, sign, boundary, comp in self._facet_terms():
+            if not isinstance(value, Field):
+                f_s, f_c = np.zeros(self.n_u), np.zeros(self.n_c)
+                self._add_facet_term(f_s, f_c, 0.0, lambda t: 1.0, target, sign, boundary, comp)
+                out.append((value, target, f_s if target == "s" else f_c))
+        return out
 
     def ties(self) -> list[np.ndarray]:
         """Per rigid plate, the sorted indices into y of its nodes' normal dofs (one unknown)."""

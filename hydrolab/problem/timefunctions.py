@@ -5,6 +5,7 @@ A time function is a callable of t (s); values are SI.
 """
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass
 
 import numpy as np
@@ -29,8 +30,10 @@ class TimeFunction:
     kind: str = "linear"
 
     def __call__(self, t: float) -> float:
+        if len(self.values) == 1:                                 # a constant
+            return float(self.values[0])
         if self.kind == "steps":
-            return float(self.values[int(np.searchsorted(self.times, t, side="left"))])
+            return float(self.values[bisect.bisect_left(self.times, t)])
         return float(np.interp(t, self.times, self.values))
 
 

@@ -33,6 +33,7 @@ class DirichletSolver:
         kept = self.free if self.tie is None else self.free[kept_positions(self.tie)]
         self.solver, self.n_u_free = solver, int(np.sum(kept < n_u))
         self._factors: dict = {}
+        self._lift: dict = {}
         self._sizes: list[float] = []
         self.n_factorizations = 0
 
@@ -67,6 +68,7 @@ class DirichletSolver:
         """Drop the factor kept under ``key`` (if any): a factor that will not be used again
         (BDF2's backward-Euler start, the undrained start) need not stay in memory."""
         self._factors.pop(key, None)
+        self._lift.pop(key, None)
 
     def solve(self, key, build, rhs: np.ndarray, g: np.ndarray, rows=None,
               solver: str | None = None) -> np.ndarray:
@@ -76,8 +78,17 @@ class DirichletSolver:
         lu, a_fd = self.factored(key, build, rows, solver)
         y = np.empty(rhs.size)
         y[self.fixed] = g
-        y[self.free] = self.expand(lu.solve(self.reduce((rows * rhs)[self.free]) - a_fd @ g))
+        y[self.free] = self.expand(lu.solve(self.reduce((rows * rhs)[self.free])
+                                            - self._lifted(key, a_fd, g)))
         return y
+
+    def _lifted(self, key, a_fd, g: np.ndarray) -> np.ndarray:
+        """a_fd @ g, the prescribed values' share of the free rows, recomputed only when g
+        changes (it does not, step after step, for constant boundary values)."""
+        last = self._lift.get(key)
+        if last is None or (last[0] != g).any():               # (same shape: the fixed dofs)
+            last = self._lift[key] = (g.copy(), a_fd @ g)
+        return last[1]
 
     def reduce(self, a, both: bool = False):
         """Tᵀ a for free rows ``a`` (a vector (n_free,) or a matrix), and Tᵀ a T if ``both``;

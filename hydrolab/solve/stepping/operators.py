@@ -55,10 +55,18 @@ class Operators:
         return self.system.loads(t)
 
     def rows(self, theta_u: float = 1.0, a: float = 1.0) -> np.ndarray:
-        """Row scales (n_u + n_c,) that make the step matrix symmetric."""
-        s = self.system
-        s_c = s.coupling / (a * s.storage_coupling)
-        return np.concatenate([np.full(s.n_u, 1.0 / theta_u), np.full(s.n_c, s_c)])
+        """Row scales (n_u + n_c,) that make the step matrix symmetric (made once per
+        (θ_u, a); do not modify the array returned)."""
+        if (theta_u, a) not in self._rows:
+            s = self.system
+            s_c = s.coupling / (a * s.storage_coupling)
+            self._rows[theta_u, a] = np.concatenate([np.full(s.n_u, 1.0 / theta_u),
+                                                     np.full(s.n_c, s_c)])
+        return self._rows[theta_u, a]
+
+    @cached_property
+    def _rows(self) -> dict:
+        return {}
 
     def solve(self, key, build, rhs_u, rhs_c, t1: float, theta_u: float = 1.0, a: float = 1.0,
               solver: str | None = None, w_diffusion: float = 0.0, guess=None) -> np.ndarray:
