@@ -1,58 +1,77 @@
-"""Speed against error: work–precision, scaling, machine bounds, and scikit-fem as a peer.
+"""Speed against error: work–precision, scaling, machine bounds, and peers configured as
+their documentation recommends.
 
-    python benchmarks/bench.py            # full (make bench, ~7 min on 2 cores)
-    python benchmarks/bench.py --quick    # small sizes, ~1 min (part of make test)
+    python benchmarks/bench.py            # full (make bench, about 12 min on 2 cores)
+    python benchmarks/bench.py --quick    # small sizes, about a minute (part of make test)
 
-Writes ``benchmarks/results/bench[_quick].json`` and ``.md``.  Timings are best-of-k wall
-times measured in one run; compare ratios, not absolute numbers.
+Every code runs with the same number of threads (``--threads``, default all cores: set for
+OpenMP, MKL and OpenBLAS before NumPy is loaded, in this process and in every child).
+Writes ``benchmarks/results/bench[_quick].json`` and ``.md``.  Compare ratios measured in
+one run, not absolute numbers: the machine is shared.
 """
 from __future__ import annotations
 
 import argparse
-import json
 import os
-import platform
-import subprocess
 import sys
-import time
-from pathlib import Path
 
-import numpy as np
+
+def _threads(argv) -> int:
+    """The thread count from ``--threads N`` (before NumPy is imported)."""
+    args = list(sys.argv[1:] if argv is None else argv)
+    n = int(args[args.index("--threads") + 1]) if "--threads" in args else os.cpu_count() or 1
+    if n < 1:
+        raise SystemExit(f"--threads = {n} is out of range: allowed an integer >= 1")
+    return n
+
+
+THREAD_VARS = ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS")
+if __name__ == "__main__":                     # before NumPy loads its thread pools
+    for _var in THREAD_VARS:
+        os.environ[_var] = str(_threads(None))
+
+import json                                                    # noqa: E402
+import platform                                                # noqa: E402
+import time                                                    # noqa: E402
+from concurrent.futures import ThreadPoolExecutor              # noqa: E402
+from pathlib import Path                                       # noqa: E402
+
+import numpy as np                                             # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
-from hydrolab import Material                                 # noqa: E402
 from hydrolab.io import write_atomic                          # noqa: E402
-from hydrolab.post import l2_error, l2_norm                   # noqa: E402
-from hydrolab.problem import layer                            # noqa: E402
-from hydrolab.solve import integrate, integrate_adaptive      # noqa: E402
-from hydrolab.verify import analytic                          # noqa: E402
 import work_precision as wp                                   # noqa: E402
 import scaling                                                # noqa: E402
 
 
-def best_of(fn, repeat=3):
-    """(min wall time over ``repeat`` calls, last result)."""
-    times, out = [], None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return min(times), out
+def _l3_bytes() -> int:
+    """The largest cache's size (bytes) from sysfs, or 32 MiB if it cannot be read."""
+    sizes = []
+    for f in Path("/sys/devices/system/cpu/cpu0/cache").glob("index*/size"):
+        text = f.read_text().strip()
+        mult = {"K": 2**10, "M": 2**20, "G": 2**30}.get(text[-1], 1)
+        sizes.append(int(text.rstrip("KMG")) * mult)
+    return max(sizes, default=32 * 2**20)
 
 
-def machine(quick: bool) -> dict:
-    """Memory bandwidth (triad a = b + s c, bytes counted 3 × 8 per entry) and dense flops."""
-    n = 2_000_000 if quick else 20_000_000
-    b, c = np.random.rand(n), np.random.rand(n)
-    a = np.empty(n)
-    t, _ = best_of(lambda: np.add(b, np.multiply(c, 1.5, out=a), out=a), 5)
+def machine(quick: bool, threads: int) -> dict:
+    """Read bandwidth (a sum over an array 8× the largest cache and ≥ 1 GiB (256 MiB with
+    ``quick``), split among ``threads`` threads, 8 bytes counted per entry: only reads, like
+    the factor's substitutions) and dense flops."""
+    n = max(8 * _l3_bytes(), (2**28 if quick else 2**30)) // 8
+    x = np.ones(n)
+    parts = np.array_split(x, threads)
+    with ThreadPoolExecutor(threads) as pool:
+        t = wp.median_time(lambda: list(pool.map(np.sum, parts)), 5)[0]
     k = 400 if quick else 1500
-    x, y = np.random.rand(k, k), np.random.rand(k, k)
-    tf, _ = best_of(lambda: x @ y, 3)
-    return {"bandwidth_GBps": 3 * 8 * n / t / 1e9, "dense_GFlops": 2 * k**3 / tf / 1e9,
-            "cpu": platform.processor() or platform.machine(), "cores": os.cpu_count()}
+    a, b = np.random.rand(k, k), np.random.rand(k, k)
+    tf = wp.median_time(lambda: a @ b, 3)[0]
+    return {"read_GBps": 8 * n / t / 1e9, "probe_MiB": 8 * n / 2**20,
+            "cache_MiB": _l3_bytes() / 2**20, "dense_GFlops": 2 * k**3 / tf / 1e9,
+            "threads": threads, "cpu": platform.processor() or platform.machine(),
+            "cores": os.cpu_count()}
 
 
 def write(results: dict, out: Path, quick: bool) -> list[Path]:
@@ -63,41 +82,97 @@ def write(results: dict, out: Path, quick: bool) -> list[Path]:
             for suffix, text in texts]
 
 
+QUOTE = ("Quote the **best against best** ratios (what a user gains: each side's cheapest "
+         "setting at the error level, re-timed alternately) and, for the code's own efficiency, "
+         "the **same discretisation, same solver** ratios. Ratios above 1 mean hydrolab is "
+         "faster. Every run starts from the exact initial state (c = 0 at t = 0, c_b from "
+         "t = 0+) and is timed end to end.")
+
+
+def _fmt(v, spec=".3g"):
+    return "—" if v is None else format(v, spec)
+
+
+def _wp_section(name, case) -> list[str]:
+    lines = [f"## Work–precision: {name}", "", case["what"], ""]
+    if case.get("peer"):
+        lines += [f"Peer: {case['peer']}.", ""]
+    lines += ["| error level | hydrolab: cheapest setting | time (s) | error | peer: cheapest "
+              "setting | time (s) | error |", "|---|---|---|---|---|---|---|"]
+    peer = {c["level"]: c for c in case.get("cheapest_peer", [])}
+    for c in case["cheapest"]:
+        q = peer.get(c["level"], {})
+        lines.append(f"| ≤ {c['level']:.0e} | {c['setting']} | {c['time']:.4f} | "
+                     f"{c['error']:.2e} | {q.get('setting', '—')} | {_fmt(q.get('time'), '.4f')} | "
+                     f"{_fmt(q.get('error'), '.2e')} |")
+    if case.get("best_vs_best"):
+        lines += ["", "Best against best (medians of alternating runs; ratio = peer / hydrolab; "
+                  "target ≥ 3):", "", "| level | hydrolab | peer | ratio | target |",
+                  "|---|---|---|---|---|"]
+        for b in case["best_vs_best"]:
+            if "missing" in b:
+                lines.append(f"| ≤ {b['level']:.0e} | — | — | no {b['missing']} setting reaches "
+                             "it in the sweep | — |")
+                continue
+            lines.append(f"| ≤ {b['level']:.0e} | {b['ours']} ({b['ours_time']:.4f} s) | "
+                         f"{b['peer']} ({b['peer_time']:.4f} s) | **{b['ratio']:.2f}** | "
+                         f"{'met' if b['met'] else 'NOT met'} |")
+    if case.get("same"):
+        lines += ["", "Same discretisation, same solver (ratio = peer / hydrolab; the errors "
+                  "agree):", "", "| setting | hydrolab (s) | peer (s) | ratio | errors |",
+                  "|---|---|---|---|---|"]
+        for r in case["same"]:
+            lines.append(f"| {r['setting']} | {r['ours_time']:.4f} | {r['peer_time']:.4f} | "
+                         f"**{r['ratio']:.2f}** | {r['ours_error']:.4e}, {r['peer_error']:.4e} |")
+    return lines + [""]
+
+
+def _scaling_section(s) -> list[str]:
+    lines = ["## Scaling (2D rollers plate, Q4, 101 steps)", "",
+             "Each code in its own process, the codes alternating per size; medians over the "
+             "rounds. End to end: mesh, assembly, initial state, factorization and 101 steps. "
+             "Bound: the factor's bytes read twice (forward and backward substitution) at the "
+             "measured read bandwidth.", "",
+             "| code | unknowns | set-up | assembly | initial state | factorization | one step | "
+             "end to end | factor nnz | step / bound | peak RSS (MiB) | solver |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for code, rows in s["rows"].items():
+        for r in rows:
+            if "failed" in r:
+                lines.append(f"| {code} | {r['unknowns']} | failed: {r['failed'][:80]} |"
+                             + " |" * 10)
+                continue
+            lines.append(f"| {code} | {r['unknowns']} | {r['setup']:.3f} | {r['assembly']:.3f} | "
+                         f"{r['initial_state']:.3f} | {r['factorization']:.3f} | "
+                         f"{r['one_step']:.4f} | {r['end_to_end']:.3f} | {r['nnz_factors']:.3g} | "
+                         f"{r['step_over_bound']:.2f} | {r['peak_rss_MiB']:.0f} | {r['solver']} |")
+    lines += ["", "Peer / hydrolab (above 1: hydrolab faster):", "",
+              "| unknowns | end to end, same solver | end to end, peer SuperLU | "
+              "one step, same solver | assembly, same solver |", "|---|---|---|---|---|"]
+    for r in s["ratios"]:
+        lines.append(f"| {r['unknowns']} | {_fmt(r.get('peer_same_end_to_end'), '.2f')} | "
+                     f"{_fmt(r.get('peer_superlu_end_to_end'), '.2f')} | "
+                     f"{_fmt(r.get('peer_same_step'), '.2f')} | "
+                     f"{_fmt(r.get('peer_same_assembly'), '.2f')} |")
+    lines += ["", "Fitted growth exponents of hydrolab (time ∝ unknowns^p): " +
+              ", ".join(f"{k} {v:.2f}" for k, v in s["exponents"].items()), ""]
+    for t in s["targets"]:
+        lines.append(f"**Target** {t['what']}: measured **{t['value']:.2f}** "
+                     f"({'met' if t['met'] else 'NOT met'}).")
+        lines.append("")
+    return lines
+
+
 def markdown(r: dict) -> str:
     m = r["machine"]
     lines = [f"# hydrolab benchmarks ({'quick' if r['quick'] else 'full'})", "",
-             f"Machine: {m['cores']} cores, triad bandwidth {m['bandwidth_GBps']:.1f} GB/s, "
-             f"dense {m['dense_GFlops']:.1f} GFlop/s.", ""]
+             f"Machine: {m['cores']} cores, {m['threads']} threads for every code, read "
+             f"bandwidth {m['read_GBps']:.1f} GB/s (a {m['probe_MiB']:.0f} MiB array, the largest "
+             f"cache {m['cache_MiB']:.0f} MiB), dense {m['dense_GFlops']:.1f} GFlop/s. "
+             f"Wall time {r['wall_time_s'] / 60:.1f} min.", "", QUOTE, ""]
     for name, case in r["work_precision"].items():
-        lines += [f"## Work–precision: {name}", "", case["what"], "",
-                  "| error level | cheapest setting | time (s) | error |", "|---|---|---|---|"]
-        for row in case["cheapest"]:
-            lines.append(f"| ≤ {row['level']:.0e} | {row['setting']} | {row['time']:.4f} | "
-                         f"{row['error']:.2e} |")
-        for t in case.get("targets", []):
-            lines += ["", f"**Target** {t['what']}: measured ratio **{t['ratio']:.2f}** "
-                      f"({'met' if t['met'] else 'NOT met'}; hydrolab {t['ours']:.4f} s, peer "
-                      f"{t['peer']:.4f} s)."]
-        lines.append("")
-    s = r["scaling"]
-    lines += ["## Scaling (2D coupled, Q4, backward Euler)", "",
-              "| unknowns | setup | assembly | factorization | one step | 100 steps | peak RSS (MiB) | "
-              "step / factor-read bound |", "|---|---|---|---|---|---|---|---|"]
-    for row in s["rows"]:
-        lines.append(f"| {row['unknowns']} | {row['setup']:.3f} | {row['assembly']:.3f} | "
-                     f"{row['factorization']:.3f} | {row['one_step']:.4f} | {row['steps_100']:.3f} | "
-                     f"{row['peak_rss_MiB']:.0f} | {row['step_over_bound']:.2f} |")
-    lines += ["", "Fitted growth exponents (time ∝ unknowns^p): " +
-              ", ".join(f"{k} {v:.2f}" for k, v in s["exponents"].items()), ""]
-    if s.get("peer"):
-        lines += ["| unknowns | skfem assembly | skfem factorization | skfem 100 steps | "
-                  "assembly ratio (per element) | total ratio (setup to 101 steps) |", "|---|---|---|---|---|---|"]
-        for row in s["peer"]:
-            lines.append(f"| {row['unknowns']} | {row['assembly']:.3f} | {row['factorization']:.3f} | "
-                         f"{row['steps_100']:.3f} | {row['assembly_ratio']:.2f} | {row['total_ratio']:.2f} |")
-    for t in s.get("targets", []):
-        lines += ["", f"**Target** {t['what']}: measured **{t['value']:.2f}** "
-                  f"({'met' if t['met'] else 'NOT met'})."]
+        lines += _wp_section(name, case)
+    lines += _scaling_section(r["scaling"])
     return "\n".join(lines) + "\n"
 
 
@@ -105,18 +180,21 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="small sizes (about a minute)")
     parser.add_argument("--out", default=str(HERE / "results"), help="results folder")
-    parser.add_argument("--one", nargs=3, metavar=("WHAT", "N", "SOLVER"),
+    parser.add_argument("--threads", type=int, default=os.cpu_count() or 1,
+                        help="threads for every code (default: all cores)")
+    parser.add_argument("--one", nargs=2, metavar=("WHAT", "N"),
                         help=argparse.SUPPRESS)              # a scaling run in a subprocess
     args = parser.parse_args(argv)
     if args.one:
-        print(json.dumps(scaling.one(args.one[0], int(args.one[1]), args.one[2])))
+        print(json.dumps(scaling.one(args.one[0], int(args.one[1]))))
         return 0
     t0 = time.perf_counter()
-    results = {"quick": args.quick, "machine": machine(args.quick)}
-    results["work_precision"] = {"layer_1d": wp.layer_1d(args.quick, best_of),
-                                 "rollers_plate_2d": wp.rollers_2d(args.quick, best_of),
-                                 "manufactured_2d": wp.manufactured_2d(args.quick, best_of)}
-    results["scaling"] = scaling.study(args.quick, results["machine"], __file__)
+    results = {"quick": args.quick, "machine": machine(args.quick, args.threads)}
+    results["work_precision"] = {"layer_1d": wp.layer_1d(args.quick),
+                                 "rollers_plate_2d": wp.rollers_2d(args.quick),
+                                 "manufactured_2d": wp.manufactured_2d(args.quick)}
+    env = {**os.environ, **{v: str(args.threads) for v in THREAD_VARS}}
+    results["scaling"] = scaling.study(args.quick, results["machine"], __file__, env)
     results["wall_time_s"] = time.perf_counter() - t0
     for path in write(results, Path(args.out), args.quick):
         print(f"wrote {path}")

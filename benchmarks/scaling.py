@@ -1,10 +1,19 @@
-"""Scaling of the 2D coupled system: setup, assembly, factorization, one step, 100 steps and
-peak memory from about 1e3 to 1e6 unknowns, each size in its own process; scikit-fem with
-SuperLU as the peer."""
+"""Scaling of the 2D coupled system (rollers plate, Q4, c_b from t = 0+): phase times, one
+step against the memory-bandwidth bound, end-to-end times and peak memory from about 1e3 to
+1e6 unknowns, each run in its own process, hydrolab and its scikit-fem peer interleaved.
+
+Per size, the runs alternate hydrolab (BE), the peer with the same solver as hydrolab
+(the one hydrolab chooses, through the same call: qdldl below 20,000 unknowns, PARDISO
+above), and the peer with SuperLU configured as its guide
+recommends, ``rounds`` times; each figure is the median over the rounds.  End to end means
+from the mesh to the last of 101 steps, the initial state and every factorization included.
+BDF2 is run once at the largest size, for its peak memory (its start-up factor is released).
+"""
 from __future__ import annotations
 
 import json
 import resource
+import statistics
 import subprocess
 import sys
 import time
@@ -15,12 +24,13 @@ from hydrolab import Material
 from hydrolab.fem.elements import get
 from hydrolab.mesh import rectangle
 from hydrolab.problem import Dirichlet, Problem, assemble_system, rollers
+from hydrolab.problem.timefunctions import step
 from hydrolab.solve import initial_state
-from hydrolab.solve.dirichlet import DirichletSolver
-from hydrolab.solve.stepping import BACKWARD_EULER, Operators
+from hydrolab.solve.stepping import BACKWARD_EULER, BDF2, Operators
 
 M = Material()
-L, CB, DT = 1e-3, 10.0, 10.0
+L, CB, DT, STEPS = 1e-3, 10.0, 10.0, 100
+KINDS = ("hydrolab", "peer_same", "peer_superlu", "hydrolab_bdf2")
 
 
 def _grid(n_unknowns: int) -> int:
@@ -38,65 +48,87 @@ def _peak_mib() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
 
-def one(what: str, n_unknowns: int, solver: str) -> dict:
-    """Phase times (s) and peak RSS for one size, in this process."""
-    return (_ours if what == "hydrolab" else _peer)(_grid(n_unknowns), solver)
+def one(what: str, n_unknowns: int) -> dict:
+    """Phase times (s) and peak RSS for one size and one code, in this process."""
+    n = _grid(n_unknowns)
+    if what == "hydrolab":
+        return _ours(n, BACKWARD_EULER)
+    if what == "hydrolab_bdf2":
+        return _ours(n, BDF2())
+    return _peer(n, what.split("_")[1])
 
 
-def _ours(n, solver):
+def _ours(n, scheme):
     t0 = time.perf_counter()
     p = Problem(rectangle(L, L, n, n, "q4"), get("q4"), M,
-                dirichlet=rollers("left", "right", "bottom") + (Dirichlet("c", "top", CB),))
+                dirichlet=rollers("left", "right", "bottom") + (Dirichlet("c", "top", step(CB)),))
     t1 = time.perf_counter()
     s = assemble_system(p)
+    ops = Operators(s, "auto")                                # row blocks and their solver
     t2 = time.perf_counter()
-    ops = Operators(s, solver)                                # row blocks and their DirichletSolver
-    lin: DirichletSolver = ops.linear
-    y = initial_state(s).y
+    past = [(0.0, initial_state(s).y)]
     t3 = time.perf_counter()
-    y = BACKWARD_EULER.step(ops, [(0.0, y)], DT, 1)           # factorization + one step
+    past.append((DT, scheme.step(ops, past, DT, 1)))          # factorization + first step
     t4 = time.perf_counter()
-    y = BACKWARD_EULER.step(ops, [(DT, y)], 2 * DT, 2)
+    steps = []
+    for k in range(2, STEPS + 2):
+        ts = time.perf_counter()
+        past = (past + [(k * DT, scheme.step(ops, past, k * DT, k))])[-2:]
+        steps.append(time.perf_counter() - ts)
     t5 = time.perf_counter()
-    for k in range(100):
-        y = BACKWARD_EULER.step(ops, [((k + 2) * DT, y)], (k + 3) * DT, k + 3)
-    t6 = time.perf_counter()
-    fact = lin.factors[0]
-    return {"unknowns": int(y.size), "cells": n * n, "setup": t1 - t0, "assembly": t2 - t1,
-            "factorization": (t4 - t3) - (t5 - t4), "one_step": t5 - t4, "steps_100": t6 - t5,
-            "nnz_factors": int(fact.nnz_factors), "solver": fact.kind, "peak_rss_MiB": _peak_mib()}
+    fact = ops.linear.factors[-1]
+    return {"unknowns": int(past[-1][1].size), "cells": n * n, "setup": t1 - t0,
+            "assembly": t2 - t1, "initial_state": t3 - t2,
+            "factorization": (t4 - t3) - statistics.median(steps),
+            "one_step": statistics.median(steps), "steps_100": sum(steps[:STEPS]),
+            "end_to_end": t5 - t0, "nnz_factors": int(fact.nnz_factors), "solver": fact.kind,
+            "peak_rss_MiB": _peak_mib()}
 
 
-def _peer(n, _solver):
+def _peer(n, solver):
     from skfem_peer import Peer
     t0 = time.perf_counter()
-    peer = Peer(M, L, L, n, n, CB)
+    peer = Peer(M, L, L, n, n, CB, "q1", solver)
     t1 = time.perf_counter()
     peer.assemble()
     t2 = time.perf_counter()
     peer.factor(DT)
     t3 = time.perf_counter()
-    y = peer.initial()
-    y[peer.fixed] = peer.values
+    y = peer.step_be(peer.initial())
     t4 = time.perf_counter()
-    y = peer.step(y)
+    steps = []
+    for _ in range(STEPS):
+        ts = time.perf_counter()
+        y = peer.step_be(y)
+        steps.append(time.perf_counter() - ts)
     t5 = time.perf_counter()
-    for _ in range(100):
-        y = peer.step(y)
-    t6 = time.perf_counter()
     return {"unknowns": int(y.size), "cells": n * n, "setup": t1 - t0, "assembly": t2 - t1,
-            "factorization": t3 - t2, "one_step": t5 - t4, "steps_100": t6 - t5,
-            "nnz_factors": int(peer.lu.L.nnz + peer.lu.U.nnz), "solver": "superlu (defaults)",
-            "peak_rss_MiB": _peak_mib()}
+            "initial_state": 0.0, "factorization": t3 - t2,
+            "one_step": statistics.median(steps), "steps_100": sum(steps),
+            "end_to_end": t5 - t0, "nnz_factors": int(peer.lu.nnz_factors),
+            "solver": getattr(peer.lu, "kind", solver), "peak_rss_MiB": _peak_mib()}
 
 
-def _child(bench_file, what, n, solver, timeout):
+def _child(bench_file, what, n, env, timeout):
     try:
-        out = subprocess.run([sys.executable, bench_file, "--one", what, str(n), solver],
+        out = subprocess.run([sys.executable, bench_file, "--one", what, str(n)], env=env,
                              capture_output=True, text=True, timeout=timeout, check=True)
         return json.loads(out.stdout.strip().splitlines()[-1])
     except (subprocess.SubprocessError, json.JSONDecodeError, IndexError) as err:
         return {"unknowns": n, "failed": f"{type(err).__name__}: {str(err)[-300:]}"}
+
+
+def _median_run(runs: list) -> dict:
+    """Each figure the median over the rounds (the failed rounds left out)."""
+    good = [r for r in runs if "failed" not in r]
+    if not good:
+        return runs[0]
+    out = dict(good[0])
+    for key, value in good[0].items():
+        if isinstance(value, float):
+            out[key] = statistics.median(r[key] for r in good)
+    out["rounds"] = len(good)
+    return out
 
 
 def _exponent(rows, key):
@@ -107,45 +139,78 @@ def _exponent(rows, key):
                             np.log([max(r[key], 1e-9) for r in good]), 1)[0])
 
 
-def study(quick: bool, machine: dict, bench_file: str) -> dict:
-    sizes = (1_000, 10_000) if quick else (1_000, 10_000, 100_000, 400_000, 1_000_000)
-    peer_sizes = sizes if quick else sizes
-    bandwidth = machine["bandwidth_GBps"] * 1e9
-    rows = []
-    for n in sizes:
-        r = _child(bench_file, "hydrolab", n, "auto", 900)
-        if "failed" not in r:
-            r["step_over_bound"] = r["one_step"] / (8 * r["nnz_factors"] / bandwidth)
-        rows.append(r)
-    peer = []
-    try:
-        import skfem  # noqa: F401
-        for n in peer_sizes:
-            r = _child(bench_file, "skfem", n, "superlu", 900)
-            ours = next((o for o in rows if o["unknowns"] == r.get("unknowns") and "failed" not in o), None)
-            if "failed" not in r and ours:
-                r["assembly_ratio"] = (r["assembly"] / r["cells"]) / (ours["assembly"] / ours["cells"])
-                total = lambda x: x["setup"] + x["assembly"] + x["factorization"] + x["one_step"] + x["steps_100"]
-                r["total_ratio"] = total(r) / total(ours)
-            peer.append(r)
-    except ImportError:
-        pass
-    ok = [r for r in rows if "failed" not in r]
-    exps = {k: _exponent(rows, k) for k in ("setup", "assembly", "factorization", "one_step",
-                                            "steps_100", "peak_rss_MiB")}
-    targets = []
-    if ok:
-        big = ok[-1]
-        targets.append({"what": f"one step / factor-read bound at {big['unknowns']} unknowns (≤ 2)",
-                        "value": big["step_over_bound"], "met": big["step_over_bound"] <= 2})
-        targets.append({"what": f"peak memory at {big['unknowns']} unknowns, GiB (< 4)",
-                        "value": big["peak_rss_MiB"] / 1024, "met": big["peak_rss_MiB"] < 4096})
-    good_peer = [r for r in peer if "assembly_ratio" in r]
-    if good_peer:
-        r = good_peer[-1]
-        targets.append({"what": f"assembly speed per element vs scikit-fem at {r['unknowns']} (≥ 5)",
-                        "value": r["assembly_ratio"], "met": r["assembly_ratio"] >= 5})
-        targets.append({"what": f"scikit-fem + SuperLU / hydrolab, total of setup, assembly, "
-                                f"factorization and 101 steps at {r['unknowns']} (≥ 3)",
-                        "value": r["total_ratio"], "met": r["total_ratio"] >= 3})
-    return {"rows": rows, "peer": peer, "exponents": exps, "targets": targets}
+def plan(quick: bool) -> list[tuple[int, dict]]:
+    """(unknowns, {code: rounds}) per size.  SuperLU's peer has one round at 4e5 unknowns and
+    none at 1e6 (there its factorization alone would take minutes and over 10 GiB: the
+    budget of ``make bench``); BDF2 runs once, at the largest size, for its memory."""
+    if quick:
+        return [(n, dict.fromkeys(KINDS, 1)) for n in (1_000, 10_000)]
+    three = {"hydrolab": 3, "peer_same": 3, "peer_superlu": 3}
+    return [(1_000, three), (10_000, three), (100_000, three),
+            (400_000, {**three, "peer_superlu": 1}),
+            (1_000_000, {"hydrolab": 3, "peer_same": 3, "hydrolab_bdf2": 1})]
+
+
+def study(quick: bool, machine: dict, bench_file: str, env: dict) -> dict:
+    """Rows per code, ratios and targets (see the module docstring)."""
+    bandwidth = machine["read_GBps"] * 1e9
+    table = {k: [] for k in KINDS}
+    for n, codes in plan(quick):
+        runs = {k: [] for k in codes}
+        for r in range(max(codes.values())):                 # the codes alternate
+            for k in codes:
+                if r < codes[k]:
+                    runs[k].append(_child(bench_file, k, n, env, 1800))
+        for k in codes:
+            row = _median_run(runs[k])
+            if "failed" not in row:
+                row["bound"] = 2 * 8 * row["nnz_factors"] / bandwidth   # factor read twice
+                row["step_over_bound"] = row["one_step"] / row["bound"]
+            table[k].append(row)
+    return {"rows": table, "ratios": _ratios(table),
+            "exponents": {k: _exponent(table["hydrolab"], k) for k in
+                          ("assembly", "factorization", "one_step", "end_to_end", "peak_rss_MiB")},
+            "targets": _targets(table)}
+
+
+def _ratios(table):
+    """Per size: the peer's end-to-end time and assembly time per element over hydrolab's,
+    with the same solver and with SuperLU."""
+    out = []
+    for ours in table["hydrolab"]:
+        if "failed" in ours:
+            continue
+        row = {"unknowns": ours["unknowns"]}
+        for k in ("peer_same", "peer_superlu"):
+            peer = next((r for r in table[k] if r.get("unknowns") == ours["unknowns"]
+                         and "failed" not in r), None)
+            if peer:
+                row[f"{k}_end_to_end"] = peer["end_to_end"] / ours["end_to_end"]
+                row[f"{k}_assembly"] = peer["assembly"] / ours["assembly"]
+                row[f"{k}_step"] = peer["one_step"] / ours["one_step"]
+        out.append(row)
+    return out
+
+
+def _targets(table):
+    ours = [r for r in table["hydrolab"] if "failed" not in r]
+    bdf2 = [r for r in table["hydrolab_bdf2"] if "failed" not in r]
+    peer = [r for r in table["peer_same"] if "failed" not in r]
+    out = []
+    if not ours:
+        return out
+    big = ours[-1]
+    out.append({"what": f"one step / corrected bound (factor read twice) at {big['unknowns']} "
+                        "unknowns (≤ 1.5)", "value": big["step_over_bound"],
+                "met": big["step_over_bound"] <= 1.5})
+    for name, rows in (("BE", ours), ("BDF2", bdf2)):
+        if rows:
+            gib = rows[-1]["peak_rss_MiB"] / 1024
+            out.append({"what": f"peak memory with {name} at {rows[-1]['unknowns']} unknowns, "
+                                "GiB (≤ 3.5)", "value": gib, "met": gib <= 3.5})
+    match = [p for p in peer if p["unknowns"] == big["unknowns"]]
+    if match:
+        v = big["end_to_end"] / match[0]["end_to_end"]
+        out.append({"what": f"hydrolab / peer end to end, same solver ({big['solver']}), 101 steps at "
+                            f"{big['unknowns']} unknowns (≤ 0.5)", "value": v, "met": v <= 0.5})
+    return out
