@@ -37,7 +37,11 @@ def test_ion_content_constant_over_1000_steps(element, scheme, capacity, convent
                for _, s in integrate(p, steps(p), scheme, capacity=capacity)]
     content = np.array(content)
     assert content.size == 1001
-    assert np.max(np.abs(content - content[0])) <= 1e-12 * abs(content[0])
+    # exact in exact arithmetic; each backward-stable solve leaves a residual of at most
+    # ~ n ε of the content in the summed conservation rows, and 1000 such add up (they can
+    # share a sign: the same factor, similar right-hand sides): 1000 n ε, n the unknowns
+    n = 2 * p.mesh.n_nodes
+    assert np.max(np.abs(content - content[0])) <= 1000 * n * np.finfo(float).eps * abs(content[0])
 
 
 @pytest.mark.parametrize("capacity", ["consistent", "lumped"])

@@ -25,7 +25,7 @@ def test_all_solvers_give_the_same_states(convention, scheme):
     times = np.geomspace(1.0, 2e3, 8)
     times = np.concatenate([[0.0], times])
     runs = {k: [s for _, s in integrate(plate(convention), times, scheme, solver=k)]
-            for k in ("pardiso", "qdldl", "superlu", "lu", "krylov")}
+            for k in ("dense", "pardiso", "qdldl", "superlu", "lu", "krylov")}
     ref = runs["lu"]
     for kind, states in runs.items():
         tol = 1e-7 if kind == "krylov" else 1e-10           # MINRES stops at 1e-12 residual
@@ -72,9 +72,45 @@ def test_a_symmetric_solver_refuses_an_unsymmetric_matrix(kind):
         Factorized(a, kind)
 
 
+def big_unsymmetric(n=400):
+    """As :func:`unsymmetric`, above the size that "auto" factors densely."""
+    a = sp.diags([[1.0] * (n - 1), [4.0] * n, [-2.0] * (n - 1)], [-1, 0, 1]).tocsc()
+    return a, a @ np.arange(1.0, n + 1.0)
+
+
 def test_auto_falls_back_to_lu_for_an_unsymmetric_matrix():
-    a, b = unsymmetric()
+    from hydrolab.solve.linsolve import DENSE_UP_TO
+    a, b = big_unsymmetric()
+    assert a.shape[0] > DENSE_UP_TO
     with pytest.warns(UserWarning, match="not symmetric.*'lu'"):
         f = Factorized(a, "auto")
     assert f.kind == "lu"
-    assert np.max(np.abs(f.solve(b) - np.arange(1.0, 7.0))) <= 1e-13 * 6
+    x = np.arange(1.0, a.shape[0] + 1.0)
+    assert np.max(np.abs(f.solve(b) - x)) <= 1e-13 * x.max()
+
+
+def test_small_systems_are_factored_densely_and_agree_with_the_sparse_solvers():
+    """A 1D layer's step matrix (under 200 unknowns) goes to LAPACK's dense LU, which needs no
+    symmetry (the unsymmetric matrix is solved, not refused); the states agree with qdldl's
+    and SuperLU's to round-off."""
+    import warnings
+    from hydrolab.problem import layer
+    from hydrolab.problem.timefunctions import step
+    a, b = unsymmetric()
+    f = Factorized(a, "auto")
+    assert f.kind == "dense" and np.max(np.abs(f.solve(b) - np.arange(1.0, 7.0))) <= 1e-13 * 6
+    p = layer(c_b=step(10.0), n_el=16, element="line3")
+    times = np.linspace(0.0, 400.0, 21)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        runs = {k: [s for _, s in integrate(p, times, "bdf2", solver=k)]
+                for k in ("auto", "dense", "qdldl", "superlu")}
+    from hydrolab.problem import assemble_system
+    from hydrolab.solve.stepping import BACKWARD_EULER, Operators
+    ops = Operators(assemble_system(p))
+    BACKWARD_EULER.step(ops, [(0.0, np.zeros(ops.n_u + p.mesh.n_nodes))], 20.0, 1)
+    assert [f.kind for f in ops.linear.factors] == ["dense"]
+    for kind in ("dense", "qdldl", "superlu"):
+        for a_, b_ in zip(runs[kind], runs["auto"]):
+            assert np.max(np.abs(a_.c - b_.c)) <= 1e-11 * np.abs(b_.c).max(), kind
+            assert np.max(np.abs(a_.u - b_.u)) <= 1e-11 * np.abs(b_.u).max(), kind

@@ -12,7 +12,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..fem.ties import kept_positions, tie_matrix
-from .linsolve import Factorized
+from .linsolve import DENSE_UP_TO, Factorized
 
 
 class DirichletSolver:
@@ -31,6 +31,7 @@ class DirichletSolver:
         self.free = np.setdiff1d(np.arange(n_total), fixed)
         self.tie = tie_matrix(self.free, ties)
         kept = self.free if self.tie is None else self.free[kept_positions(self.tie)]
+        self.n_kept = int(kept.size)
         self.solver, self.n_u_free = solver, int(np.sum(kept < n_u))
         self._factors: dict = {}
         self._lift: dict = {}
@@ -56,10 +57,16 @@ class DirichletSolver:
         """The factored free block of (rows·A) and its free-by-fixed block, A = ``build()``
         made and factored the first time ``key`` is seen."""
         if key not in self._factors:
-            a = (sp.diags(rows) @ build()).tocsc()
-            a_fd = self.reduce(a[:, self.fixed].tocsr()[self.free])
-            a = self.reduce(a[:, self.free].tocsr()[self.free], both=True)
-            self._factors[key] = (Factorized(a, solver or self.solver, self.n_u_free), a_fd)
+            kind = solver or self.solver
+            if kind == "dense" or (kind == "auto" and self.n_kept <= DENSE_UP_TO):
+                a = rows[:, None] * build().toarray()     # small: slice and factor densely
+                a_fd = self.reduce(a[np.ix_(self.free, self.fixed)])
+                a = self.reduce(a[np.ix_(self.free, self.free)], both=True)
+            else:
+                a = (sp.diags(rows) @ build()).tocsc()
+                a_fd = self.reduce(a[:, self.fixed].tocsr()[self.free])
+                a = self.reduce(a[:, self.free].tocsr()[self.free], both=True)
+            self._factors[key] = (Factorized(a, kind, self.n_u_free), a_fd)
             del a                                   # only the factors are kept
             self.n_factorizations += 1
         return self._factors[key]
@@ -96,7 +103,10 @@ class DirichletSolver:
         if self.tie is None:
             return a
         out = self.tie.T @ a
-        return (out @ self.tie).tocsr() if both else out
+        if not both:
+            return out
+        out = out @ self.tie
+        return out.tocsr() if sp.issparse(out) else np.asarray(out)
 
     def expand(self, z: np.ndarray) -> np.ndarray:
         """The free dofs T z (n_free,) of the condensed unknowns z (n_kept,)."""

@@ -9,11 +9,13 @@ memory of an LU.  Without qdldl, SuperLU is used with a symmetric ordering and d
 pivots (its defaults, partial pivoting with COLAMD, about double the fill here).  A symmetric
 Jacobi scaling makes the u and c rows of one size first.
 
-``kind``: "auto" (the first installed of "pardiso" (from 20,000 unknowns), "qdldl",
-"superlu"), "pardiso" (MKL
-PARDISO via pypardiso, x86-64 only), "qdldl", "superlu", "lu" (SuperLU
-with partial pivoting, for matrices that are not symmetric after scaling), or "krylov"
-(MINRES with an algebraic-multigrid block preconditioner from pyamg, for very large meshes).
+``kind``: "auto" ("dense" up to 200 unknowns, then the first installed of "pardiso" (from
+20,000 unknowns), "qdldl", "superlu"), "dense" (LAPACK's LU with partial pivoting of the
+dense matrix: for the small systems of 1D meshes, where a sparse factorization's set-up costs
+more than the factorization), "pardiso" (MKL PARDISO via pypardiso, x86-64 only), "qdldl",
+"superlu", "lu" (SuperLU with partial pivoting, for matrices that are not symmetric after
+scaling), or "krylov" (MINRES with an algebraic-multigrid block preconditioner from pyamg,
+for very large meshes).
 """
 from __future__ import annotations
 
@@ -24,16 +26,19 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-KINDS = ("auto", "pardiso", "qdldl", "superlu", "lu", "krylov")
+KINDS = ("auto", "dense", "pardiso", "qdldl", "superlu", "lu", "krylov")
 
 
 PARDISO_FROM = 20_000   # unknowns; below it PARDISO's set-up (~0.1 s) costs more than it saves
+DENSE_UP_TO = 200       # unknowns; up to it a dense LU (~0.2 ms with its set-up) beats a sparse one (~1.5 ms)
 
 
 def available_direct(n: int = PARDISO_FROM) -> str:
-    """The fastest installed for an n × n matrix: "pardiso" (MKL PARDISO through pypardiso:
-    supernodal, multithreaded, METIS ordering) from PARDISO_FROM unknowns on, else "qdldl",
-    else "superlu"."""
+    """The fastest installed for an n × n matrix: "dense" up to DENSE_UP_TO unknowns,
+    "pardiso" (MKL PARDISO through pypardiso: supernodal, multithreaded, METIS ordering) from
+    PARDISO_FROM unknowns on, else "qdldl", else "superlu"."""
+    if n <= DENSE_UP_TO:
+        return "dense"
     kinds = (("pardiso", "pypardiso"), ("qdldl", "qdldl")) if n >= PARDISO_FROM else (("qdldl", "qdldl"),)
     for kind, module in kinds:
         try:
@@ -47,8 +52,8 @@ def available_direct(n: int = PARDISO_FROM) -> str:
 class Factorized:
     """solve(b) for a sparse matrix A (n, n) that is symmetric after Jacobi scaling.
 
-    ``A`` is scaled as S A S with S = diag(|A_ii|^-1/2); ``nnz_factors`` counts the stored
-    factor entries (for the bandwidth bound of a solve).
+    ``A`` (sparse, or a dense array for "dense") is scaled as S A S with S = diag(|A_ii|^-1/2);
+    ``nnz_factors`` counts the stored factor entries (for the bandwidth bound of a solve).
     """
 
     def __init__(self, a: sp.spmatrix, kind: str = "auto", n_u: int | None = None):
@@ -57,7 +62,7 @@ class Factorized:
         self.kind = available_direct(a.shape[0]) if kind == "auto" else kind
         d = np.abs(a.diagonal())
         self.scale = 1.0 / np.sqrt(np.where(d > 0, d, 1.0))
-        a_s = _scaled(a, self.scale)
+        a_s = (self.scale[:, None] * _dense(a) * self.scale) if self.kind == "dense" else _scaled(a, self.scale)
         if self.kind in SYMMETRIC:
             self.kind = _checked_symmetric(a_s, kind, self.kind)
         self._solve, self.nnz_factors = getattr(self, f"_{self.kind}")(a_s, n_u)
@@ -68,7 +73,8 @@ class Factorized:
     @staticmethod
     def _pardiso(a, _):
         """Symmetric indefinite LDLᵀ (mtype −2) of the upper triangle; solves go straight to
-        PARDISO's phase 33 (pypardiso's solve() would compare the matrix with its copy),
+        PARDISO's phase 33 (pypardiso's solve() would compare the matrix with its copy, and
+        its call would convert the index arrays at every solve: see :func:`_substitution`),
         without iterative refinement unless pivots were perturbed (iparm[7] = 0) and with
         parallel substitution (iparm[24] = 2)."""
         import pypardiso
@@ -78,13 +84,24 @@ class Factorized:
         upper.sort_indices()
         solver.factorize(upper)
         solver.iparm[7], solver.iparm[24] = 0, 2    # (the factorization phase resets them)
-
-        def solve(b):
-            solver.set_phase(33)
-            return solver._call_pardiso(upper, np.ascontiguousarray(b, dtype=float))
+        solve = _substitution(solver, upper)
         # MKL keeps the factors until told: free them when this solve function is dropped
         weakref.finalize(solve, solver.free_memory, True)
         return solve, int(solver.iparm[17])
+
+    @staticmethod
+    def _dense(a, _):
+        from scipy.linalg import lapack
+        if np.abs(a - a.T).max() <= SYMMETRY_TOL * np.abs(a).max():
+            ldl, piv, info = lapack.dsytrf(a, lower=1)             # Bunch–Kaufman LDLᵀ
+            solve = lambda b: lapack.dsytrs(ldl, piv, b, lower=1)[0]
+        else:
+            lu, piv, info = lapack.dgetrf(a)                       # LU, partial pivoting
+            solve = lambda b: lapack.dgetrs(lu, piv, b)[0]
+        if info != 0:
+            raise np.linalg.LinAlgError(f"the step matrix is singular (LAPACK info = {info})")
+        # LAPACK's solves straight away: scipy.linalg's wrappers check more than the solve costs
+        return solve, a.size
 
     @staticmethod
     def _qdldl(a, _):
@@ -106,6 +123,33 @@ class Factorized:
     @staticmethod
     def _krylov(a, n_u):
         return _block_amg_minres(a, n_u), 0
+
+
+def _substitution(solver, upper: sp.csr_matrix):
+    """solve(b): PARDISO's phase 33 for the factored ``upper`` triangle, with its 1-based
+    int32 index arrays made once (not at every solve).  The arguments follow MKL's
+    pardiso(pt, maxfct, mnum, mtype, phase, n, a, ia, ja, perm, nrhs, iparm, msglvl, b, x,
+    error)."""
+    import ctypes
+    c_int, byref = ctypes.c_int32, ctypes.byref
+    p_int, p_dbl = ctypes.POINTER(c_int), ctypes.POINTER(ctypes.c_double)
+    ia, ja = (upper.indptr + 1).astype(np.int32), (upper.indices + 1).astype(np.int32)
+    data = np.ascontiguousarray(upper.data, dtype=float)
+    const = (solver.pt.ctypes.data_as(ctypes.POINTER(solver._pt_type[0])), byref(c_int(1)),
+             byref(c_int(1)), byref(c_int(solver.mtype)), byref(c_int(33)),
+             byref(c_int(upper.shape[0])), data.ctypes.data_as(p_dbl), ia.ctypes.data_as(p_int),
+             ja.ctypes.data_as(p_int), solver.perm.ctypes.data_as(p_int), byref(c_int(1)),
+             solver.iparm.ctypes.data_as(p_int), byref(c_int(0)))
+
+    def solve(b):
+        b = np.ascontiguousarray(b, dtype=float)
+        x, error = np.empty_like(b), c_int(0)
+        solver._mkl_pardiso(*const, b.ctypes.data_as(p_dbl), x.ctypes.data_as(p_dbl), byref(error))
+        if error.value != 0:
+            raise RuntimeError(f"PARDISO's substitution failed (error {error.value})")
+        return x
+    solve.keep = (ia, ja, data)                      # the arrays the pointers point into
+    return solve
 
 
 SYMMETRIC = ("pardiso", "qdldl", "superlu", "krylov")   # kinds that read one triangle or assume Aᵀ = A
@@ -132,6 +176,11 @@ def _checked_symmetric(a_s, requested: str, kind: str) -> str:
     raise ValueError(f"solver = {requested!r} assumes a symmetric matrix, but max |A - A^T| = "
                      f"{gap:.3g} of max |A| (allowed <= {SYMMETRY_TOL:g}); allowed for this "
                      "matrix: 'lu', or 'auto' (which falls back to it)")
+
+
+def _dense(a) -> np.ndarray:
+    """``a`` as a dense array (a copy only if it is sparse)."""
+    return a.toarray() if sp.issparse(a) else np.asarray(a)
 
 
 def _scaled(a: sp.spmatrix, scale: np.ndarray) -> sp.csc_matrix:
