@@ -39,7 +39,7 @@ fast: $(FULL)             ## the fast suite: unit tests and doctests, no noteboo
 mutate: $(FULL)           ## break the physics on purpose: every mutation must fail the fast suite
 	$(PY) tests/mutation/mutate.py
 
-bench: $(FULL)            ## speed against error, scaling to 1e6 unknowns (about 7 min)
+bench: $(FULL)            ## speed against error, scaling to 1e6 unknowns (about 15 min)
 	$(PY) benchmarks/bench.py
 
 lab: $(COURSE)            ## the course in JupyterLab

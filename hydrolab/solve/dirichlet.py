@@ -66,7 +66,7 @@ class DirichletSolver:
                 a = (sp.diags(rows) @ build()).tocsc()
                 a_fd = self.reduce(a[:, self.fixed].tocsr()[self.free])
                 a = self.reduce(a[:, self.free].tocsr()[self.free], both=True)
-            self._factors[key] = (Factorized(a, kind, self.n_u_free), a_fd)
+            self._factors[key] = (Factorized(a, kind, self.n_u_free, overwrite=True), a_fd)
             del a                                   # only the factors are kept
             self.n_factorizations += 1
         return self._factors[key]

@@ -54,15 +54,18 @@ class Factorized:
 
     ``A`` (sparse, or a dense array for "dense") is scaled as S A S with S = diag(|A_ii|^-1/2);
     ``nnz_factors`` counts the stored factor entries (for the bandwidth bound of a solve).
+    ``overwrite``: scale a sparse ``A`` in place (the caller gives it up).
     """
 
-    def __init__(self, a: sp.spmatrix, kind: str = "auto", n_u: int | None = None):
+    def __init__(self, a: sp.spmatrix, kind: str = "auto", n_u: int | None = None,
+                 overwrite: bool = False):
         if kind not in KINDS:
             raise ValueError(f"solver = {kind!r} is out of range: allowed one of {KINDS}")
         self.kind = available_direct(a.shape[0]) if kind == "auto" else kind
         d = np.abs(a.diagonal())
         self.scale = 1.0 / np.sqrt(np.where(d > 0, d, 1.0))
-        a_s = (self.scale[:, None] * _dense(a) * self.scale) if self.kind == "dense" else _scaled(a, self.scale)
+        a_s = (self.scale[:, None] * _dense(a) * self.scale if self.kind == "dense"
+               else _scaled(a, self.scale, overwrite))
         if self.kind in SYMMETRIC:
             self.kind = _checked_symmetric(a_s, kind, self.kind)
         self._solve, self.nnz_factors = getattr(self, f"_{self.kind}")(a_s, n_u)
@@ -111,13 +114,13 @@ class Factorized:
 
     @staticmethod
     def _superlu(a, _):
-        lu = spla.splu(a, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+        lu = spla.splu(a.tocsc(), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
                        options={"SymmetricMode": True})
         return lu.solve, lu.L.nnz + lu.U.nnz
 
     @staticmethod
     def _lu(a, _):
-        lu = spla.splu(a)
+        lu = spla.splu(a.tocsc())
         return lu.solve, lu.L.nnz + lu.U.nnz
 
     @staticmethod
@@ -183,11 +186,16 @@ def _dense(a) -> np.ndarray:
     return a.toarray() if sp.issparse(a) else np.asarray(a)
 
 
-def _scaled(a: sp.spmatrix, scale: np.ndarray) -> sp.csc_matrix:
-    """S A S for S = diag(scale), in one copy of A (CSC)."""
-    a = sp.csc_matrix(a, copy=True)
-    a.data *= scale[a.indices]                                    # rows
-    a.data *= np.repeat(scale, np.diff(a.indptr))                 # columns
+def _scaled(a: sp.spmatrix, scale: np.ndarray, overwrite: bool = False) -> sp.spmatrix:
+    """S A S for S = diag(scale), CSR or CSC as ``a`` is (other formats become CSC): in one
+    copy of A, or in A itself with ``overwrite`` (a matrix nobody else reads: at 10⁶
+    unknowns the copy is 0.3 GB at the peak of a factorization)."""
+    if not (sp.isspmatrix_csr(a) or sp.isspmatrix_csc(a)):
+        a, overwrite = sp.csc_matrix(a), True
+    if not overwrite:
+        a = a.copy()
+    major = np.repeat(scale, np.diff(a.indptr))                   # rows of CSR, columns of CSC
+    a.data *= scale[a.indices] * major
     return a
 
 
