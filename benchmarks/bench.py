@@ -93,6 +93,11 @@ def _fmt(v, spec=".3g"):
     return "—" if v is None else format(v, spec)
 
 
+def _table(intro: str, header: tuple, rows: list[str]) -> list[str]:
+    """A Markdown table after a blank line and its introduction."""
+    return ["", intro, "", "| " + " | ".join(header) + " |", "|" + "---|" * len(header)] + rows
+
+
 def _wp_section(name, case) -> list[str]:
     lines = [f"## Work–precision: {name}", "", case["what"], ""]
     if case.get("peer"):
@@ -106,24 +111,20 @@ def _wp_section(name, case) -> list[str]:
                      f"{c['error']:.2e} | {q.get('setting', '—')} | {_fmt(q.get('time'), '.4f')} | "
                      f"{_fmt(q.get('error'), '.2e')} |")
     if case.get("best_vs_best"):
-        lines += ["", "Best against best (medians of alternating runs; ratio = peer / hydrolab; "
-                  "target ≥ 3):", "", "| level | hydrolab | peer | ratio | target |",
-                  "|---|---|---|---|---|"]
-        for b in case["best_vs_best"]:
-            if "missing" in b:
-                lines.append(f"| ≤ {b['level']:.0e} | — | — | no {b['missing']} setting reaches "
-                             "it in the sweep | — |")
-                continue
-            lines.append(f"| ≤ {b['level']:.0e} | {b['ours']} ({b['ours_time']:.4f} s) | "
-                         f"{b['peer']} ({b['peer_time']:.4f} s) | **{b['ratio']:.2f}** | "
-                         f"{'met' if b['met'] else 'NOT met'} |")
+        rows = [f"| ≤ {b['level']:.0e} | — | — | no {b['missing']} setting reaches it in the "
+                "sweep | — |" if "missing" in b else
+                f"| ≤ {b['level']:.0e} | {b['ours']} ({b['ours_time']:.4f} s) | {b['peer']} "
+                f"({b['peer_time']:.4f} s) | **{b['ratio']:.2f}** | "
+                f"{'met' if b['met'] else 'NOT met'} |" for b in case["best_vs_best"]]
+        lines += _table("Best against best (medians of alternating runs; ratio = peer / "
+                        "hydrolab; target ≥ 3):", ("level", "hydrolab", "peer", "ratio", "target"),
+                        rows)
     if case.get("same"):
-        lines += ["", "Same discretisation, same solver (ratio = peer / hydrolab; the errors "
-                  "agree):", "", "| setting | hydrolab (s) | peer (s) | ratio | errors |",
-                  "|---|---|---|---|---|"]
-        for r in case["same"]:
-            lines.append(f"| {r['setting']} | {r['ours_time']:.4f} | {r['peer_time']:.4f} | "
-                         f"**{r['ratio']:.2f}** | {r['ours_error']:.4e}, {r['peer_error']:.4e} |")
+        rows = [f"| {r['setting']} | {r['ours_time']:.4f} | {r['peer_time']:.4f} | "
+                f"**{r['ratio']:.2f}** | {r['ours_error']:.4e}, {r['peer_error']:.4e} |"
+                for r in case["same"]]
+        lines += _table("Same discretisation, same solver (ratio = peer / hydrolab; the errors "
+                        "agree):", ("setting", "hydrolab (s)", "peer (s)", "ratio", "errors"), rows)
     return lines + [""]
 
 

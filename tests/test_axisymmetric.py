@@ -136,7 +136,11 @@ def test_closed_cylinder_keeps_its_ion_content():
                 dirichlet=rollers("left", "bottom"), plates=(plate("top", "uy", step(-1.0)),),
                 initial_c=lambda xy: 10.0 * (xy[:, 0] < 0.5e-3))
     contents = [ion_content(p, s.u, s.c) for _, s in integrate(p, [0.0, 10.0, 1e3, 1e4])]
-    assert np.ptp(contents) <= 1e3 * EPS * np.abs(contents).max()
+    # exact in exact arithmetic; each of the 4 solves (the undrained start and 3 steps) is
+    # backward stable with |ΔA| ≤ γ_3n |L||D||Lᵀ| (Higham, Accuracy and Stability, §9.3 and
+    # §11.1), so the content moves by at most about 4 · 3n ε, n the unknowns
+    n = 3 * p.mesh.n_nodes
+    assert np.ptp(contents) <= 4 * 3 * n * EPS * np.abs(contents).max()
 
 
 def test_axis_and_model_refusals():
