@@ -12,7 +12,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..fem.ties import kept_positions, tie_matrix
-from .linsolve import DENSE_UP_TO, Factorized
+from .linsolve import Factorized, available_direct
 
 
 class DirichletSolver:
@@ -58,7 +58,7 @@ class DirichletSolver:
         made and factored the first time ``key`` is seen."""
         if key not in self._factors:
             kind = solver or self.solver
-            if kind == "dense" or (kind == "auto" and self.n_kept <= DENSE_UP_TO):
+            if (available_direct(self.n_kept) if kind == "auto" else kind) == "dense":
                 a = rows[:, None] * build().toarray()     # small: slice and factor densely
                 a_fd = self.reduce(a[np.ix_(self.free, self.fixed)])
                 a = self.reduce(a[np.ix_(self.free, self.free)], both=True)

@@ -64,7 +64,7 @@ class Factorized:
         self.kind = available_direct(a.shape[0]) if kind == "auto" else kind
         d = np.abs(a.diagonal())
         self.scale = 1.0 / np.sqrt(np.where(d > 0, d, 1.0))
-        a_s = (self.scale[:, None] * _dense(a) * self.scale if self.kind == "dense"
+        a_s = (self.scale[:, None] * _as_dense(a) * self.scale if self.kind == "dense"
                else _scaled(a, self.scale, overwrite))
         if self.kind in SYMMETRIC:
             self.kind = _checked_symmetric(a_s, kind, self.kind)
@@ -181,7 +181,7 @@ def _checked_symmetric(a_s, requested: str, kind: str) -> str:
                      "matrix: 'lu', or 'auto' (which falls back to it)")
 
 
-def _dense(a) -> np.ndarray:
+def _as_dense(a) -> np.ndarray:
     """``a`` as a dense array (a copy only if it is sparse)."""
     return a.toarray() if sp.issparse(a) else np.asarray(a)
 
