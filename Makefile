@@ -29,11 +29,14 @@ demo: $(BASE)             ## the 1D verification table, then the paper's four ex
 	$(PY) -m hydrolab.cli verify --out out
 	$(PY) -m hydrolab.cli reproduce --out out/examples
 
+# pytest-xdist: one worker per core, a notebook and its grading on one worker (conftest.py)
+XDIST  := -n auto --dist loadgroup
+
 test: $(FULL)             ## unit tests, doctests and every notebook under nbval
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q $(XDIST)
 
 fast: $(FULL)             ## the fast suite: unit tests and doctests, no notebooks
-	$(PY) -m pytest -q hydrolab tests --ignore=tests/test_browser.py --ignore=tests/test_bench.py \
+	$(PY) -m pytest -q $(XDIST) hydrolab tests --ignore=tests/test_browser.py --ignore=tests/test_bench.py \
 	  --ignore=tests/test_exercises.py --ignore=tests/test_book.py
 
 mutate: $(FULL)           ## break the physics on purpose: every mutation must fail the fast suite

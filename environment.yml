@@ -9,6 +9,7 @@ dependencies:
   - sympy=1.14
   - matplotlib=3.11
   - pytest
+  - pytest-xdist
   - nbval
   - ipykernel
   - nbconvert

@@ -1,21 +1,32 @@
-"""The course's exercises under nbgrader: generate the student version, autograde both.
+"""The course's exercises under nbgrader: generate the student version, autograde it.
 
 The notebooks in ``notebooks/`` are nbgrader *source* notebooks: each exercise is a solution
 cell (``### BEGIN SOLUTION`` ... ``### END SOLUTION``) followed by an autograded test cell
-(points, optionally ``### BEGIN HIDDEN TESTS``).  :func:`grade` builds an nbgrader course
-folder, generates the student version (solutions replaced by ``raise NotImplementedError()``,
-hidden tests removed), submits both the solution and the student version as two students and
-autogrades them.  Run from the command line for a few notebooks while writing exercises::
+(points, optionally ``### BEGIN HIDDEN TESTS``).  A :class:`Course` is an nbgrader course
+folder: it generates the student version (solutions replaced by ``raise
+NotImplementedError()``, hidden tests removed) and autogrades submissions as nbgrader does,
+through nbgrader's own Python API in this process (one import of nbgrader, not one per call).
+
+Two students are graded:
+
+* ``"solution"``, the instructor's notebook.  It can be handed in already executed (the test
+  suite hands in the notebook nbval has just run, so the course is executed once): nbgrader
+  then grades the outputs it is given (:meth:`Course.autograde` with ``execute=False``, which
+  drops nbgrader's ClearOutput and Execute steps and keeps every other one).
+* ``"student"``, the generated student version, always executed by nbgrader.
+
+From the command line, for a few notebooks while writing exercises::
 
     .venv/bin/python tests/grading.py notebooks/04_fe_1d.ipynb
     .venv/bin/python tests/grading.py --student out/student     # what a class receives
 """
 from __future__ import annotations
 
+import contextlib
 import os
 import shutil
-import subprocess
 import sys
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -24,6 +35,7 @@ import nbformat
 ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOKS = ROOT / "notebooks"
 ASSIGNMENT = "course"
+TIMEOUT = 900                      # s per cell, as a teacher's nbgrader would allow
 
 
 def nbgrader_meta(cell) -> dict:
@@ -49,22 +61,8 @@ class Report:
         return sum(s for s, _ in pairs), sum(m for _, m in pairs)
 
 
-def _nbgrader(root: Path, *args: str) -> None:
-    # headless: the sliders call their callback once and open no widget comm (the execution
-    # client can stall on widget cells; see hydrolab.course.widgets)
-    env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}",
-               HYDROLAB_HEADLESS="1")
-    cmd = [sys.executable, "-m", "nbgrader", *args, f"--CourseDirectory.root={root}",
-           "--ExecutePreprocessor.timeout=900", "--log-level=WARN"]
-    r = subprocess.run(cmd, cwd=root, env=env, capture_output=True, text=True)
-    if r.returncode != 0:
-        raise RuntimeError(f"nbgrader {' '.join(args)} failed:\n{r.stdout[-3000:]}\n"
-                           f"{r.stderr[-3000:]}")
-
-
-def _stray_errors(path: Path) -> list[str]:
+def stray_errors(nb) -> list[str]:
     """Cells that raised an error but belong to no exercise (neither solution nor test)."""
-    nb = nbformat.read(path, as_version=4)
     bad = []
     for c in nb.cells:
         meta = nbgrader_meta(c)
@@ -75,39 +73,120 @@ def _stray_errors(path: Path) -> list[str]:
     return bad
 
 
-def student_version(folder, notebooks) -> Path:
-    """Generate the student version of ``notebooks`` in the nbgrader course ``folder``; returns
-    the folder of the student notebooks (``folder/release/course``)."""
-    root = Path(folder)
-    source = root / "source" / ASSIGNMENT
-    source.mkdir(parents=True)
-    for nb in notebooks:
-        shutil.copy(nb, source)
-    _nbgrader(root, "generate_assignment", ASSIGNMENT, "--force")
-    return root / "release" / ASSIGNMENT
+@contextlib.contextmanager
+def _grading_environment():
+    """What nbgrader and its kernels need, for the length of one call: this venv's scripts on
+    PATH (nbgrader runs ``alembic`` when it makes a gradebook) and ``HYDROLAB_HEADLESS=1`` (a
+    slider cell calls its callback once and opens no widget comm, on which the execution
+    client can stall; see hydrolab.course.widgets).  Restored afterwards."""
+    saved = {k: os.environ.get(k) for k in ("PATH", "HYDROLAB_HEADLESS")}
+    os.environ["PATH"] = f"{Path(sys.executable).parent}{os.pathsep}{saved['PATH'] or ''}"
+    os.environ["HYDROLAB_HEADLESS"] = "1"
+    try:
+        with warnings.catch_warnings():
+            # nbgrader's own use of SQLAlchemy sessions warns on every autograde; not ours
+            from sqlalchemy.exc import SAWarning
+            warnings.simplefilter("ignore", SAWarning)
+            yield
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
 
 
-def grade(folder, notebooks) -> dict[str, Report]:
-    """Generate the student version of ``notebooks`` in the nbgrader course ``folder`` and
-    autograde the solution ("solution") and the student version ("student"); returns
-    {student: Report}.  The student version is kept in ``folder/release``."""
+_EMPTY_GRADEBOOK: list[Path] = []
+
+
+def _new_gradebook(root: Path) -> None:
+    """An empty gradebook in ``root``, copied from one made once per process: nbgrader asks
+    the ``alembic`` command for the schema version of every gradebook it makes, a process
+    that takes 2-4 s, once per notebook otherwise."""
+    import atexit
+    import tempfile
     from nbgrader.api import Gradebook
-    root = Path(folder)
-    release = student_version(root, notebooks)
-    source = root / "source" / ASSIGNMENT
-    for student, origin in (("solution", source), ("student", release)):
-        shutil.copytree(origin, root / "submitted" / student / ASSIGNMENT)
-    _nbgrader(root, "autograde", ASSIGNMENT, "--create", "--force")
-    reports = {}
-    with Gradebook(f"sqlite:///{root / 'gradebook.db'}") as gb:
-        for student in ("solution", "student"):
-            report = Report()
+    if not _EMPTY_GRADEBOOK:
+        folder = tempfile.mkdtemp(prefix="hydrolab-gradebook-")
+        atexit.register(shutil.rmtree, folder, True)
+        path = Path(folder) / "gradebook.db"
+        with _grading_environment(), Gradebook(f"sqlite:///{path}"):
+            pass
+        _EMPTY_GRADEBOOK.append(path)
+    shutil.copy(_EMPTY_GRADEBOOK[0], root / "gradebook.db")
+
+
+class Course:
+    """An nbgrader course folder ``root`` holding ``notebooks`` (paths) as one assignment."""
+
+    def __init__(self, root, notebooks):
+        self.root = Path(root)
+        self.notebooks = [Path(p) for p in notebooks]
+        self.source = self.root / "source" / ASSIGNMENT
+        self.release = self.root / "release" / ASSIGNMENT
+
+    def _api(self, execute: bool = True):
+        from nbconvert.preprocessors import ClearMetadataPreprocessor
+        from nbgrader import preprocessors as pp
+        from nbgrader.apps import NbGraderAPI
+        from traitlets.config import Config
+        c = Config()
+        c.CourseDirectory.root = str(self.root)
+        c.ExecutePreprocessor.timeout = TIMEOUT
+        if not execute:               # grade the outputs handed in: nbgrader's steps less two
+            c.Autograde.sanitize_preprocessors = [
+                pp.DeduplicateIds, pp.OverwriteKernelspec, pp.OverwriteCells, pp.CheckCellMetadata]
+            c.Autograde.autograde_preprocessors = [
+                pp.IgnorePattern, ClearMetadataPreprocessor, pp.LimitOutput, pp.SaveAutoGrades,
+                pp.AssignLatePenalties, pp.CheckCellMetadata]
+        return NbGraderAPI(config=c)
+
+    @staticmethod
+    def _check(result: dict, what: str) -> None:
+        if not result["success"]:
+            raise RuntimeError(f"nbgrader {what} failed:\n{result.get('error', '')[-3000:]}\n"
+                               f"{result.get('log', '')[-3000:]}")
+
+    def generate(self) -> Path:
+        """The student version (``root/release/course``), generated once."""
+        if not self.release.exists():
+            self.source.mkdir(parents=True)
+            for nb in self.notebooks:
+                shutil.copy(nb, self.source)
+            _new_gradebook(self.root)
+            with _grading_environment():
+                self._check(self._api().generate_assignment(ASSIGNMENT, force=True),
+                            "generate_assignment")
+        return self.release
+
+    def autograde(self, student: str, handed_in: dict | None = None,
+                  execute: bool = True) -> Report:
+        """Autograde ``student``: ``"solution"`` hands in the source notebooks, ``"student"``
+        the student version; ``handed_in`` {name: NotebookNode} replaces some of them (an
+        executed notebook, a changed answer).  ``execute=False`` grades the outputs as handed
+        in.  Returns the student's Report."""
+        self.generate()
+        origin = self.source if student == "solution" else self.release
+        folder = self.root / "submitted" / student / ASSIGNMENT
+        if folder.exists():
+            shutil.rmtree(folder)
+        shutil.copytree(origin, folder)
+        for name, nb in (handed_in or {}).items():
+            nbformat.write(nb, folder / f"{name}.ipynb")
+        with _grading_environment():
+            self._check(self._api(execute).autograde(ASSIGNMENT, student, force=True,
+                                                     create=True), f"autograde {student}")
+        return self.report(student)
+
+    def report(self, student: str) -> Report:
+        from nbgrader.api import Gradebook
+        out = Report()
+        with _grading_environment(), Gradebook(f"sqlite:///{self.root / 'gradebook.db'}") as gb:
             for nb in gb.find_submission(ASSIGNMENT, student).notebooks:
-                report.grades[nb.name] = {g.name: (g.score, g.max_score) for g in nb.grades}
-                done = root / "autograded" / student / ASSIGNMENT / f"{nb.name}.ipynb"
-                report.stray_errors[nb.name] = _stray_errors(done)
-            reports[student] = report
-    return reports
+                out.grades[nb.name] = {g.name: (g.score, g.max_score) for g in nb.grades}
+                done = self.root / "autograded" / student / ASSIGNMENT / f"{nb.name}.ipynb"
+                out.stray_errors[nb.name] = stray_errors(nbformat.read(done, as_version=4))
+        return out
 
 
 def main(argv) -> int:
@@ -116,11 +195,13 @@ def main(argv) -> int:
         out = Path(argv[1]).resolve()
         if out.exists():
             shutil.rmtree(out)
-        print(f"student notebooks in {student_version(out, sorted(NOTEBOOKS.glob('*.ipynb')))}")
+        release = Course(out, sorted(NOTEBOOKS.glob("*.ipynb"))).generate()
+        print(f"student notebooks in {release}")
         return 0
     paths = [Path(a) for a in argv] or sorted(NOTEBOOKS.glob("*.ipynb"))
     with tempfile.TemporaryDirectory() as tmp:
-        reports = grade(Path(tmp) / "nbgrader", paths)
+        course = Course(Path(tmp) / "nbgrader", paths)
+        reports = {s: course.autograde(s) for s in ("solution", "student")}
     ok = True
     for student, report in reports.items():
         got, most = report.score()

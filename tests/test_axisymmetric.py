@@ -25,6 +25,8 @@ from hydrolab.verify.manufactured import L
 from hydrolab.verify.manufactured_axi import axisymmetric_case
 from hydrolab.verify.studies import spatial_study, time_study
 
+pytestmark = pytest.mark.xdist_group("test_axisymmetric")  # one worker: module set-ups made once
+
 EPS = np.finfo(float).eps
 TRACE = (1.0, 1.0, 0.0, 1.0)
 C_SYM = ax.elasticity_matrix().subs({E: 1, nu: sp.Rational(1, 4)})

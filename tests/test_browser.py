@@ -14,6 +14,8 @@ from urllib.parse import urlparse
 import pytest
 from voila_server import CHROMIUM, FLAGS, TEMPLATES, VOILA, open_page, served
 
+pytestmark = pytest.mark.xdist_group("test_browser")  # one worker: module set-ups made once
+
 LOCAL_HOSTS = {"127.0.0.1", "localhost"}
 
 

@@ -23,6 +23,8 @@ from hydrolab.course.examples import EXAMPLES, KMOL, load
 from hydrolab.io import Scene, run
 from hydrolab.post import ion_content
 
+pytestmark = pytest.mark.xdist_group("test_examples")  # one worker: module set-ups made once
+
 EPS = np.finfo(float).eps
 C0 = 159.0
 EX4 = "example4_symmetric_load"

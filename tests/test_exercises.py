@@ -1,23 +1,39 @@
-"""The course's exercises under nbgrader (see ``tests/grading.py``): the solution version gets
-full marks from ``nbgrader autograde``; the generated student version runs through, with errors
-only in exercise cells, and every exercise test fails on it (so the tests can fail)."""
+"""The course's exercises under nbgrader (see ``tests/grading.py``), one notebook at a time:
+the solution version gets full marks from ``nbgrader autograde``; the generated student
+version runs through, with errors only in exercise cells, and every exercise test fails on it
+(so the tests can fail).
+
+The solution version graded is the notebook nbval has just executed in this run (the root
+``conftest.py`` keeps its outputs and runs these tests after its cells, on the same worker);
+where nbval has not run it (this file alone, say), nbgrader executes it.
+"""
+import re
+
+import nbformat
 import pytest
 
-from grading import NOTEBOOKS, exercises, grade
+from grading import NOTEBOOKS, Course, exercises
 
 pytest.importorskip("nbgrader", reason="pip install nbgrader (the grade extra)")
 COURSE = sorted(NOTEBOOKS.glob("*.ipynb"))
 
 
-@pytest.fixture(scope="module")
-def course(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("nbgrader")
-    return folder, grade(folder, COURSE)
+def per_notebook(paths):
+    """One parameter per notebook, in the notebook's xdist group (see the root conftest)."""
+    return [pytest.param(p, id=p.stem, marks=pytest.mark.xdist_group(f"notebook-{p.stem}"))
+            for p in paths]
 
 
 @pytest.fixture(scope="module")
-def reports(course):
-    return course[1]
+def courses(tmp_path_factory):
+    """{notebook stem: its own nbgrader Course}, made on first use."""
+    made = {}
+
+    def get(path):
+        if path.stem not in made:
+            made[path.stem] = Course(tmp_path_factory.mktemp(f"nbgrader-{path.stem}"), [path])
+        return made[path.stem]
+    return get
 
 
 @pytest.mark.parametrize("notebook", COURSE, ids=lambda p: p.stem)
@@ -29,35 +45,59 @@ def test_the_course_has_at_least_45_exercises():
     assert sum(len(exercises(nb)) for nb in COURSE) >= 45
 
 
-def test_the_solution_version_gets_full_marks(reports):
-    r = reports["solution"]
-    short = {f"{nb}:{g}": s for nb, gs in r.grades.items() for g, s in gs.items() if s[0] < s[1]}
+@pytest.mark.parametrize("notebook", per_notebook(COURSE))
+def test_the_solution_version_gets_full_marks(courses, executed_notebook, notebook):
+    executed = executed_notebook(notebook)
+    handed_in = None if executed is None else {notebook.stem: executed}
+    r = courses(notebook).autograde("solution", handed_in, execute=executed is None)
+    grades = r.grades[notebook.stem]
+    assert set(grades) == set(exercises(notebook))
+    short = {g: s for g, s in grades.items() if s[0] < s[1]}
     assert not short, f"exercise tests that the solution fails: {short}"
     got, most = r.score()
     assert got == most > 0
-    assert not any(r.stray_errors.values()), r.stray_errors
+    assert not r.stray_errors[notebook.stem], r.stray_errors
 
 
-def test_the_student_version_runs_and_every_exercise_test_fails(reports):
-    r = reports["student"]
-    passed = {f"{nb}:{g}" for nb, gs in r.grades.items() for g, (s, _) in gs.items() if s > 0}
+@pytest.mark.parametrize("notebook", per_notebook(COURSE))
+def test_the_student_version_runs_and_every_exercise_test_fails(courses, notebook):
+    r = courses(notebook).autograde("student")
+    grades = r.grades[notebook.stem]
+    assert set(grades) == set(exercises(notebook))
+    passed = {g for g, (s, _) in grades.items() if s > 0}
     assert not passed, f"exercise tests passed by the unanswered student version: {passed}"
-    stray = {nb: errs for nb, errs in r.stray_errors.items() if errs}
-    assert not stray, f"cells outside the exercises fail in the student version: {stray}"
-    assert set(r.grades) == {p.stem for p in COURSE}
+    assert not r.stray_errors[notebook.stem], \
+        f"cells outside the exercises fail in the student version: {r.stray_errors}"
 
 
-def test_the_student_version_holds_no_solution_and_no_hidden_test(course):
-    release = sorted((course[0] / "release" / "course").glob("*.ipynb"))
-    assert [p.name for p in release] == [p.name for p in COURSE]
-    for nb in release:
-        text = nb.read_text()
-        assert "BEGIN SOLUTION" not in text and "BEGIN HIDDEN TESTS" not in text, nb.name
+@pytest.mark.parametrize("notebook", per_notebook(COURSE))
+def test_the_student_version_holds_no_solution_and_no_hidden_test(courses, notebook):
+    release = sorted(courses(notebook).generate().glob("*.ipynb"))
+    assert [p.name for p in release] == [notebook.name]
+    text = release[0].read_text()
+    assert "BEGIN SOLUTION" not in text and "BEGIN HIDDEN TESTS" not in text
+
+
+def test_a_wrong_answer_loses_its_points_whether_nbgrader_executes_it_or_not(tmp_path):
+    """The grading can fail: 00.1 answered with c in kmol/m³ instead of mol/m³ scores 0 of its
+    point, both when nbgrader executes the notebook and when it grades the executed notebook
+    handed in (as the suite hands in nbval's run), and the other exercises keep theirs."""
+    path = NOTEBOOKS / "00_overview.ipynb"
+    nb = nbformat.read(path, as_version=4)
+    answer = next(c for c in nb.cells if c.metadata.get("nbgrader", {}).get("grade_id") == "ex-00-1-solution")
+    assert "ex0_1_c_bar = 0.6 * 1e3" in answer.source
+    answer.source = answer.source.replace("ex0_1_c_bar = 0.6 * 1e3", "ex0_1_c_bar = 0.6")
+    course = Course(tmp_path / "nbgrader", [path])
+    executed = course.autograde("solution", {path.stem: nb})
+    done = nbformat.read(course.root / "autograded" / "solution" / "course" / path.name, as_version=4)
+    graded = course.autograde("solution", {path.stem: done}, execute=False)
+    for r in (executed, graded):
+        grades = r.grades[path.stem]
+        assert grades["ex-00-1-test"] == (0.0, 1.0)
+        assert all(s == m > 0 for g, (s, m) in grades.items() if g != "ex-00-1-test")
 
 
 def test_the_readme_states_the_exercise_count_and_points():
-    import re
-    import nbformat
     text = (NOTEBOOKS.parent / "README.md").read_text()
     n, points = map(int, re.search(r"\((\d+) in all, 4 or 5 per notebook, (\d+) points\)", text).groups())
     counts = [len(exercises(nb)) for nb in COURSE]

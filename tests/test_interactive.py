@@ -9,6 +9,8 @@ from hydrolab.verify import analytic  # noqa: E402
 from hydrolab.course import interactive as ia, plot  # noqa: E402
 from hydrolab.model import Material  # noqa: E402
 
+pytestmark = pytest.mark.xdist_group("test_interactive")  # one worker: module set-ups made once
+
 
 @pytest.fixture(scope="module")
 def figure():

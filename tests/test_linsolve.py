@@ -114,3 +114,22 @@ def test_small_systems_are_factored_densely_and_agree_with_the_sparse_solvers():
         for a_, b_ in zip(runs[kind], runs["auto"]):
             assert np.max(np.abs(a_.c - b_.c)) <= 1e-11 * np.abs(b_.c).max(), kind
             assert np.max(np.abs(a_.u - b_.u)) <= 1e-11 * np.abs(b_.u).max(), kind
+
+
+def test_pardiso_finds_its_library_once_per_process(monkeypatch):
+    """pypardiso searches the environment's library tree for MKL at every solver it makes
+    (0.8 s each here); hydrolab locates it once and hands pypardiso the path."""
+    pytest.importorskip("pypardiso")
+    import glob
+    import os
+    a = sp.diags([4.0] * 30 + [-4.0] * 30).tocsc() + sp.eye(60, k=30) + sp.eye(60, k=-30)
+    Factorized(a.tocsc(), "pardiso")
+    path = os.environ.get("PYPARDISO_MKL_RT")
+    assert path and "mkl_rt" in os.path.basename(path)
+
+    def no_search(*args, **kwargs):
+        raise AssertionError(f"searched the library tree again: glob{args}")
+    monkeypatch.setattr(glob, "glob", no_search)
+    b = np.arange(60.0)
+    x = Factorized(a.tocsc(), "pardiso").solve(b)
+    assert np.abs(a @ x - b).max() <= 1e-12 * np.abs(b).max()

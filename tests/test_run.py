@@ -8,6 +8,8 @@ from hydrolab import cli
 from hydrolab.io import run, write_npz, write_xdmf
 from hydrolab.course.examples import SCENES, load
 
+pytestmark = pytest.mark.xdist_group("test_run")  # one worker: module set-ups made once
+
 
 @pytest.fixture(scope="module")
 def result():

@@ -19,6 +19,8 @@ for very large meshes).
 """
 from __future__ import annotations
 
+import functools
+import os
 import warnings
 import weakref
 
@@ -47,6 +49,34 @@ def available_direct(n: int = PARDISO_FROM) -> str:
         except ImportError:
             continue
     return "superlu"
+
+
+@functools.cache
+def _locate_mkl() -> None:
+    """Find MKL's runtime library once per process, as pypardiso would, and hand it its path
+    through its own setting ``PYPARDISO_MKL_RT``: without it, every PyPardisoSolver searches
+    the environment's whole library tree again (about 0.8 s a factorization, measured on a
+    12 × 6 Q9 plate whose factorization itself takes a millisecond)."""
+    if os.environ.get("PYPARDISO_MKL_RT"):
+        return
+    import ctypes
+    import glob
+    import site
+    import sys
+    from ctypes.util import find_library
+    found = find_library("mkl_rt") or find_library("mkl_rt.1")
+    if found is None:                   # the first loadable of the shortest paths, as pypardiso
+        paths = (glob.glob(f"{sys.prefix}/[Ll]ib*/**/*mkl_rt*", recursive=True)
+                 or glob.glob(f"{site.USER_BASE}/[Ll]ib*/**/*mkl_rt*", recursive=True))
+        for path in sorted(paths, key=len):
+            try:
+                ctypes.CDLL(path)
+            except OSError:
+                continue
+            found = path
+            break
+    if found is not None:
+        os.environ["PYPARDISO_MKL_RT"] = found
 
 
 class Factorized:
@@ -81,6 +111,7 @@ class Factorized:
         without iterative refinement unless pivots were perturbed (iparm[7] = 0) and with
         parallel substitution (iparm[24] = 2)."""
         import pypardiso
+        _locate_mkl()
         solver = pypardiso.PyPardisoSolver(mtype=-2)
         solver.size_limit_storage = 0                 # keep a hash, not a copy, of the matrix
         upper = sp.triu(a, format="csr")

@@ -3,10 +3,14 @@ the fast suite notices.
 
 ``python tests/mutation/mutate.py`` (``make mutate``) reads ``mutations.toml`` beside this file.
 Each mutation is a small textual change of one source file (``find`` must occur exactly
-once).  For each, a private copy of the project is mutated and the fast suite (unit tests
-and doctests, without the notebooks) runs on it with ``-x``: the first failing test is
-the one that caught it.  The files named in ``hint`` run first, so that a mutation is usually
-caught in seconds; if they pass, the whole fast suite runs.  Results go to ``RESULTS.md``.
+once; ``tests/test_mutations.py`` keeps the list applicable to the current code).  Each
+worker gets a private copy of the whole project (everything but ``.git``, the venv and
+outputs), and the fast suite (unit tests and doctests, without the notebooks) must first pass
+on an unmutated copy: a test that fails there would "catch" every mutation that reaches it.
+Then, for each mutation, a copy is mutated and the fast suite runs on it with ``-x``: the
+first failing test is the one that caught it.  The files named in ``hint`` run first, so that
+a mutation is usually caught in seconds; if they pass, the whole fast suite runs.  Results
+go to ``RESULTS.md``.
 """
 from __future__ import annotations
 
@@ -25,12 +29,15 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent.parent
-COPY = ("hydrolab", "tests", "scenes", "pyproject.toml")
+#: what a copy of the project leaves out (history, environments, outputs, caches)
+LEAVE_OUT = (".git", ".venv", "out", "__pycache__", "*.egg-info", ".ipynb_checkpoints",
+             ".pytest_cache", "RESULTS.md")
 #: the fast suite: everything ``make test`` runs except the notebooks, the browser tests, the
 #: benchmark smoke run and the exercises run by nbgrader (none a physics check of its own)
 FAST = ("hydrolab", "tests")
+#: (and the check that every mutation applies: on a mutated copy it fails by construction)
 SKIP = ("tests/test_browser.py", "tests/test_book.py", "tests/test_bench.py", "tests/test_exercises.py",
-        "tests/mutation")
+        "tests/test_mutations.py", "tests/mutation")
 
 
 @dataclass(frozen=True)
@@ -61,11 +68,16 @@ def load(path: Path = HERE / "mutations.toml") -> list[Mutation]:
     return out
 
 
-def _pytest(workdir: Path, targets, timeout: float) -> tuple[int, str]:
-    cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider",
+def _pytest(workdir: Path, targets, timeout: float, stop_first: bool = True,
+            workers: int = 1) -> tuple[int, str]:
+    spread = ["-n", str(workers), "--dist", "loadgroup"] if workers > 1 else []
+    cmd = [sys.executable, "-m", "pytest", *(["-x"] if stop_first else []), *spread, "-q",
+           "-p", "no:cacheprovider",
            "-o", "addopts=--doctest-modules", "-W", "ignore::DeprecationWarning",
            *(f"--ignore={s}" for s in SKIP), *targets]
-    env = {**os.environ, "MPLBACKEND": "Agg", "PYTHONDONTWRITEBYTECODE": "1"}
+    # one BLAS thread per run: the runs share the cores
+    env = {**os.environ, "MPLBACKEND": "Agg", "PYTHONDONTWRITEBYTECODE": "1",
+           "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
     try:
         done = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=timeout, env=env)
     except subprocess.TimeoutExpired:
@@ -100,15 +112,22 @@ def check(m: Mutation, workdir: Path, timeout: float) -> dict:
 
 
 def _workspace(base: Path, k: int) -> Path:
+    """A copy of the whole project (``LEAVE_OUT`` left out), symlinks copied as links."""
     work = base / f"copy{k}"
-    for name in COPY:
-        src = ROOT / name
-        if src.is_dir():
-            shutil.copytree(src, work / name, ignore=shutil.ignore_patterns("__pycache__", "mutation"))
-        else:
-            work.mkdir(parents=True, exist_ok=True)
-            shutil.copy2(src, work / name)
+    shutil.copytree(ROOT, work, symlinks=True, ignore=shutil.ignore_patterns(*LEAVE_OUT))
     return work
+
+
+def baseline(work: Path, timeout: float, workers: int) -> None:
+    """Run the fast suite on the unmutated copy ``work`` (on ``workers`` pytest-xdist
+    workers); SystemExit naming the failures unless it passes (a failure there would pass for
+    a caught mutation)."""
+    code, out = _pytest(work, list(FAST), timeout, stop_first=False, workers=workers)
+    if code != 0:
+        failed = re.findall(r"^(?:FAILED|ERROR) (\S+)", out, re.M) or [out[-2000:]]
+        raise SystemExit("the fast suite fails on an unmutated copy of the project, so a "
+                         "mutation could look caught when nothing caught it; fix these first:\n  "
+                         + "\n  ".join(failed))
 
 
 def report(mutations, results, seconds: float) -> str:
@@ -142,6 +161,8 @@ def main(argv=None) -> int:
     start = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="hydrolab-mutate-") as base:
         spaces = [_workspace(Path(base), k) for k in range(max(1, args.jobs))]
+        print("the fast suite on an unmutated copy first ...", flush=True)
+        baseline(spaces[0], args.timeout, len(spaces))
         free = list(spaces)
 
         def one(m):
