@@ -2,17 +2,21 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 from hydrolab.derive import codegen
 
+GENERATED = {"kernels": ("TARGET", "render"), "plane": ("TARGET_PLANE", "render_plane"),
+             "mms": ("TARGET_MMS", "render_mms"), "mms_line": ("TARGET_MMS_LINE", "render_mms_line"),
+             "content": ("TARGET_CONTENT", "render_content"), "mms_axi": ("TARGET_MMS_AXI", "render_mms_axi")}
 
-def test_generated_kernels_match_the_sympy_derivation():
-    """Drift test: regenerating in memory gives the committed files byte for byte."""
-    assert Path(codegen.TARGET).read_text() == codegen.render()
-    assert Path(codegen.TARGET_PLANE).read_text() == codegen.render_plane()
-    assert Path(codegen.TARGET_MMS).read_text() == codegen.render_mms()
-    assert Path(codegen.TARGET_MMS_LINE).read_text() == codegen.render_mms_line()
-    assert Path(codegen.TARGET_CONTENT).read_text() == codegen.render_content()
-    assert Path(codegen.TARGET_MMS_AXI).read_text() == codegen.render_mms_axi()
+
+@pytest.mark.parametrize("name", GENERATED)
+def test_generated_modules_match_the_sympy_derivation(name):
+    """Drift test: regenerating in memory gives the committed file byte for byte (one test per
+    generated module, so that the derivations run side by side on the test workers)."""
+    target, render = GENERATED[name]
+    assert Path(getattr(codegen, target)).read_text() == getattr(codegen, render)()
 
 
 def test_runtime_does_not_import_sympy_nor_the_sweep_stack():
