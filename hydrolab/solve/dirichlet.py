@@ -8,11 +8,14 @@ plate's equilibrium: the resultant of the loads on its nodes.
 """
 from __future__ import annotations
 
+import bisect
+
 import numpy as np
 import scipy.sparse as sp
 
 from ..fem.ties import kept_positions, tie_matrix
 from .linsolve import Factorized, available_direct
+from .pattern import Block, Symmetric, same_pattern
 
 
 class DirichletSolver:
@@ -35,7 +38,9 @@ class DirichletSolver:
         self.solver, self.n_u_free = solver, int(np.sum(kept < n_u))
         self._factors: dict = {}
         self._lift: dict = {}
-        self._sizes: list[float] = []
+        self._sizes: list[float] = []          # the step sizes seen, sorted
+        self._first: list[float] = []          # ... the same, in the order first seen
+        self._plans: list[_Reduction] = []
         self.n_factorizations = 0
 
     @property
@@ -47,10 +52,12 @@ class DirichletSolver:
     def canonical(self, dt: float) -> float:
         """The first step size seen within 1e-12 (relative) of ``dt``, or ``dt`` itself
         (``np.linspace`` grids differ in their last bits: they still share one factor)."""
-        for known in self._sizes:
-            if abs(dt - known) <= 1e-12 * known:
-                return known
-        self._sizes.append(dt)
+        at = bisect.bisect_left(self._sizes, dt)
+        near = [k for k in self._sizes[max(at - 1, 0):at + 1] if abs(dt - k) <= 1e-12 * k]
+        if near:
+            return min(near, key=self._first.index)
+        self._sizes.insert(at, dt)
+        self._first.append(dt)
         return dt
 
     def factored(self, key, build, rows: np.ndarray, solver: str | None = None):
@@ -58,18 +65,31 @@ class DirichletSolver:
         made and factored the first time ``key`` is seen."""
         if key not in self._factors:
             kind = solver or self.solver
+            a = sp.csr_matrix(build())
+            reduction = self._reduction(a)
+            a, a_fd = reduction(a, rows)
+            plan = reduction.symmetric
             if (available_direct(self.n_kept) if kind == "auto" else kind) == "dense":
-                a = rows[:, None] * build().toarray()     # small: slice and factor densely
-                a_fd = self.reduce(a[np.ix_(self.free, self.fixed)])
-                a = self.reduce(a[np.ix_(self.free, self.free)], both=True)
-            else:
-                a = (sp.diags(rows) @ build()).tocsc()
-                a_fd = self.reduce(a[:, self.fixed].tocsr()[self.free])
-                a = self.reduce(a[:, self.free].tocsr()[self.free], both=True)
-            self._factors[key] = (Factorized(a, kind, self.n_u_free, overwrite=True), a_fd)
+                a, plan = a.toarray(), None                 # small: factored densely
+            self._factors[key] = (Factorized(a, kind, self.n_u_free, overwrite=True, plan=plan),
+                                  a_fd)
             del a                                   # only the factors are kept
             self.n_factorizations += 1
         return self._factors[key]
+
+    def _reduction(self, a: sp.csr_matrix) -> "_Reduction":
+        """The :class:`_Reduction` of ``a``'s pattern, made the first time it is seen."""
+        for plan in self._plans:
+            if same_pattern(a, plan.indptr, plan.indices):
+                return plan
+        n_total = a.shape[0]
+        kept_of = np.full(n_total, -1)
+        kept_of[self.free] = (np.arange(self.free.size) if self.tie is None      # one entry
+                              else self.tie.tocsr().indices)                       # per row of T
+        fixed_pos = np.full(n_total, -1)
+        fixed_pos[self.fixed] = np.arange(self.fixed.size)
+        self._plans.append(_Reduction(a, kept_of, fixed_pos, self.n_kept))
+        return self._plans[-1]
 
     def release(self, key) -> None:
         """Drop the factor kept under ``key`` (if any): a factor that will not be used again
@@ -111,3 +131,22 @@ class DirichletSolver:
     def expand(self, z: np.ndarray) -> np.ndarray:
         """The free dofs T z (n_free,) of the condensed unknowns z (n_kept,)."""
         return z if self.tie is None else self.tie @ z
+
+
+class _Reduction:
+    """The free-by-free block Tᵀ (R A)_ff T and the free-by-fixed block Tᵀ (R A)_fd of CSR
+    matrices A of one pattern, R = diag(rows), as gathers of A's data (see
+    :mod:`hydrolab.solve.pattern`); ``symmetric`` serves the factorizations of the first."""
+
+    def __init__(self, a: sp.csr_matrix, kept_of: np.ndarray, fixed_pos: np.ndarray,
+                 n_kept: int):
+        self.indptr, self.indices = a.indptr.copy(), a.indices.copy()
+        self.row = np.repeat(np.arange(a.shape[0]), np.diff(a.indptr))
+        row_kept = kept_of[self.row]
+        self.ff = Block(row_kept, kept_of[a.indices], (n_kept, n_kept))
+        self.fd = Block(row_kept, fixed_pos[a.indices], (n_kept, int((fixed_pos >= 0).sum())))
+        self.symmetric = Symmetric(self.ff(np.ones(a.nnz)))
+
+    def __call__(self, a: sp.csr_matrix, rows: np.ndarray):
+        data = rows[self.row] * a.data
+        return self.ff(data), self.fd(data)

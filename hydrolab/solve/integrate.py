@@ -9,7 +9,6 @@ from dataclasses import dataclass
 from typing import Iterator
 
 import numpy as np
-import scipy.sparse as sp
 
 from ..problem.ladder import excess_for
 from ..problem.system import assemble_system
@@ -101,7 +100,7 @@ def undrained_jump(ops: Operators, y0: np.ndarray, t0: float) -> np.ndarray:
     the step of any scheme as Δt → 0: [K_s, χRTβM; c0βMᵀ, X] y⁺ = [F_s(0+); m(y0)]."""
     t_plus = np.nextafter(t0, np.inf)
     f_s, _ = ops.loads(t_plus)
-    build = lambda: sp.vstack([ops.equilibrium, ops.capacity])
+    build = lambda: ops.step_matrix(1.0, 1.0, 0.0)
     y = ops.solve(("undrained",), build, f_s, ops.content((1.0, y0)), t_plus, guess=y0)
     ops.linear.release(("undrained",))                # used once
     return y

@@ -84,11 +84,14 @@ class Factorized:
 
     ``A`` (sparse, or a dense array for "dense") is scaled as S A S with S = diag(|A_ii|^-1/2);
     ``nnz_factors`` counts the stored factor entries (for the bandwidth bound of a solve).
-    ``overwrite``: scale a sparse ``A`` in place (the caller gives it up).
+    ``overwrite``: scale a sparse ``A`` in place (the caller gives it up).  ``plan``: a
+    :class:`~hydrolab.solve.pattern.Symmetric` of A's CSR pattern, shared by the matrices of
+    one run: the symmetry check and the upper triangle become gathers, and qdldl's factor is
+    measured once per pattern.
     """
 
     def __init__(self, a: sp.spmatrix, kind: str = "auto", n_u: int | None = None,
-                 overwrite: bool = False):
+                 overwrite: bool = False, plan=None):
         if kind not in KINDS:
             raise ValueError(f"solver = {kind!r} is out of range: allowed one of {KINDS}")
         self.kind = available_direct(a.shape[0]) if kind == "auto" else kind
@@ -96,15 +99,16 @@ class Factorized:
         self.scale = 1.0 / np.sqrt(np.where(d > 0, d, 1.0))
         a_s = (self.scale[:, None] * _as_dense(a) * self.scale if self.kind == "dense"
                else _scaled(a, self.scale, overwrite))
+        plan = plan if plan is not None and sp.isspmatrix_csr(a_s) and plan.matches(a_s) else None
         if self.kind in SYMMETRIC:
-            self.kind = _checked_symmetric(a_s, kind, self.kind)
-        self._solve, self.nnz_factors = getattr(self, f"_{self.kind}")(a_s, n_u)
+            self.kind = _checked_symmetric(a_s, kind, self.kind, plan)
+        self._solve, self.nnz_factors = getattr(self, f"_{self.kind}")(a_s, n_u, plan)
 
     def solve(self, b: np.ndarray) -> np.ndarray:
         return self.scale * self._solve(self.scale * b)
 
     @staticmethod
-    def _pardiso(a, _):
+    def _pardiso(a, _, _plan):
         """Symmetric indefinite LDLᵀ (mtype −2) of the upper triangle; solves go straight to
         PARDISO's phase 33 (pypardiso's solve() would compare the matrix with its copy, and
         its call would convert the index arrays at every solve: see :func:`_substitution`),
@@ -124,7 +128,7 @@ class Factorized:
         return solve, int(solver.iparm[17])
 
     @staticmethod
-    def _dense(a, _):
+    def _dense(a, _, _plan):
         from scipy.linalg import lapack
         if np.abs(a - a.T).max() <= SYMMETRY_TOL * np.abs(a).max():
             ldl, piv, info = lapack.dsytrf(a, lower=1)             # Bunch–Kaufman LDLᵀ
@@ -138,24 +142,29 @@ class Factorized:
         return solve, a.size
 
     @staticmethod
-    def _qdldl(a, _):
+    def _qdldl(a, _, plan):
         import qdldl
-        f = qdldl.Solver(sp.triu(a, format="csc"), upper=True)
-        return f.solve, f.factors()[0].nnz + a.shape[0]
+        if plan is None:
+            f = qdldl.Solver(sp.triu(a, format="csc"), upper=True)
+            return f.solve, f.factors()[0].nnz + a.shape[0]
+        f = qdldl.Solver(plan.upper_csc(a), upper=True)
+        if "qdldl_nnz" not in plan.memo:                 # one pattern, one ordering, one size
+            plan.memo["qdldl_nnz"] = f.factors()[0].nnz + a.shape[0]
+        return f.solve, plan.memo["qdldl_nnz"]
 
     @staticmethod
-    def _superlu(a, _):
+    def _superlu(a, _, _plan):
         lu = spla.splu(a.tocsc(), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
                        options={"SymmetricMode": True})
         return lu.solve, lu.L.nnz + lu.U.nnz
 
     @staticmethod
-    def _lu(a, _):
+    def _lu(a, _, _plan):
         lu = spla.splu(a.tocsc())
         return lu.solve, lu.L.nnz + lu.U.nnz
 
     @staticmethod
-    def _krylov(a, n_u):
+    def _krylov(a, n_u, _plan):
         return _block_amg_minres(a, n_u), 0
 
 
@@ -196,10 +205,11 @@ def asymmetry(a: sp.spmatrix) -> float:
     return float(abs(a - a.T).max() / big) if big > 0 else 0.0
 
 
-def _checked_symmetric(a_s, requested: str, kind: str) -> str:
+def _checked_symmetric(a_s, requested: str, kind: str, plan=None) -> str:
     """``kind`` if the scaled matrix is symmetric to :data:`SYMMETRY_TOL`; else "lu" (with a
     warning) when the choice was "auto", and a refusal when a symmetric solver was asked for."""
-    gap = asymmetry(a_s)
+    gap = plan.asymmetry(a_s) if plan is not None else None
+    gap = asymmetry(a_s) if gap is None else gap
     if gap <= SYMMETRY_TOL:
         return kind
     if requested == "auto":

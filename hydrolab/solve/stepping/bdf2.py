@@ -3,7 +3,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import scipy.sparse as sp
 
 from .theta import BACKWARD_EULER
 
@@ -38,5 +37,5 @@ class BDF2:
         ops.linear.release(("theta", 1.0, dt_prev))   # the start-up factor, not needed again
         fs1, fc1 = ops.loads(t1)
         rhs_c = ops.content((a1, y0), (-a2, y_prev)) + dt * fc1
-        build = lambda: sp.vstack([ops.equilibrium, a0 * ops.capacity + dt * ops.diffusion])
+        build = lambda: ops.step_matrix(1.0, a0, dt)
         return ops.solve(("bdf2", dt, w), build, fs1, rhs_c, t1, a=a0, w_diffusion=dt, guess=y0)

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import scipy.sparse as sp
 
 
 @dataclass(frozen=True)
@@ -29,7 +28,7 @@ class Literal38:
         right = ops.capacity_printed if self.printed else ops.capacity
         rhs_u = -(1 - th) * (ops.equilibrium @ y0) + fs1
         rhs_c = right @ y0 - (1 - th) * dt * (diffusion @ y0) + dt * fc1
-        build = lambda: sp.vstack([th * ops.equilibrium, ops.capacity + th * dt * diffusion])
+        build = lambda: ops.step_matrix(th, 1.0, -th * dt if self.printed else th * dt)
         return ops.solve((self.name, th, dt), build, rhs_u, rhs_c, t0 + dt, theta_u=th,
                          solver="lu")
 

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import scipy.sparse as sp
 
 
 @dataclass(frozen=True)
@@ -29,7 +28,7 @@ class Theta:
         _, fc0 = ops.loads(t0)
         rhs_c = (ops.content((1.0, y0)) - (1 - th) * dt * ops.diffusion_of(y0)
                  + dt * (th * fc1 + (1 - th) * fc0))
-        build = lambda: sp.vstack([ops.equilibrium, ops.capacity + th * dt * ops.diffusion])
+        build = lambda: ops.step_matrix(1.0, 1.0, th * dt)
         return ops.solve(("theta", th, dt), build, fs1, rhs_c, t0 + dt, w_diffusion=th * dt,
                          guess=y0)
 
