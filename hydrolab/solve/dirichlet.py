@@ -18,6 +18,9 @@ from .linsolve import Factorized, available_direct
 from .pattern import Block, Symmetric, same_pattern
 
 
+PLANS = 4      # sparsity patterns whose gathers a solver keeps
+
+
 class DirichletSolver:
     """Solves A y = b with y[fixed] = g by elimination; factors each distinct A once.
 
@@ -77,10 +80,19 @@ class DirichletSolver:
             self.n_factorizations += 1
         return self._factors[key]
 
+    def reduced(self, a, rows: np.ndarray | None = None):
+        """The free-by-free block Tᵀ (R A)_ff T (CSR, n_kept × n_kept) and the free-by-fixed
+        block Tᵀ (R A)_fd of a matrix A (n_total, n_total), R = diag(``rows``) (identity if
+        None), by the gathers of A's pattern (a Newton tangent's, say)."""
+        a = sp.csr_matrix(a)
+        return self._reduction(a)(a, np.ones(a.shape[0]) if rows is None else rows)
+
     def _reduction(self, a: sp.csr_matrix) -> "_Reduction":
-        """The :class:`_Reduction` of ``a``'s pattern, made the first time it is seen."""
-        for plan in self._plans:
+        """The :class:`_Reduction` of ``a``'s pattern, made the first time it is seen (the
+        last ``PLANS`` patterns are kept: a tangent's pattern may change within a run)."""
+        for k, plan in enumerate(self._plans):
             if same_pattern(a, plan.indptr, plan.indices):
+                self._plans.insert(0, self._plans.pop(k))
                 return plan
         n_total = a.shape[0]
         kept_of = np.full(n_total, -1)
@@ -88,8 +100,8 @@ class DirichletSolver:
                               else self.tie.tocsr().indices)                       # per row of T
         fixed_pos = np.full(n_total, -1)
         fixed_pos[self.fixed] = np.arange(self.fixed.size)
-        self._plans.append(_Reduction(a, kept_of, fixed_pos, self.n_kept))
-        return self._plans[-1]
+        self._plans = [_Reduction(a, kept_of, fixed_pos, self.n_kept)] + self._plans[:PLANS - 1]
+        return self._plans[0]
 
     def release(self, key) -> None:
         """Drop the factor kept under ``key`` (if any): a factor that will not be used again

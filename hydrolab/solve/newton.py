@@ -129,7 +129,7 @@ class NonlinearOperators(Operators):
                                   "try smaller steps or a smaller load")
             if opt.method == "full" or (opt.method == "chord" and chord is None):
                 jac = a_mat + sp.diags(rows) @ self._tangent(y, weights)
-                chord = Factorized(lin.reduce(jac.tocsc()[:, free].tocsr()[free], both=True), "lu")
+                chord = Factorized(lin.reduced(jac)[0], "lu", overwrite=True)
                 n_fact += 1
             if opt.method in ("full", "chord"):
                 delta = -lin.expand(chord.solve(r))
