@@ -44,6 +44,7 @@ class DirichletSolver:
         self._sizes: list[float] = []          # the step sizes seen, sorted
         self._first: list[float] = []          # ... the same, in the order first seen
         self._plans: list[_Reduction] = []
+        self._size_of: dict = {}               # key -> the step size its factor serves
         self.n_factorizations = 0
 
     @property
@@ -63,9 +64,13 @@ class DirichletSolver:
         self._first.append(dt)
         return dt
 
-    def factored(self, key, build, rows: np.ndarray, solver: str | None = None):
+    def factored(self, key, build, rows: np.ndarray, solver: str | None = None,
+                 size: float | None = None):
         """The factored free block of (rows·A) and its free-by-fixed block, A = ``build()``
-        made and factored the first time ``key`` is seen."""
+        made and factored the first time ``key`` is seen (``size``: the step size it serves,
+        for :meth:`release_size`)."""
+        if size is not None:
+            self._size_of[key] = size
         if key not in self._factors:
             kind = solver or self.solver
             a = sp.csr_matrix(build())
@@ -105,16 +110,28 @@ class DirichletSolver:
 
     def release(self, key) -> None:
         """Drop the factor kept under ``key`` (if any): a factor that will not be used again
-        (BDF2's backward-Euler start, the undrained start) need not stay in memory."""
-        self._factors.pop(key, None)
+        (BDF2's backward-Euler start, the undrained start, a step size that does not recur)
+        need not stay in memory; its solver's symbolic analysis serves the next factor of
+        the same pattern (:meth:`Factorized.recycle`)."""
+        lu, _ = self._factors.pop(key, (None, None))
+        if lu is not None:
+            lu.recycle()
         self._lift.pop(key, None)
+        self._size_of.pop(key, None)
+
+    def release_size(self, dt: float) -> list:
+        """Drop every factor that serves the step size ``dt``; returns their keys."""
+        keys = [k for k, size in self._size_of.items() if size == dt]
+        for key in keys:
+            self.release(key)
+        return keys
 
     def solve(self, key, build, rhs: np.ndarray, g: np.ndarray, rows=None,
-              solver: str | None = None) -> np.ndarray:
+              solver: str | None = None, size: float | None = None) -> np.ndarray:
         """y with y[fixed] = g and the free rows of (rows·A) y = rows·b; ``build()`` makes A
         the first time ``key`` is seen; ``solver`` overrides the default kind for it."""
         rows = np.ones(rhs.size) if rows is None else rows
-        lu, a_fd = self.factored(key, build, rows, solver)
+        lu, a_fd = self.factored(key, build, rows, solver, size)
         y = np.empty(rhs.size)
         y[self.fixed] = g
         y[self.free] = self.expand(lu.solve(self.reduce((rows * rhs)[self.free])

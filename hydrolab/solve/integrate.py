@@ -1,10 +1,13 @@
 """Time integration of Eqs. (31)-(32) as a generator of ``(t, State)``: the step matrix is
 factored once per distinct step size (and BDF2 step ratio) and reused; a step size within
-1e-12 (relative) of one already seen counts as that one.  The same code serves every
+1e-12 (relative) of one already seen counts as that one.  A factor is kept only while its
+step size is still to come: after its last use it is released, and its solver's symbolic
+analysis serves the next step size.  The same code serves every
 dimension and constitutive case; the schemes are in :mod:`hydrolab.solve.stepping`.
 """
 from __future__ import annotations
 
+from collections import Counter
 from dataclasses import dataclass
 from typing import Iterator
 
@@ -161,10 +164,15 @@ def integrate(problem, times, scheme="backward-euler", theta: float | None = Non
         state = State(y[:system.n_u].reshape(system.u_shape).copy(), y[system.n_u:].copy())
     yield t[0], state
     past = [(t[0], state.y)]
+    sizes = [ops.canonical(dt) for dt in np.diff(t)]       # the step sizes, as the schemes see them
+    left = Counter(sizes)
     for k in range(1, t.size):
         ops.step_index = k
         with np.errstate(over="ignore", invalid="ignore"):      # check_finite reports it
             y = method.step(ops, past, t[k], k)
         check_finite(y, system.n_u, k, t[k])
+        left[sizes[k - 1]] -= 1
+        if not left[sizes[k - 1]]:                # this size does not come again: its factor
+            ops.release_size(sizes[k - 1])        # goes (a geometric grid keeps one at a time)
         past = (past + [(t[k], y)])[-max(method.history, 1):]
         yield t[k], State(y[:system.n_u].reshape(system.u_shape).copy(), y[system.n_u:].copy())

@@ -107,6 +107,15 @@ class Factorized:
     def solve(self, b: np.ndarray) -> np.ndarray:
         return self.scale * self._solve(self.scale * b)
 
+    def recycle(self) -> None:
+        """Give this factor up: a qdldl solver goes to its plan's pool, where the next matrix
+        of the pattern is factored numerically only (its ordering and elimination tree
+        kept); solving with this object afterwards is an error."""
+        pool = getattr(self._solve, "pool", None)
+        if pool is not None:
+            pool.append(self._solve.__self__)
+        self._solve = _released
+
     @staticmethod
     def _pardiso(a, _, _plan):
         """Symmetric indefinite LDLᵀ (mtype −2) of the upper triangle; solves go straight to
@@ -147,10 +156,17 @@ class Factorized:
         if plan is None:
             f = qdldl.Solver(sp.triu(a, format="csc"), upper=True)
             return f.solve, f.factors()[0].nnz + a.shape[0]
-        f = qdldl.Solver(plan.upper_csc(a), upper=True)
+        pool = plan.memo.setdefault("qdldl_pool", [])
+        upper = plan.upper_csc(a)
+        if pool:                                         # numeric factorization only
+            f = pool.pop()
+            f.update(upper, upper=True)
+        else:
+            f = qdldl.Solver(upper, upper=True)
         if "qdldl_nnz" not in plan.memo:                 # one pattern, one ordering, one size
             plan.memo["qdldl_nnz"] = f.factors()[0].nnz + a.shape[0]
-        return f.solve, plan.memo["qdldl_nnz"]
+        solve = _Bound(f, pool)
+        return solve, plan.memo["qdldl_nnz"]
 
     @staticmethod
     def _superlu(a, _, _plan):
@@ -166,6 +182,20 @@ class Factorized:
     @staticmethod
     def _krylov(a, n_u, _plan):
         return _block_amg_minres(a, n_u), 0
+
+
+class _Bound:
+    """A qdldl solver's solve, and the pool its solver returns to when recycled."""
+
+    def __init__(self, solver, pool: list):
+        self.__self__, self.pool = solver, pool
+
+    def __call__(self, b):
+        return self.__self__.solve(b)
+
+
+def _released(b):
+    raise RuntimeError("this factor was released (its solver now serves another matrix)")
 
 
 def _substitution(solver, upper: sp.csr_matrix):

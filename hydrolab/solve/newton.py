@@ -83,8 +83,15 @@ class NonlinearOperators(Operators):
     def diffusion_of(self, y: np.ndarray) -> np.ndarray:
         return self.diffusion @ y + (self.excess.diffusion(y) if self.excess.has_diffusion else 0.0)
 
+    def release_size(self, dt: float) -> list:
+        keys = super().release_size(dt)
+        for key in keys:
+            self._matrices.pop(key, None)
+        return keys
+
     def solve(self, key, build, rhs_u, rhs_c, t1: float, theta_u: float = 1.0, a: float = 1.0,
-              solver: str | None = None, w_diffusion: float = 0.0, guess=None) -> np.ndarray:
+              solver: str | None = None, w_diffusion: float = 0.0, guess=None,
+              size: float | None = None) -> np.ndarray:
         rows = self.rows(theta_u, a)
         weights = (theta_u, a, w_diffusion)
         rhs = rows * np.concatenate([rhs_u, rhs_c])
@@ -97,7 +104,8 @@ class NonlinearOperators(Operators):
         ones = np.ones(rhs.size)
         # predictor: one modified step from the last state, on the linear factorisation
         start = np.zeros(rhs.size) if guess is None else guess
-        y = lin.solve(key, scaled, rhs - rows * self._nonlinear(start, weights), g, ones, solver)
+        y = lin.solve(key, scaled, rhs - rows * self._nonlinear(start, weights), g, ones, solver,
+                      size=size)
         residual = lambda v: lin.reduce((a_mat @ v + rows * self._nonlinear(v, weights) - rhs)[lin.free])
         y, record = self._iterate(y, residual, key, scaled, ones, rows, weights, a_mat, t1)
         if self.log is not None:

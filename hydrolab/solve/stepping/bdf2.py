@@ -38,4 +38,5 @@ class BDF2:
         fs1, fc1 = ops.loads(t1)
         rhs_c = ops.content((a1, y0), (-a2, y_prev)) + dt * fc1
         build = lambda: ops.step_matrix(1.0, a0, dt)
-        return ops.solve(("bdf2", dt, w), build, fs1, rhs_c, t1, a=a0, w_diffusion=dt, guess=y0)
+        return ops.solve(("bdf2", dt, w), build, fs1, rhs_c, t1, a=a0, w_diffusion=dt, guess=y0,
+                         size=dt)

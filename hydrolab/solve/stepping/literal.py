@@ -30,5 +30,5 @@ class Literal38:
         rhs_c = right @ y0 - (1 - th) * dt * (diffusion @ y0) + dt * fc1
         build = lambda: ops.step_matrix(th, 1.0, -th * dt if self.printed else th * dt)
         return ops.solve((self.name, th, dt), build, rhs_u, rhs_c, t0 + dt, theta_u=th,
-                         solver="lu")
+                         solver="lu", size=dt)
 

@@ -101,10 +101,17 @@ class Operators:
         return {}
 
     def solve(self, key, build, rhs_u, rhs_c, t1: float, theta_u: float = 1.0, a: float = 1.0,
-              solver: str | None = None, w_diffusion: float = 0.0, guess=None) -> np.ndarray:
+              solver: str | None = None, w_diffusion: float = 0.0, guess=None,
+              size: float | None = None) -> np.ndarray:
         """y at t1 from the step matrix ``build()`` (factored once per ``key``) and the
         right-hand sides of the two row blocks, with the prescribed values at t1
         (``w_diffusion``, the weight of the new level's diffusion row, and ``guess``, the state
-        Newton starts from, serve the nonlinear rungs)."""
+        Newton starts from, serve the nonlinear rungs; ``size``, the step size (s) the factor
+        serves, lets :meth:`release_size` drop it when that size will not come again)."""
         return self.linear.solve(key, build, np.concatenate([rhs_u, rhs_c]),
-                                 self.system.fixed_values(t1), self.rows(theta_u, a), solver)
+                                 self.system.fixed_values(t1), self.rows(theta_u, a), solver,
+                                 size=size)
+
+    def release_size(self, dt: float) -> list:
+        """Drop every factor kept for the step size ``dt`` (the keys dropped)."""
+        return self.linear.release_size(dt)

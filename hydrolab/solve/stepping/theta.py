@@ -29,7 +29,7 @@ class Theta:
         rhs_c = (ops.content((1.0, y0)) - (1 - th) * dt * ops.diffusion_of(y0)
                  + dt * (th * fc1 + (1 - th) * fc0))
         build = lambda: ops.step_matrix(1.0, 1.0, th * dt)
-        return ops.solve(("theta", th, dt), build, fs1, rhs_c, t0 + dt, w_diffusion=th * dt,
+        return ops.solve(("theta", th, dt), build, fs1, rhs_c, t0 + dt, w_diffusion=th * dt, size=dt,
                          guess=y0)
 
 
