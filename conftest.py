@@ -9,11 +9,16 @@
   (``pytestmark = pytest.mark.xdist_group(...)``), so the set-up is made once, not once per
   worker; every other test is scheduled on its own.
 * Each worker's NumPy runs one thread: two workers on two cores, not four threads.
+* A whole run (``make test``) prints its 20 slowest tests as the README's table and fails if
+  its wall time is not within 2× of the total the README states (``tests/durations.py``).
 """
 from __future__ import annotations
 
 import copy
+import importlib.util
 import os
+import time
+from collections import defaultdict
 from pathlib import Path
 
 import pytest
@@ -34,8 +39,68 @@ def _is_cell(item) -> bool:
     return type(item).__name__ == "IPyNbCell"
 
 
+def _durations_module():
+    spec = importlib.util.spec_from_file_location("_durations", ROOT / "tests" / "durations.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+_CLOCK = {"start": 0.0, "deselected": 0, "tests": defaultdict(float)}   # the controller's
+
+
 def pytest_configure(config):
     config.stash[_RUN] = {}
+
+
+def pytest_sessionstart(session):
+    _CLOCK["start"] = time.perf_counter()
+
+
+def pytest_deselected(items):
+    _CLOCK["deselected"] += len(items)
+
+
+def pytest_runtest_logreport(report):
+    if not os.environ.get("PYTEST_XDIST_WORKER"):     # the controller sums what workers report
+        _CLOCK["tests"][report.nodeid] += report.duration
+
+
+def _whole_run(config) -> bool:
+    """Whether this session is ``make test``: the default test paths, nothing selected or
+    deselected, across xdist workers, in the controller."""
+    opt = config.option
+    return (config.args_source is pytest.Config.ArgsSource.TESTPATHS
+            and not os.environ.get("PYTEST_XDIST_WORKER")
+            and bool(getattr(opt, "numprocesses", None)) and not opt.keyword
+            and not opt.markexpr and not opt.collectonly and not opt.maxfail
+            and _CLOCK["deselected"] == 0)
+
+
+def pytest_sessionfinish(session, exitstatus):
+    if exitstatus != 0 or not _whole_run(session.config):
+        return
+    measured = time.perf_counter() - _CLOCK["start"]
+    durations = _durations_module()
+    stated = durations.documented()["total"]
+    _CLOCK["verdict"] = (measured, stated, durations.within_twice(stated, measured))
+    if not _CLOCK["verdict"][2]:
+        session.exitstatus = pytest.ExitCode.TESTS_FAILED
+
+
+def pytest_terminal_summary(terminalreporter, exitstatus, config):
+    if "verdict" not in _CLOCK:
+        return
+    measured, stated, ok = _CLOCK["verdict"]
+    durations = _durations_module()
+    write = terminalreporter.write_line
+    terminalreporter.section("the slowest tests, as README.md's table")
+    write(durations.table(_CLOCK["tests"], measured, len(_CLOCK["tests"])))
+    if not ok:
+        terminalreporter.section("README.md is out of date", red=True)
+        write(f"this whole run took {measured:.0f} s of pytest; README.md states "
+              f"{stated:.0f} s: more than 2x apart (allowed {stated / 2:.0f} to {2 * stated:.0f} s). "
+              "Put the table above into README.md's testing section.", red=True)
 
 
 def pytest_collection_modifyitems(config, items):
