@@ -35,3 +35,17 @@ def test_a_copy_holds_what_the_tests_read(tmp_path):
                  "hydrolab", "tests"):
         assert (work / name).exists(), name
     assert not (work / ".git").exists() and not (work / ".venv").exists()
+
+
+def test_the_readme_and_the_results_count_the_mutations_there_are():
+    import re
+    n = len(mutate.load())
+    readme = (mutate.ROOT / "README.md").read_text()
+    results = (HERE / "mutation" / "RESULTS.md").read_text()
+    assert re.search(rf"one of {n} curated\s+mutations", readme)
+    assert re.search(rf"{n} of {n} caught in the last run", readme)
+    assert results.count(f"{n} of {n} mutations caught") == 1
+    assert len(re.findall(r"^\| [a-z0-9-]+ \| .* \| \d+ \|$", results, re.M)) == n
+    seconds = float(re.search(r"; (\d+) s wall time", results)[1])
+    minutes = float(re.search(r"\((\d+(?:\.\d+)?) minutes on\s+2 cores, \d+ of \d+ caught", readme)[1])
+    assert abs(minutes * 60 - seconds) <= 3            # the README quotes the last run
