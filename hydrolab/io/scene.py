@@ -254,6 +254,10 @@ def _build_problem(data, where):
     dirichlet, tractions, fluxes = conditions(data, where, mesh.dim)
     initial = _initial(data, where, mesh)
     plane = None
+    if mesh.dim == 1 and "plane" in data.get("material", {}):
+        fail(f"{where}: material", f"plane = {data['material']['plane']!r} is out of range "
+             "for a 1D geometry (a layer in uniaxial strain): allowed no plane; use a 2D "
+             "geometry for plane strain, plane stress or axisymmetry")
     if mesh.dim == 2:
         plane = choice(data["material"], "plane", f"{where}: material",
                        {"strain", "stress", "axisymmetric"}, "strain")

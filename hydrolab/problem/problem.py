@@ -90,6 +90,11 @@ class Problem:
 
     def __post_init__(self):
         check_model(self.model, self.mesh.dim)
+        if self.mesh.dim == 1 and self.plane is not None:
+            raise ValueError(f"plane = {self.plane!r} is out of range for a 1D mesh (a line "
+                             "mesh is a laterally confined layer: uniaxial strain): allowed "
+                             "None; use a 2D mesh for plane strain, plane stress or a body of "
+                             "revolution")
         object.__setattr__(self, "plane", None if self.mesh.dim == 1 else (self.plane or "strain"))
         object.__setattr__(self, "plates", tuple(self.plates))
         object.__setattr__(self, "pressures", tuple(self.pressures))
