@@ -247,3 +247,15 @@ def test_the_indicator_reads_the_map_and_names_the_rung_above_five_percent(figur
     label = [t for t in fig.texts if t.get_gid() == ia.GID + "indicator"]
     assert len(label) == 1 and "use model = 'finite-strain'" in label[0].get_text()
     assert high["linear_error"] > 0.05
+
+
+@pytest.mark.parametrize("run", ["layer_run", "plate_run"])
+def test_a_cached_result_cannot_be_changed_by_its_caller(run):
+    s = ia.settings(n=8, c_b=7.0)
+    out = getattr(ia, run)(s)
+    before = out["c"].copy()
+    with pytest.raises(ValueError, match="read-only"):
+        out["c"][...] = 0.0                                # in place: refused
+    with pytest.raises(TypeError):
+        out["c"] = np.zeros_like(before)                   # the entry: refused
+    assert np.array_equal(getattr(ia, run)(s)["c"], before)

@@ -11,6 +11,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, replace
 from functools import lru_cache
+from types import MappingProxyType
 
 import numpy as np
 
@@ -68,9 +69,9 @@ def layer_run(s: Settings) -> dict:
     for _, st in states:
         tracker.see(st.y)
     measures = tracker.after()
-    return {"x": p.mesh.nodes[:, 0], "times": t, "c": np.array([st.c for _, st in states]),
-            "u": np.array([st.u for _, st in states]), "linearisation": measures,
-            "advice": advice(p, measures), "serves": serving(p, measures)}
+    return _frozen({"x": p.mesh.nodes[:, 0], "times": t, "c": np.array([st.c for _, st in states]),
+                    "u": np.array([st.u for _, st in states]), "linearisation": measures,
+                    "advice": advice(p, measures), "serves": serving(p, measures)})
 
 
 @lru_cache(maxsize=16)
@@ -84,7 +85,19 @@ def plate_run(s: Settings) -> dict:
            *(Dirichlet("c", side, s.c_b) for side in ("left", "right", "top")))
     p = Problem(mesh, get("q4"), m, dirichlet=bcs)
     *_, (t, st) = integrate(p, plate_times(s), "backward-euler", capacity="lumped")
-    return {"nodes": mesh.nodes, "cells": mesh.cells, "t": t, "u": st.u, "c": st.c}
+    return _frozen({"nodes": mesh.nodes, "cells": mesh.cells, "t": t, "u": st.u, "c": st.c})
+
+
+def _frozen(result: dict) -> MappingProxyType:
+    """A cached result as callers may read but not change it: a read-only view of the dict,
+    its arrays read-only copies (a caller's ``out["c"] *= 2`` would otherwise change what the
+    next slider move reads from the cache)."""
+    def read_only(v):
+        if isinstance(v, np.ndarray):
+            v = v.copy()
+            v.flags.writeable = False
+        return v
+    return MappingProxyType({k: read_only(v) for k, v in result.items()})
 
 
 def plate_times(s: Settings) -> np.ndarray:
