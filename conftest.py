@@ -51,6 +51,14 @@ _CLOCK = {"start": 0.0, "deselected": 0, "tests": defaultdict(float)}   # the co
 
 def pytest_configure(config):
     config.stash[_RUN] = {}
+    # a plain -n (xdist's "load") would scatter a notebook's cells over the workers: run
+    # them as --dist loadgroup (the workers rebuild their options from the command line, so
+    # they learn it from the environment they are started with)
+    if getattr(config.option, "dist", "no") == "load":
+        config.option.dist = "loadgroup"
+        os.environ["HYDROLAB_XDIST_LOADGROUP"] = "1"
+    if os.environ.get("PYTEST_XDIST_WORKER") and os.environ.get("HYDROLAB_XDIST_LOADGROUP"):
+        config.option.loadgroup = True
 
 
 def pytest_sessionstart(session):
