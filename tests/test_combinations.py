@@ -2,6 +2,7 @@
 with a message naming both parts."""
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from hydrolab import Material
@@ -26,3 +27,18 @@ def test_a_plane_in_a_1d_scene_is_refused_not_dropped(tmp_path):
     path.write_text(text)
     with pytest.raises(ValueError, match=r"material: plane = 'axisymmetric' is out of range for a 1D geometry"):
         Scene.from_toml(path)
+
+
+def test_a_line_search_that_never_passes_keeps_its_best_trial_not_its_last():
+    from types import SimpleNamespace
+
+    from hydrolab.solve.newton import NonlinearOperators
+    norms = {1.0: 3.0, 0.5: 1.5, 0.25: 1.2, 0.125: 1.1, 1 / 16: 1.3, 1 / 32: 1.6, 1 / 64: 1.9}
+    fake = SimpleNamespace(linear=SimpleNamespace(free=np.array([0])))
+    residual = lambda trial: np.array([norms[trial[0]]])      # ‖R‖ as a function of α
+    y, r = NonlinearOperators._search(fake, np.zeros(1), np.ones(1), np.array([1.0]),
+                                      residual, line_search=True)
+    assert y[0] == 0.125 and r[0] == 1.1               # none fell below ‖R0‖ = 1: the best
+    y, _ = NonlinearOperators._search(fake, np.zeros(1), np.ones(1), np.array([4.0]),
+                                      residual, line_search=True)
+    assert y[0] == 1.0                                  # the full step passes at once

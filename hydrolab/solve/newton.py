@@ -179,17 +179,22 @@ class NonlinearOperators(Operators):
 
     def _search(self, y, delta, r, residual, line_search: bool):
         """y + α δ (δ on the free dofs) with α halved (at most 6 times) while ‖R‖ does not
-        fall; returns the new y and its residual."""
+        fall enough (Armijo, 1e-4); returns the new y and its residual: the first trial that
+        passes, or else the trial of smallest ‖R‖ (not merely the last one tried)."""
         free, alpha = self.linear.free, 1.0
         norm0 = np.linalg.norm(r)
+        best = None
         for _ in range(7 if line_search else 1):
             trial = y.copy()
             trial[free] += alpha * delta
             r_trial = residual(trial)
-            if np.linalg.norm(r_trial) <= (1 - 1e-4 * alpha) * norm0:
-                break
+            norm = np.linalg.norm(r_trial)
+            if norm <= (1 - 1e-4 * alpha) * norm0:
+                return trial, r_trial
+            if best is None or norm < best[0]:
+                best = (norm, trial, r_trial)
             alpha /= 2
-        return trial, r_trial
+        return best[1], best[2]
 
     def _relative(self, delta: np.ndarray, y: np.ndarray) -> float:
         """max(‖δu‖∞/‖u‖∞, ‖δc‖∞/(c0 + ‖c‖∞)) for δ on the free dofs."""
