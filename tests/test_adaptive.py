@@ -58,3 +58,34 @@ def test_bad_input_is_refused(kw, name):
     args = {"t_end": T_END, **kw}
     with pytest.raises(ValueError, match=f"^{name} ="):
         next(integrate_adaptive(P, **args))
+
+
+def test_a_late_step_load_restarts_the_history_and_converges_to_the_fixed_step_limit():
+    """c_b jumps at t = 5000 s, late in the run: a step lands on the jump and the history
+    restarts there (before, the rejections halved Δt until t + Δt == t and BDF2 divided by
+    zero).  At t = 6000 s the tight-tolerance run agrees with the limit of fixed-step BDF2
+    (first order across the smeared jump: Richardson 2·c(Δt/2) − c(Δt)) better than the finer
+    fixed run itself, and tightening tol by 10 brings it closer."""
+    import warnings
+
+    from hydrolab.problem.timefunctions import step
+    from hydrolab.solve import integrate
+    p = layer(c_b=step(10.0, 5000.0), n_el=8)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")                    # the step load's monotonicity note
+        fixed = {n: {t: s for t, s in integrate(p, np.linspace(0, 2e4, n), "bdf2")}[6000.0].c
+                 for n in (4001, 8001)}
+        runs = {tol: dict(integrate_adaptive(p, 2e4, tol=tol, outputs=[6000.0]))
+                for tol in (1e-4, 1e-5)}
+    assert all(5000.0 in r and 6000.0 in r for r in runs.values())
+    limit = 2 * fixed[8001] - fixed[4001]
+    gap = lambda c: np.abs(c - limit).max() / np.abs(limit).max()
+    assert gap(runs[1e-5][6000.0].c) < gap(fixed[8001]) / 4
+    assert gap(runs[1e-5][6000.0].c) < gap(runs[1e-4][6000.0].c) / 2
+
+
+def test_steps_that_never_meet_the_tolerance_stop_with_a_message_not_a_division_by_zero(monkeypatch):
+    import hydrolab.solve.adaptive as adaptive
+    monkeypatch.setattr(adaptive, "_error", lambda *args: 1e9)       # every step rejected
+    with pytest.raises(FloatingPointError, match=r"the step fell to .* without meeting tol"):
+        list(integrate_adaptive(layer(c_b=10.0, n_el=4), 1e3, tol=1e-4))

@@ -5,7 +5,9 @@ states; for constant steps y_{n+1} − y^P ≈ (11/9) h³ y''' while the BDF2 lo
 y_{n+1} − y(t_{n+1}) ≈ (2/9) h³ y''', so LTE ≈ (2/11)(y_{n+1} − y^P) (Hairer, Nørsett & Wanner, *Solving ODEs I*,
 §III.7, for predictor–corrector estimates).  Step sizes are kept on a ladder
 Δt0·2^(k/2), so that with the step ratio also on the ladder the factorizations repeat and are
-reused; the last step is cut to land on t_end.  The first two steps are backward Euler.
+reused; the last step is cut to land on t_end.  The first two steps are backward Euler, and
+so are the two after each time a load jumps (a step lands on it and the history restarts
+there: the error estimate cannot bridge a jump).
 """
 from __future__ import annotations
 
@@ -15,10 +17,12 @@ from typing import Iterator
 import numpy as np
 
 from ..problem.system import assemble_system
+from .bounds import sudden_loads
 from .integrate import State, check_finite, initial_state
 from .stepping import BACKWARD_EULER, BDF2, Operators
 
 LADDER = math.sqrt(2.0)
+SMALLEST = 1e-12      # of max(t, Δt0): a step below it no longer advances t (t + Δt == t)
 
 
 def _on_ladder(dt: float, dt0: float) -> float:
@@ -59,10 +63,17 @@ def integrate_adaptive(problem, t_end: float, tol: float = 1e-4, dt0: float | No
     scale = [max(np.abs(state.u).max(), 1e-300), max(np.abs(state.c).max(), 1e-300)]
     counts = {"accepted": 0, "rejected": 0}
     t, dt = 0.0, dt0
-    stops = sorted({float(v) for v in outputs if 0 < v < t_end} | {float(t_end)})
+    jumps = {float(v) for v, _ in sudden_loads(problem) if 0 < v < t_end}
+    stops = sorted({float(v) for v in outputs if 0 < v < t_end} | jumps | {float(t_end)})
     while t < t_end * (1 - 1e-12):
         next_stop = next(v for v in stops if v > t * (1 + 1e-12))
         dt_try = min(dt, next_stop - t)
+        if dt_try <= SMALLEST * max(t, dt0):
+            raise FloatingPointError(
+                f"adaptive stepping: the step fell to {dt_try:.3g} s at t = {t:.6g} s "
+                f"without meeting tol = {tol:g} (rejected {counts['rejected']} steps); "
+                "a load that changes suddenly there can be given as a step time function "
+                "(its jump is then a restart), or use fixed steps")
         with np.errstate(over="ignore", invalid="ignore"):      # check_finite reports it
             y_new = _attempt(ops, hist, t + dt_try)
         check_finite(y_new, n_u, counts["accepted"] + 1, t + dt_try)
@@ -78,6 +89,8 @@ def integrate_adaptive(problem, t_end: float, tol: float = 1e-4, dt0: float | No
                 dt = _on_ladder(dt_try * factor, dt0)   # else keep dt (a cut does not shrink it)
         t = next_stop if abs(t + dt_try - next_stop) <= 1e-12 * next_stop else t + dt_try
         hist = (hist + [(t, y_new)])[-3:]
+        if t in jumps:                   # a load jumps just after t: start again from t,
+            hist, dt = [(t, y_new)], dt0  # backward Euler twice, then BDF2 (as at t = 0)
         u, c = y_new[:n_u].reshape(system.u_shape), y_new[n_u:]
         scale = [max(scale[0], np.abs(u).max()), max(scale[1], np.abs(c).max())]
         counts["accepted"] += 1
