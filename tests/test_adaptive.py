@@ -89,3 +89,26 @@ def test_steps_that_never_meet_the_tolerance_stop_with_a_message_not_a_division_
     monkeypatch.setattr(adaptive, "_error", lambda *args: 1e9)       # every step rejected
     with pytest.raises(FloatingPointError, match=r"the step fell to .* without meeting tol"):
         list(integrate_adaptive(layer(c_b=10.0, n_el=4), 1e3, tol=1e-4))
+
+
+def test_adaptive_steps_a_nonlinear_rung_with_its_own_model():
+    """A "log-small-strain" layer at c_b = 120 mol/m³, where the rung and the linear model
+    differ by 7 % of c: adaptive BDF2 at tol 1e-5 lands within 1 % of that difference of
+    fixed-step BDF2 on the same rung (400 geometric steps), and closer at 1e-5 than at 1e-4
+    (before, it stepped the linear model and was 7 % off)."""
+    import dataclasses
+    import warnings
+    linear = layer(c_b=120.0, n_el=8)
+    rung = dataclasses.replace(linear, model="log-small-strain")
+    times = np.concatenate([[0.0], np.geomspace(0.01, 2e3, 400)])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")                    # the sudden load's monotonicity note
+        fixed = {name: list(integrate(p, times, "bdf2"))[-1][1].c
+                 for name, p in (("rung", rung), ("linear", linear))}
+        adaptive = {tol: list(integrate_adaptive(rung, 2e3, tol=tol))[-1][1].c
+                    for tol in (1e-4, 1e-5)}
+    rel = lambda a, b: np.abs(a - b).max() / np.abs(b).max()
+    models = rel(fixed["rung"], fixed["linear"])
+    assert models > 0.05
+    assert rel(adaptive[1e-5], fixed["rung"]) < 0.01 * models
+    assert rel(adaptive[1e-5], fixed["rung"]) < rel(adaptive[1e-4], fixed["rung"])

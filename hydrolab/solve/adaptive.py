@@ -18,8 +18,9 @@ import numpy as np
 
 from ..problem.system import assemble_system
 from .bounds import sudden_loads
-from .integrate import State, check_finite, initial_state
-from .stepping import BACKWARD_EULER, BDF2, Operators
+from .integrate import State, _operators, check_finite, initial_state
+from .newton import NonlinearOperators, as_newton, equilibrate
+from .stepping import BACKWARD_EULER, BDF2
 
 LADDER = math.sqrt(2.0)
 SMALLEST = 1e-12      # of max(t, Δt0): a step below it no longer advances t (t + Δt == t)
@@ -39,13 +40,15 @@ def _error(y_new, y_pred, n_u, scale_u, scale_c, tol):
 
 def integrate_adaptive(problem, t_end: float, tol: float = 1e-4, dt0: float | None = None,
                        capacity: str = "consistent", solver: str = "auto", outputs=(),
-                       stats: dict | None = None) -> Iterator[tuple[float, State]]:
+                       stats: dict | None = None, newton="full",
+                       log: list | None = None) -> Iterator[tuple[float, State]]:
     """Yield ``(t, State)`` at the accepted steps up to ``t_end`` (s).
 
     ``tol``: local error per step relative to the largest |u| and |c| seen so far;
     ``dt0``: the first step (default t_end·1e-7); ``outputs``: times (s) that steps land on
     exactly (besides t_end).  ``stats`` (optional dict) receives "accepted", "rejected" and
-    "factorizations".
+    "factorizations".  A nonlinear ``problem.model`` is stepped by Newton (``newton`` and
+    ``log`` as in :func:`~hydrolab.solve.integrate.integrate`), the model the fixed steps use.
     """
     if not (np.isfinite(t_end) and t_end > 0):
         raise ValueError(f"t_end = {t_end!r} is out of range: allowed a finite number > 0")
@@ -55,9 +58,11 @@ def integrate_adaptive(problem, t_end: float, tol: float = 1e-4, dt0: float | No
     if not (np.isfinite(dt0) and 0 < dt0 < t_end):
         raise ValueError(f"dt0 = {dt0!r} is out of range: allowed 0 < dt0 < t_end")
     system = assemble_system(problem, capacity)
-    ops = Operators(system, solver)
+    ops = _operators(system, solver, as_newton(newton), log)     # Newton for a nonlinear rung
     n_u = system.n_u
     state = initial_state(system, 0.0)
+    if isinstance(ops, NonlinearOperators):               # a nonlinear equilibrium row
+        state = State(equilibrate(ops, state.y, 0.0).reshape(system.u_shape), state.c)
     yield 0.0, state
     hist = [(0.0, state.y)]
     scale = [max(np.abs(state.u).max(), 1e-300), max(np.abs(state.c).max(), 1e-300)]
