@@ -42,3 +42,23 @@ def test_a_line_search_that_never_passes_keeps_its_best_trial_not_its_last():
     y, _ = NonlinearOperators._search(fake, np.zeros(1), np.ones(1), np.array([4.0]),
                                       residual, line_search=True)
     assert y[0] == 1.0                                  # the full step passes at once
+
+
+@pytest.mark.parametrize("scheme", ["backward-euler", "crank-nicolson", "bdf2", "paper-corrected"])
+def test_every_scheme_reads_its_loads_at_the_grids_own_times(monkeypatch, scheme):
+    """A staircase switching exactly at a grid time must switch at that step for every scheme:
+    the loads are read at the grid's times t_{n+1}, not at t_n + Δt (on a linspace grid the
+    two differ by an ulp, on either side of the switch)."""
+    import warnings
+
+    from hydrolab.problem import layer
+    from hydrolab.solve import integrate
+    from hydrolab.solve.stepping import Operators
+    times = np.linspace(0.0, 70.0, 71) * 0.1
+    seen = []
+    loads = Operators.loads
+    monkeypatch.setattr(Operators, "loads", lambda self, t: seen.append(t) or loads(self, t))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        list(integrate(layer(c_b=10.0, n_el=4), times, scheme))
+    assert set(seen) <= set(times)

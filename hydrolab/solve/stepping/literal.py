@@ -23,12 +23,12 @@ class Literal38:
         t0, y0 = past[-1]
         th = self.theta
         dt = ops.canonical(t1 - t0)
-        fs1, fc1 = ops.loads(t0 + dt)                  # θ F1 + (1 − θ) F1 = F1
+        fs1, fc1 = ops.loads(t1)                       # θ F1 + (1 − θ) F1 = F1
         diffusion = -ops.diffusion if self.printed else ops.diffusion
         right = ops.capacity_printed if self.printed else ops.capacity
         rhs_u = -(1 - th) * (ops.equilibrium @ y0) + fs1
         rhs_c = right @ y0 - (1 - th) * dt * (diffusion @ y0) + dt * fc1
         build = lambda: ops.step_matrix(th, 1.0, -th * dt if self.printed else th * dt)
-        return ops.solve((self.name, th, dt), build, rhs_u, rhs_c, t0 + dt, theta_u=th,
+        return ops.solve((self.name, th, dt), build, rhs_u, rhs_c, t1, theta_u=th,
                          solver="lu", size=dt)
 
