@@ -62,3 +62,35 @@ def test_every_scheme_reads_its_loads_at_the_grids_own_times(monkeypatch, scheme
         warnings.simplefilter("ignore")
         list(integrate(layer(c_b=10.0, n_el=4), times, scheme))
     assert set(seen) <= set(times)
+
+
+@pytest.mark.parametrize("name", ["t3", "t6", "q4", "q9"])
+def test_the_ion_content_of_a_body_of_revolution_uses_the_assemblys_rule(monkeypatch, name):
+    """Triangles have different rules for degrees 2p and 2p + 1: the content integral must use
+    the one the axisymmetric assembly uses (its docstring says so), and then its total equals
+    the assembled content row's, Σ [c0β Mᵀ, X] y, to round-off."""
+    import hydrolab.fem.geometry as fem_geometry
+    import hydrolab.post.conserved as conserved
+    import hydrolab.problem.system as system_module
+    from hydrolab.mesh import rectangle
+    from hydrolab.problem import Dirichlet
+    from hydrolab.problem.system import assemble_system
+    from hydrolab.solve.stepping import Operators
+    problem = Problem(rectangle(1e-3, 1e-3, 3, 3, name), get(name), Material(),
+                      dirichlet=(Dirichlet("ux", "left", 0.0), Dirichlet("uy", "bottom", 0.0),
+                                 Dirichlet("c", "top", 1.0)),
+                      plane="axisymmetric")
+    degrees = {}
+    for module, key in ((system_module, "assembly"), (conserved, "content")):
+        real = module.geometry
+        def spy(el, coords, degree=None, *args, _key=key, _real=real, **kw):
+            degrees.setdefault(_key, degree)
+            return _real(el, coords, degree, *args, **kw)
+        monkeypatch.setattr(module, "geometry", spy)
+    system = assemble_system(problem)
+    rng = np.random.default_rng(0)
+    u, c = rng.standard_normal(system.n_u) * 1e-6, rng.standard_normal(system.n_c)
+    content = conserved.ion_content(problem, u.reshape(system.u_shape), c)
+    assert degrees["content"] == degrees["assembly"] == fem_geometry.assembly_degree(get(name), True)
+    row = Operators(system).capacity @ np.concatenate([u, c])
+    assert abs(content - row.sum()) <= 1e-12 * np.abs(row).sum()

@@ -55,6 +55,14 @@ def geometry(element: Element, coords: np.ndarray, degree: int | None = None,
     return Geometry(n, grad, wdet, points, axisymmetric)
 
 
+def assembly_degree(el, axisymmetric: bool) -> int | None:
+    """The polynomial degree the cell integrals are exact to: 2·order + 1 for a body of
+    revolution (the weight r raises the degree: exact for all but the hoop-hoop term), else
+    None (the element's default rule).  The assembly and every integral that must match it
+    (the ion content) use this one rule."""
+    return 2 * el.order + 1 if axisymmetric else None
+
+
 def facet_geometry(facet: str, coords: np.ndarray, degree: int | None = None,
                    axisymmetric: bool = False):
     """Shape functions (nq, nfn), weights times the facet measure (n_f, nq) in m^(dim−1), and

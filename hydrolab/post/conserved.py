@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..fem import kernels
-from ..fem.geometry import congruent_cells, geometry
+from ..fem.geometry import assembly_degree, congruent_cells, geometry
 
 
 def ion_content(problem, u: np.ndarray, c: np.ndarray) -> float:
@@ -16,7 +16,8 @@ def ion_content(problem, u: np.ndarray, c: np.ndarray) -> float:
     mesh, axi = problem.mesh, problem.case.axisymmetric
     _, beta, capacity = problem.case.factors(problem.material)
     coords = mesh.nodes[mesh.cells]
-    geo = geometry(problem.element, coords if axi else congruent_cells(coords), axisymmetric=axi)
+    geo = geometry(problem.element, coords if axi else congruent_cells(coords),
+                   assembly_degree(problem.element, axi), axisymmetric=axi)
     b_v = np.einsum("i,eqia->eqa", np.asarray(problem.case.trace), kernels.strain_matrix(geo))
     b_v = np.broadcast_to(b_v, (mesh.n_el,) + b_v.shape[1:])
     w = np.broadcast_to(geo.wdet, (mesh.n_el, geo.wdet.shape[1]))

@@ -18,7 +18,7 @@ import scipy.sparse as sp
 
 from ..fem import kernels
 from ..fem.assembly import assemble, assemble_rect, lump
-from ..fem.geometry import congruent_cells, facet_geometry, geometry
+from ..fem.geometry import assembly_degree, congruent_cells, facet_geometry, geometry
 from ..fem.normals import outward_normals
 from .conditions import DirichletDofs, dof_map
 from .plates import plate_dofs
@@ -47,8 +47,8 @@ def assemble_blocks(problem) -> Blocks:
     n, n_el, dim = mesh.n_nodes, mesh.n_el, mesh.dim
     axi = problem.case.axisymmetric                  # rings at other radii differ: no sharing
     coords = mesh.nodes[mesh.cells]
-    degree = 2 * el.order + 1 if axi else None       # exact for all but the hoop-hoop term
-    geo = geometry(el, coords if axi else congruent_cells(coords), degree, axisymmetric=axi)
+    geo = geometry(el, coords if axi else congruent_cells(coords), assembly_degree(el, axi),
+                   axisymmetric=axi)
     stack = lambda a: np.broadcast_to(a, (n_el,) + a.shape[1:])      # one cell stands for all
     udofs = (dim * mesh.cells[..., None] + np.arange(dim)).reshape(n_el, -1)
     return Blocks(K_s=assemble(udofs, stack(_elastic(problem, geo, c_voigt)), dim * n),
