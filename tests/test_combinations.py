@@ -94,3 +94,25 @@ def test_the_ion_content_of_a_body_of_revolution_uses_the_assemblys_rule(monkeyp
     assert degrees["content"] == degrees["assembly"] == fem_geometry.assembly_degree(get(name), True)
     row = Operators(system).capacity @ np.concatenate([u, c])
     assert abs(content - row.sum()) <= 1e-12 * np.abs(row).sum()
+
+
+def test_strain_and_stress_of_a_body_of_revolution_hold_the_hoop_component():
+    """Uniform swelling of a cylinder, u = e (r, z): every strain is e, the hoop strain u_r/r
+    too (also on the axis, where it is the limit ∂u_r/∂r), and with c = −3K e/(χRT) the total
+    stress vanishes in all four components (before, stress() failed on a shape error)."""
+    from hydrolab.mesh import rectangle
+    from hydrolab.post.fields import strain, stress
+    from hydrolab.problem import Dirichlet
+    problem = Problem(rectangle(1e-3, 2e-3, 3, 4, "q9"), get("q9"), Material(),
+                      dirichlet=(Dirichlet("ux", "left", 0.0), Dirichlet("uy", "bottom", 0.0)),
+                      plane="axisymmetric")
+    e, m = 1e-3, problem.material
+    u = e * problem.mesh.nodes
+    points = np.array([[0.0, 0.5e-3], [0.3e-3, 1.1e-3], [0.9e-3, 1.9e-3]])
+    eps = strain(problem, u, points)
+    assert eps.shape == (3, 4)
+    assert np.allclose(eps, [[e, e, 0.0, e]] * 3, rtol=1e-12, atol=1e-15)
+    _, beta, _ = problem.case.factors(m)
+    c = np.full(problem.mesh.n_nodes, -3 * m.bulk * e / (m.chi * m.RT * beta))
+    sigma = stress(problem, u, c, points)
+    assert sigma.shape == (3, 4) and np.abs(sigma).max() <= 1e-12 * 3 * m.bulk * e

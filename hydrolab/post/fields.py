@@ -16,18 +16,27 @@ def _gradients_at(problem, points):
 
 
 def strain(problem, u: np.ndarray, points) -> np.ndarray:
-    """Voigt strains at points: (n_p, 1) (ε_xx) in 1D, (n_p, 3) (ε_xx, ε_yy, 2ε_xy) in 2D;
-    u is (n_nodes,) in 1D or (n_nodes, 2)."""
-    cells, _, g = _gradients_at(problem, points)
+    """Voigt strains at points: (n_p, 1) (ε_xx) in 1D, (n_p, 3) (ε_xx, ε_yy, 2ε_xy) in 2D,
+    (n_p, 4) (ε_rr, ε_zz, 2ε_rz, ε_θθ) on a body of revolution, the hoop strain u_r/r (on the
+    axis its limit ∂u_r/∂r, u_r being 0 there); u is (n_nodes,) in 1D or (n_nodes, 2)."""
+    cells, n, g = _gradients_at(problem, points)
     ue = np.asarray(u).reshape(problem.mesh.n_nodes, -1)[problem.mesh.cells[cells]]
     du = np.einsum("pai,paj->pij", ue, g)                      # du_i/dx_j
     if problem.mesh.dim == 1:
         return du[:, 0, :1]
-    return np.column_stack([du[:, 0, 0], du[:, 1, 1], du[:, 0, 1] + du[:, 1, 0]])
+    plane = [du[:, 0, 0], du[:, 1, 1], du[:, 0, 1] + du[:, 1, 0]]
+    if not problem.case.axisymmetric:
+        return np.column_stack(plane)
+    r = np.asarray(points, dtype=float).reshape(-1, 2)[:, 0]
+    u_r = np.einsum("pa,pa->p", n, ue[..., 0])
+    on_axis = r <= 1e-12 * np.abs(problem.mesh.nodes[:, 0]).max()
+    hoop = np.where(on_axis, du[:, 0, 0], u_r / np.where(on_axis, 1.0, r))
+    return np.column_stack(plane + [hoop])
 
 
 def stress(problem, u: np.ndarray, c: np.ndarray, points) -> np.ndarray:
-    """Total stress σ = C ε + χ RT β c m at points (Voigt, Pa): (n_p, 1) or (n_p, 3)."""
+    """Total stress σ = C ε + χ RT β c m at points (Voigt, Pa, in :func:`strain`'s order):
+    (n_p, 1), (n_p, 3), or (n_p, 4) with the hoop stress σ_θθ last on a body of revolution."""
     c_voigt, beta, _ = problem.case.factors(problem.material)
     m = problem.material
     cells, n, _ = _gradients_at(problem, points)
