@@ -83,6 +83,25 @@ def test_plate_force_is_recovered_from_the_state_at_every_step():
         assert plate_forces(sys, s.u, s.c, t)[0] == pytest.approx(FORCE, rel=1e-9)
 
 
+def test_the_supports_carry_the_plate_force_at_every_step():
+    """Recovered away from the plate: the reaction of the bottom rollers (the residual of (31)
+    on dofs the tie does not touch, summed) balances the plate's force while the pressure
+    diffuses out, to round-off.  The chemical term's share of the reaction is large here (c
+    is of the order of the load's undrained response), so a reaction with that term's sign
+    wrong, or a plate pushing with another force, fails."""
+    from hydrolab.post.conserved import reaction
+    p = specimen(force=step(FORCE), n=(8, 2))
+    sys = assemble_system(p)
+    shares = []
+    for t, s in integrate(p, [0.0, *np.geomspace(1.0, 1e5, 8)]):
+        t = max(t, np.nextafter(0.0, 1.0))
+        r = reaction(sys, s.u, s.c, "bottom", t)
+        assert r[1] == pytest.approx(-FORCE, rel=1e-9)
+        chem = sys.coupling * (sys.M @ s.c)
+        shares.append(abs(chem[2 * p.mesh.boundaries["bottom"] + 1].sum()) / abs(FORCE))
+    assert max(shares) > 0.1                       # the check sees the chemical term
+
+
 def test_condensed_step_matrix_is_symmetric():
     """Tᵀ (rows·A)_ff T is symmetric: the plate keeps the scheme's symmetric factorisation."""
     p = specimen(n=(4, 2))

@@ -18,7 +18,7 @@ import numpy as np
 
 from ..problem.system import assemble_system
 from .bounds import sudden_loads
-from .integrate import State, _operators, check_finite, initial_state
+from .integrate import State, check_finite, initial_state, operators_for
 from .newton import NonlinearOperators, as_newton, equilibrate
 from .stepping import BACKWARD_EULER, BDF2
 
@@ -58,7 +58,7 @@ def integrate_adaptive(problem, t_end: float, tol: float = 1e-4, dt0: float | No
     if not (np.isfinite(dt0) and 0 < dt0 < t_end):
         raise ValueError(f"dt0 = {dt0!r} is out of range: allowed 0 < dt0 < t_end")
     system = assemble_system(problem, capacity)
-    ops = _operators(system, solver, as_newton(newton), log)     # Newton for a nonlinear rung
+    ops = operators_for(system, solver, as_newton(newton), log)     # Newton for a nonlinear rung
     n_u = system.n_u
     state = initial_state(system, 0.0)
     if isinstance(ops, NonlinearOperators):               # a nonlinear equilibrium row

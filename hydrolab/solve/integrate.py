@@ -109,7 +109,7 @@ def undrained_jump(ops: Operators, y0: np.ndarray, t0: float) -> np.ndarray:
     return y
 
 
-def _operators(system, solver: str, newton: Newton, log) -> Operators:
+def operators_for(system, solver: str, newton: Newton, log) -> Operators:
     """The linear :class:`Operators` of ``system``, or Newton's for a nonlinear model (see
     :mod:`hydrolab.problem.ladder`)."""
     excess = excess_for(system.problem)
@@ -151,7 +151,7 @@ def integrate(problem, times, scheme="backward-euler", theta: float | None = Non
     check_scheme_for_model(method, problem.model)
     system = assemble_system(problem, capacity)
     warn_if_not_monotone(system, t, method.theta, capacity)
-    ops = _operators(system, solver, newton, log)
+    ops = operators_for(system, solver, newton, log)
     state = initial_state(system, t[0])
     if isinstance(ops, NonlinearOperators):               # a nonlinear equilibrium row
         u = equilibrate(ops, state.y, t[0])
