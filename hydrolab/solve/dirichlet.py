@@ -9,6 +9,7 @@ plate's equilibrium: the resultant of the loads on its nodes.
 from __future__ import annotations
 
 import bisect
+from functools import cached_property
 
 import numpy as np
 import scipy.sparse as sp
@@ -76,9 +77,10 @@ class DirichletSolver:
             a = sp.csr_matrix(build())
             reduction = self._reduction(a)
             a, a_fd = reduction(a, rows)
-            plan = reduction.symmetric
-            if (available_direct(self.n_kept) if kind == "auto" else kind) == "dense":
-                a, plan = a.toarray(), None                 # small: factored densely
+            chosen = available_direct(self.n_kept) if kind == "auto" else kind
+            plan = None if chosen in ("dense", "lu") else reduction.symmetric
+            if chosen == "dense":
+                a = a.toarray()                             # small: factored densely
             self._factors[key] = (Factorized(a, kind, self.n_u_free, overwrite=True, plan=plan),
                                   a_fd)
             del a                                   # only the factors are kept
@@ -174,7 +176,12 @@ class _Reduction:
         row_kept = kept_of[self.row]
         self.ff = Block(row_kept, kept_of[a.indices], (n_kept, n_kept))
         self.fd = Block(row_kept, fixed_pos[a.indices], (n_kept, int((fixed_pos >= 0).sum())))
-        self.symmetric = Symmetric(self.ff(np.ones(a.nnz)))
+
+    @cached_property
+    def symmetric(self) -> Symmetric:
+        """The transpose and upper-triangle gathers of the free block, made when a symmetric
+        factorization first asks (not for a dense factor or a Newton tangent's LU)."""
+        return Symmetric(self.ff(np.ones(self.indices.size)))
 
     def __call__(self, a: sp.csr_matrix, rows: np.ndarray):
         data = rows[self.row] * a.data

@@ -113,7 +113,7 @@ class Factorized:
         kept); solving with this object afterwards is an error."""
         pool = getattr(self._solve, "pool", None)
         if pool is not None:
-            pool.append(self._solve.__self__)
+            pool.append(self._solve.solver)
         self._solve = _released
 
     @staticmethod
@@ -188,10 +188,10 @@ class _Bound:
     """A qdldl solver's solve, and the pool its solver returns to when recycled."""
 
     def __init__(self, solver, pool: list):
-        self.__self__, self.pool = solver, pool
+        self.solver, self.pool = solver, pool
 
     def __call__(self, b):
-        return self.__self__.solve(b)
+        return self.solver.solve(b)
 
 
 def _released(b):
