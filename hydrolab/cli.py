@@ -15,8 +15,9 @@ import signal
 import sys
 
 from .io.memory import GIB
+from .errors import InputError
 
-INPUT_ERRORS = (ValueError, FileNotFoundError, IsADirectoryError, NotADirectoryError,
+INPUT_ERRORS = (InputError, FileNotFoundError, IsADirectoryError, NotADirectoryError,
                 PermissionError, MemoryError)
 
 
@@ -96,7 +97,7 @@ def _sweep(args) -> int:
     try:
         from .sweep import from_toml, run
     except ImportError as err:
-        raise ValueError(f"hydrolab sweep needs the sweep extra: pip install 'hydrolab[sweep]' "
+        raise InputError(f"hydrolab sweep needs the sweep extra: pip install 'hydrolab[sweep]' "
                          f"({err})") from None
     sweep = from_toml(args.sweep)
     ds = run(sweep, scheduler=args.scheduler, workers=args.workers, batch=args.batch,
@@ -144,7 +145,7 @@ def main(argv=None) -> int:
     previous = signal.signal(signal.SIGTERM, _terminate)
     try:
         return args.func(args)
-    except (KeyboardInterrupt, Terminated, OSError, MemoryError, ValueError) as err:
+    except (KeyboardInterrupt, Terminated, OSError, MemoryError, InputError) as err:
         if args.debug:
             raise
         status, message = _explain(err)

@@ -15,6 +15,7 @@ from scipy.optimize import brentq
 from ..io import Result, Scene
 from ..model import Material
 from ..solve.stepping.bdf2 import coefficients
+from ..errors import InputError
 
 #: Table 1 of the paper, written out: the material the predictions assume.
 TABLE1 = Material(E=1.08e6, nu=0.1, D=4.9e-10, c0=159.0, T=298.0, R=8.314, convention="swelling")
@@ -94,8 +95,8 @@ def strip_reference(scene: Scene, diffusivity: float, points, times=None,
     c = (c_i/2)[erf((w−x)/(2√(Dt))) + erf((w+x)/(2√(Dt)))] (Carslaw & Jaeger, *Conduction of
     Heat in Solids*, §2.2; Crank, *The Mathematics of Diffusion*, Eq. (2.15)).
     """
-    if not exact and scene.data["time"].get("scheme", "bdf2") != "bdf2":
-        raise ValueError("strip_reference: scheme out of range: allowed 'bdf2' (or exact=True)")
+    if not exact and scene.integrator_options()["scheme"] != "bdf2":
+        raise InputError("strip_reference: scheme out of range: allowed 'bdf2' (or exact=True)")
     times = scene.times() if times is None else np.asarray(times, dtype=float)
     p = scene.problem
     xy, c_init = p.mesh.nodes, p.initial_concentration()
@@ -104,7 +105,7 @@ def strip_reference(scene: Scene, diffusivity: float, points, times=None,
     x, c_row = xy[row, 0], c_init[row]
     n, h = x.size, np.diff(x).mean()
     if np.ptp(np.diff(x)) > 1e-9 * h:
-        raise ValueError("strip_reference: graded mesh out of range: allowed uniform in x")
+        raise InputError("strip_reference: graded mesh out of range: allowed uniform in x")
     theta = np.pi * np.arange(n) / (n - 1)                # mode m: cos(mπx/L), θ = mπh/L
     kappa = line_eigenvalue(theta, h)
     modes = np.cos(np.outer(np.arange(n), theta))          # (node, mode)
@@ -217,7 +218,7 @@ def example4_predictions(scene: Scene, material: Material = TABLE1) -> dict:
         out["s2_peak_time"].append(peak_time(times, c[:, 1]))
     hx = np.diff(np.unique(np.round(xy[:, 0], 12)))
     if np.ptp(hx) > 1e-9 * hx.mean():
-        raise ValueError("example4_predictions: graded mesh out of range: allowed uniform in x")
+        raise InputError("example4_predictions: graded mesh out of range: allowed uniform in x")
     k = 2 * np.pi / lx                                     # the slowest symmetric mode
     kappa = line_eigenvalue(k * hx.mean(), hx.mean())
     s_strip = s_conf + strip_fraction(k * ly) * (s_free - s_conf)

@@ -21,7 +21,9 @@ from ..mesh import rectangle
 from ..model import Material
 from ..problem import Dirichlet, Problem, layer
 from ..solve import integrate
+from ..solve.stepping import DEFAULT_SCHEME
 from ..verify import analytic
+from ..errors import InputError
 
 MAX_STEPS = 400
 
@@ -41,7 +43,7 @@ class Settings:
     dt: float = 2000.0
     n: int = 8
     t_end: float = 1e5
-    scheme: str = "backward-euler"
+    scheme: str = DEFAULT_SCHEME
     capacity: str = "lumped"
 
     def times(self) -> np.ndarray:
@@ -139,7 +141,7 @@ def draw(fig, axes, s: Settings) -> dict:
     start = time.perf_counter()
     try:
         one, two = layer_run(s), plate_run(s)
-    except ValueError as err:
+    except InputError as err:
         _refuse(axes, str(err))
         return {"seconds": time.perf_counter() - start, "message": str(err), "u_top": np.nan}
     view = _view(axes, two)

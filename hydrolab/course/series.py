@@ -15,6 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..verify import analytic
+from ..errors import InputError
 
 #: the times (s) at which the view draws the profiles
 TIMES = (500.0, 2000.0, 8000.0, 30000.0)
@@ -36,9 +37,9 @@ def profiles(terms: int, storage: float, d: float, length: float, n_x: int = 101
     largest |difference| per time, bound (nt,) from :func:`tail_bound`.
     """
     if not (isinstance(terms, (int, np.integer)) and terms >= 1):
-        raise ValueError(f"terms = {terms!r} is out of range: allowed an integer >= 1")
+        raise InputError(f"terms = {terms!r} is out of range: allowed an integer >= 1")
     if not (np.isfinite(storage) and storage > 0):
-        raise ValueError(f"storage = {storage!r} is out of range: allowed a number > 0")
+        raise InputError(f"storage = {storage!r} is out of range: allowed a number > 0")
     x, t = np.linspace(0.0, length, n_x), np.array(TIMES)
     d_eff = d / storage
     tau = d_eff * t / length**2

@@ -14,6 +14,7 @@ from ..model import Material
 from ..problem import layer
 from ..solve import integrate
 from ..solve.bounds import MonotonicityWarning, line2_bound
+from ..errors import InputError
 
 #: the layer (m), its linear elements, the step load (mol/m³) and the steps shown
 L, N_EL, C_B, N_STEPS = 2e-3, 20, 20.0, 30
@@ -26,7 +27,7 @@ def run(ratio: float, theta: float = 1.0, capacity: str = "consistent",
     first_undershoot (−min c/c_b after the first step, ≥ 0), bound_ratio (the bound as Δt D/h²),
     seconds (wall time)."""
     if not (np.isfinite(ratio) and ratio > 0):
-        raise ValueError(f"ratio = {ratio!r} is out of range: allowed a number > 0")
+        raise InputError(f"ratio = {ratio!r} is out of range: allowed a number > 0")
     start = time.perf_counter()
     m = material or Material()
     h = L / N_EL

@@ -20,6 +20,7 @@ import numpy as np
 
 from ..model import Material
 from .example4 import TABLE1, peak_time, storage_limits
+from ..errors import InputError
 
 LENGTH = 22e-3                      #: m, the plate's length
 INCREMENT = 441.0                   #: mol/m³, the strips' initial increment
@@ -29,9 +30,9 @@ TAIL = 1e-9                         #: bound on the cut series, relative to Δc
 
 def _check(width: float, probe: float) -> None:
     if not (np.isfinite(width) and 0 < width <= LENGTH / 2):
-        raise ValueError(f"width = {width!r} m is out of range: allowed 0 < width <= {LENGTH / 2}")
+        raise InputError(f"width = {width!r} m is out of range: allowed 0 < width <= {LENGTH / 2}")
     if not (np.isfinite(probe) and 0 <= probe <= LENGTH):
-        raise ValueError(f"probe = {probe!r} m is out of range: allowed 0 <= probe <= {LENGTH}")
+        raise InputError(f"probe = {probe!r} m is out of range: allowed 0 <= probe <= {LENGTH}")
 
 
 def modes_needed(diffusivity: float, t_min: float) -> int:

@@ -28,6 +28,7 @@ loads per plane model, named ``<load>_strain`` and ``<load>_stress``.
 from __future__ import annotations
 
 import sympy as sp
+from ..errors import InputError
 
 x, y, t = sp.symbols("x y t", real=True)
 L, T, U, C = sp.symbols("L T U C", positive=True)
@@ -60,7 +61,7 @@ def stress_3d(eps: sp.Matrix, c: sp.Expr) -> sp.Matrix:
 def strain_3d(f: dict, plane: str) -> sp.Matrix:
     """The 3D strain of the in-plane fields, ε_zz from the plane model's condition."""
     if plane not in PLANES:
-        raise ValueError(f"plane = {plane!r} is out of range: allowed one of {PLANES}")
+        raise InputError(f"plane = {plane!r} is out of range: allowed one of {PLANES}")
     exx, eyy = sp.diff(f["ux"], x), sp.diff(f["uy"], y)
     exy = (sp.diff(f["ux"], y) + sp.diff(f["uy"], x)) / 2
     ezz = sp.Symbol("epsilon_zz")

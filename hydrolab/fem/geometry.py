@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .elements import ELEMENTS, Element
+from ..errors import InputError
 
 
 @dataclass(frozen=True)
@@ -38,7 +39,7 @@ def geometry(element: Element, coords: np.ndarray, degree: int | None = None,
     points).  ``axisymmetric``: weights times 2πr (the points of Gauss rules lie inside the
     cell, so off the axis r = 0, and no integrand divides by zero).
 
-    Raises ValueError naming the first cell whose Jacobian determinant is not positive
+    Raises InputError naming the first cell whose Jacobian determinant is not positive
     (an inverted or degenerate cell).
     """
     pts, w = element.quadrature(degree) if rule is None else rule
@@ -47,7 +48,7 @@ def geometry(element: Element, coords: np.ndarray, degree: int | None = None,
     det = np.linalg.det(jac)
     if np.any(det <= 0):
         bad = int(np.argmax(np.any(det <= 0, axis=1)))
-        raise ValueError(f"cell {bad}: Jacobian determinant <= 0 (inverted or degenerate "
+        raise InputError(f"cell {bad}: Jacobian determinant <= 0 (inverted or degenerate "
                          "cell); allowed: cells in the element's orientation, non-degenerate")
     grad = np.einsum("qak,eqki->eqai", dn, np.linalg.inv(jac)) if gradients else None
     points = np.matmul(n, coords)

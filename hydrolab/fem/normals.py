@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from .elements import ELEMENTS
+from ..errors import InputError
 
 
 def owning_cells(cells: np.ndarray, element, facets: np.ndarray) -> np.ndarray:
@@ -18,7 +19,7 @@ def owning_cells(cells: np.ndarray, element, facets: np.ndarray) -> np.ndarray:
     wanted = wanted[:, 0] * n_nodes + wanted[:, 1]
     pos = np.searchsorted(keys[order], wanted)
     if np.any(pos >= keys.size) or np.any(keys[order][np.minimum(pos, keys.size - 1)] != wanted):
-        raise ValueError("facets: a facet is not an edge of any cell; allowed boundary edges")
+        raise InputError("facets: a facet is not an edge of any cell; allowed boundary edges")
     return order[pos] // len(element.facets)
 
 

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import numpy as np
+from ..errors import InputError
 
 
 def gauss_line(n_points: int) -> tuple[np.ndarray, np.ndarray]:
@@ -12,7 +13,7 @@ def gauss_line(n_points: int) -> tuple[np.ndarray, np.ndarray]:
     (2.0, 0.0)
     """
     if not (isinstance(n_points, int) and n_points >= 1):
-        raise ValueError(f"n_points = {n_points!r} is out of range: allowed an integer >= 1")
+        raise InputError(f"n_points = {n_points!r} is out of range: allowed an integer >= 1")
     return np.polynomial.legendre.leggauss(n_points)
 
 
@@ -37,7 +38,7 @@ def gauss_triangle(degree: int) -> tuple[np.ndarray, np.ndarray]:
     (0.5, 0.041666666666667)
     """
     if not (isinstance(degree, int) and degree >= 0):
-        raise ValueError(f"degree = {degree!r} is out of range: allowed an integer >= 0")
+        raise InputError(f"degree = {degree!r} is out of range: allowed an integer >= 0")
     n = max(1, -(-(degree + 2) // 2))
     x, w = gauss_line(n)
     s, ws = (x + 1) / 2, w / 2
@@ -58,7 +59,7 @@ def subdivided(reference: str, points: np.ndarray, weights: np.ndarray,
     (36, 0.5, 0.166666666666667)
     """
     if not (isinstance(n, (int, np.integer)) and n >= 1):
-        raise ValueError(f"subdivisions = {n!r} is out of range: allowed an integer >= 1")
+        raise InputError(f"subdivisions = {n!r} is out of range: allowed an integer >= 1")
     if reference in ("line", "quad"):
         dim = points.shape[1]
         corners = np.stack(np.meshgrid(*[-1 + 2 * np.arange(n) / n] * dim, indexing="ij"), -1)
@@ -73,5 +74,5 @@ def subdivided(reference: str, points: np.ndarray, weights: np.ndarray,
         pts = np.concatenate([(up[:, None, :] + points[None]) / n,      # (i, j) + p
                               (down[:, None, :] - points[None]) / n])   # (i+1, j+1) − p
         return pts.reshape(-1, 2), np.tile(weights / n**2, up.shape[0] + down.shape[0])
-    raise ValueError(f"reference = {reference!r} is out of range: allowed 'line', 'quad', "
+    raise InputError(f"reference = {reference!r} is out of range: allowed 'line', 'quad', "
                      "'triangle'")

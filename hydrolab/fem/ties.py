@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.sparse as sp
+from ..errors import InputError
 
 
 def tie_matrix(free: np.ndarray, ties) -> sp.csr_matrix | None:
@@ -16,7 +17,7 @@ def tie_matrix(free: np.ndarray, ties) -> sp.csr_matrix | None:
     position = np.searchsorted(free, np.concatenate(ties))
     if np.any(position >= free.size) or np.any(free[np.minimum(position, free.size - 1)]
                                                != np.concatenate(ties)):
-        raise ValueError("ties: a tied dof is prescribed; allowed: tied dofs that are free")
+        raise InputError("ties: a tied dof is prescribed; allowed: tied dofs that are free")
     start = 0
     for group in ties:
         target[position[start:start + group.size]] = position[start]

@@ -24,37 +24,38 @@ import time
 from pathlib import Path
 
 from .atomic import umask
+from ..errors import InputError
 
 #: a result name: a portable file name (letters, digits, ".", "_", "-"; not starting with ".")
 NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9._-]{0,99}")
 
 
 def check_name(name: str, where: str = "name") -> str:
-    """``name`` if it is a portable file name (:data:`NAME`), else ValueError."""
+    """``name`` if it is a portable file name (:data:`NAME`), else InputError."""
     if not (isinstance(name, str) and NAME.fullmatch(name) and ".." not in name):
-        raise ValueError(f"{where} = {name!r} is out of range: allowed a file name matching "
+        raise InputError(f"{where} = {name!r} is out of range: allowed a file name matching "
                          f"{NAME.pattern} without '..' (no folders, no absolute paths)")
     return name
 
 
 def check_output_dir(path) -> Path:
     """``path`` as a Path, once checked as an output folder, before any work: refused
-    (ValueError naming it and what to do) when it is a file, a dangling symbolic link, below
+    (InputError naming it and what to do) when it is a file, a dangling symbolic link, below
     a file, or not writable.  It is created when results are written, not here."""
     path = Path(path)
     if path.is_symlink() and not path.exists():
-        raise ValueError(f"--out {path}: a symbolic link to a missing folder; remove it or "
+        raise InputError(f"--out {path}: a symbolic link to a missing folder; remove it or "
                          "point it at a folder")
     if path.exists() and not path.is_dir():
-        raise ValueError(f"--out {path}: exists and is not a folder; choose another --out")
+        raise InputError(f"--out {path}: exists and is not a folder; choose another --out")
     parent = path
     while not parent.exists():
         parent = parent.parent
     if not parent.is_dir():
-        raise ValueError(f"--out {path}: {parent} is a file, so no folder can be made below "
+        raise InputError(f"--out {path}: {parent} is a file, so no folder can be made below "
                          "it; choose another --out")
     if not os.access(parent, os.W_OK | os.X_OK):
-        raise ValueError(f"--out {path}: {parent} is not writable; choose another --out or "
+        raise InputError(f"--out {path}: {parent} is not writable; choose another --out or "
                          "change its permissions")
     return path
 
@@ -73,7 +74,7 @@ def _holder(fd: int, wait: float = 1.0) -> str:
 class ResultsLock:
     """An exclusive, non-blocking lock on ``out/.NAME.lock`` for the duration of a run.
 
-    A second run of the same NAME into the same folder is refused (ValueError) with the pid
+    A second run of the same NAME into the same folder is refused (InputError) with the pid
     and start time of the first.  On entry, temporary files left by a run that was killed
     (SIGKILL leaves them) are removed.
     """
@@ -93,7 +94,7 @@ class ResultsLock:
             except BlockingIOError:
                 holder = _holder(fd)
                 os.close(fd)
-                raise ValueError(f"{self.out / self.name}: results being written by {holder}; "
+                raise InputError(f"{self.out / self.name}: results being written by {holder}; "
                                  "wait for that run to end, or choose another --out") from None
             with contextlib.suppress(FileNotFoundError):
                 if os.stat(self.path).st_ino == os.fstat(fd).st_ino:

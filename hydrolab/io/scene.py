@@ -21,11 +21,13 @@ from ..post.probes import locate
 from ..problem import CAPACITIES, Boxes, Problem, Projected
 from ..problem.ladder import MODELS
 from ..solve import SCHEMES, make_scheme
+from ..solve.stepping import DEFAULT_SCHEME
 from ..solve.integrate import JUMPS, check_scheme_for_model
 from . import memory
 from .outputs import check_name
 from .scene_conditions import conditions, plates, pressures
 from .tables import NUM, check_keys, choice, fail, integer, number
+from ..errors import InputError
 
 
 @dataclass(frozen=True)
@@ -45,7 +47,7 @@ class Scene:
         check_keys(self.data, self.source, *self.TOP)
         try:
             check_name(self.data["name"], "name")
-        except ValueError as err:
+        except InputError as err:
             fail(self.source, str(err))
         self.output()
         memory.check(self.data, self.source, self.memory_limit)   # before anything is built
@@ -54,7 +56,7 @@ class Scene:
         opts = self.integrator_options()
         try:
             check_scheme_for_model(make_scheme(opts["scheme"], opts.get("theta")), self.problem.model)
-        except ValueError as err:
+        except InputError as err:
             fail(f"{self.source}: time", str(err))
 
     @classmethod
@@ -63,12 +65,12 @@ class Scene:
         :func:`hydrolab.io.memory.check`."""
         path = Path(path)
         if path.is_dir():
-            raise ValueError(f"{path}: is a folder; allowed a scene file (TOML)")
+            raise InputError(f"{path}: is a folder; allowed a scene file (TOML)")
         with path.open("rb") as f:
             try:
                 data = tomllib.load(f)
             except tomllib.TOMLDecodeError as err:
-                raise ValueError(f"{path}: not valid TOML: {err}") from None
+                raise InputError(f"{path}: not valid TOML: {err}") from None
         return cls(data, str(path), memory_limit)
 
     @property
@@ -86,7 +88,7 @@ class Scene:
         t_end = number(t, "t_end", where, 0, strict_low=True)
         n = integer(t, "n_steps", where)
         grid = choice(t, "grid", where, {"uniform", "geometric"}, "uniform")
-        choice(t, "scheme", where, set(SCHEMES), "bdf2")
+        choice(t, "scheme", where, set(SCHEMES), DEFAULT_SCHEME)
         choice(t, "capacity", where, set(CAPACITIES), "consistent")
         choice(t, "jump", where, set(JUMPS), "undrained")
         if grid == "uniform":
@@ -102,7 +104,7 @@ class Scene:
 
     def integrator_options(self) -> dict:
         t = self.data["time"]
-        opts = {"scheme": t.get("scheme", "bdf2"), "capacity": t.get("capacity", "consistent"),
+        opts = {"scheme": t.get("scheme", DEFAULT_SCHEME), "capacity": t.get("capacity", "consistent"),
                 "jump": t.get("jump", "undrained")}
         if "theta" in t:
             opts["theta"] = number(t, "theta", f"{self.source}: time", 0, 1)
@@ -136,7 +138,7 @@ def _locate_all(problem, points, where):
     """Refuse probes outside the mesh on load."""
     try:
         locate(problem.mesh, problem.element, points)
-    except ValueError as err:
+    except InputError as err:
         fail(f"{where}: probe", str(err))
 
 
@@ -147,7 +149,7 @@ def _material(data, where) -> Material:
     kwargs = {k: v for k, v in m.items() if k != "plane"}
     try:
         return Material(**kwargs)
-    except (ValueError, TypeError) as err:
+    except (InputError, TypeError) as err:
         fail(f"{where}: material", str(err))
 
 
@@ -173,7 +175,7 @@ def _mesh(data, where):
     if "distort" in g:                # interior nodes moved, sides kept (hydrolab.mesh.distorted)
         try:
             mesh = distorted(mesh, number(g, "distort", w, 0))
-        except ValueError as err:
+        except InputError as err:
             fail(f"{w}.distort", str(err))
     for k, ns in enumerate(g.get("node_sets", [])):
         wk = f"{w}.node_sets[{k}]"
@@ -183,13 +185,13 @@ def _mesh(data, where):
                 mesh = with_facet_set(mesh, ns["name"], ns["side"], _box(ns["box"], f"{wk}.box"))
             else:
                 mesh = with_node_set(mesh, ns["name"], _box(ns["box"], f"{wk}.box"))
-        except ValueError as err:
+        except InputError as err:
             fail(wk, str(err))
     for k, rg in enumerate(g.get("regions", [])):
         check_keys(rg, f"{w}.regions[{k}]", {"name", "box"}, set())
         try:
             mesh = with_region(mesh, rg["name"], _box(rg["box"], f"{w}.regions[{k}].box"))
-        except ValueError as err:
+        except InputError as err:
             fail(f"{w}.regions[{k}]", str(err))
     return mesh, el
 
@@ -244,7 +246,7 @@ def _boxes(entries, where, dim):
         values.append(number(b, "c", wk))
     try:
         return Projected(Boxes(tuple(boxes), tuple(values)))
-    except ValueError as err:
+    except InputError as err:
         fail(where, str(err))
 
 
@@ -266,5 +268,5 @@ def _build_problem(data, where):
         return Problem(mesh, el, mat, dirichlet, tractions, fluxes, initial, plane, model=model,
                        plates=plates(data, where, mesh.dim),
                        pressures=pressures(data, where, mesh.dim))
-    except ValueError as err:
+    except InputError as err:
         fail(where, str(err))

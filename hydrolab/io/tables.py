@@ -3,12 +3,13 @@ when a value is out of it (the rules of a scene, kept out of :mod:`hydrolab.io.s
 from __future__ import annotations
 
 import math
+from ..errors import InputError
 
 NUM = (int, float)
 
 
 def fail(where: str, message: str):
-    raise ValueError(f"{where}: {message}")
+    raise InputError(f"{where}: {message}")
 
 
 def check_keys(table: dict, where: str, required: set, optional: set) -> None:

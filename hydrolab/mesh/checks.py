@@ -5,26 +5,27 @@ from __future__ import annotations
 import numpy as np
 
 from .mesh import Mesh
+from ..errors import InputError
 
 
 def check_cells(mesh: Mesh, element, source: str = "mesh") -> None:
-    """Refuse (ValueError) node indices out of range, a node repeated in a cell, coordinates
+    """Refuse (InputError) node indices out of range, a node repeated in a cell, coordinates
     that are not finite, and cells that are inverted or degenerate (Jacobian determinant ≤ 0
     at a quadrature point of ``element``)."""
     nodes, cells = mesh.nodes, mesh.cells
     if not np.all(np.isfinite(nodes)):
         bad = int(np.argmax(~np.all(np.isfinite(nodes), axis=1)))
-        raise ValueError(f"{source}: node {bad} has coordinates {nodes[bad].tolist()}; allowed "
+        raise InputError(f"{source}: node {bad} has coordinates {nodes[bad].tolist()}; allowed "
                          "finite numbers")
     if cells.size and (cells.min() < 0 or cells.max() >= mesh.n_nodes):
         bad = int(np.argmax(np.any((cells < 0) | (cells >= mesh.n_nodes), axis=1)))
-        raise ValueError(f"{source}: cell {bad} refers to nodes {cells[bad].tolist()}; allowed "
+        raise InputError(f"{source}: cell {bad} refers to nodes {cells[bad].tolist()}; allowed "
                          f"0 to {mesh.n_nodes - 1}")
     ordered = np.sort(cells, axis=1)
     repeated = np.any(ordered[:, 1:] == ordered[:, :-1], axis=1)
     if repeated.any():
         bad = int(np.argmax(repeated))
-        raise ValueError(f"{source}: cell {bad} repeats a node ({cells[bad].tolist()}); allowed "
+        raise InputError(f"{source}: cell {bad} repeats a node ({cells[bad].tolist()}); allowed "
                          "distinct nodes")
     pts, _ = element.quadrature()
     jac = np.einsum("eai,qak->eqik", nodes[cells], element.dshape(pts))
@@ -34,7 +35,7 @@ def check_cells(mesh: Mesh, element, source: str = "mesh") -> None:
     if flat.any():
         bad = int(np.argmax(np.any(flat, axis=1)))
         kind = "inverted" if det[bad].min() < 0 else "degenerate"
-        raise ValueError(f"{source}: cell {bad} is {kind} (Jacobian determinant "
+        raise InputError(f"{source}: cell {bad} is {kind} (Jacobian determinant "
                          f"{det[bad].min():.3g} at a quadrature point); allowed cells in the "
                          f"element's orientation ({element.name}: nodes counter-clockwise) with "
                          "positive area")

@@ -4,6 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from .mesh import Mesh
+from ..errors import InputError
 
 
 def line(length: float, n_el: int, order: int = 1) -> Mesh:
@@ -17,11 +18,11 @@ def line(length: float, n_el: int, order: int = 1) -> Mesh:
     ([0.0, 0.25, 0.5, 0.75, 1.0], [[0, 2, 1], [2, 4, 3]], [[4]])
     """
     if not (isinstance(length, (int, float)) and np.isfinite(length) and length > 0):
-        raise ValueError(f"length = {length!r} is out of range: allowed a finite number > 0")
+        raise InputError(f"length = {length!r} is out of range: allowed a finite number > 0")
     if not (isinstance(n_el, (int, np.integer)) and n_el >= 1):
-        raise ValueError(f"n_el = {n_el!r} is out of range: allowed an integer >= 1")
+        raise InputError(f"n_el = {n_el!r} is out of range: allowed an integer >= 1")
     if order not in (1, 2):
-        raise ValueError(f"order = {order!r} is out of range: allowed 1 or 2")
+        raise InputError(f"order = {order!r} is out of range: allowed 1 or 2")
     n_nodes = order * n_el + 1
     x = np.linspace(0.0, length, n_nodes)
     first = order * np.arange(n_el)

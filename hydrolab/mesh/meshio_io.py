@@ -6,6 +6,7 @@ import numpy as np
 from ..fem.elements import ELEMENTS, by_meshio
 from .checks import check_cells
 from .mesh import Mesh
+from ..errors import InputError
 
 _AREA_CELLS = ("quad", "quad9", "triangle", "triangle6")
 
@@ -22,7 +23,7 @@ def from_meshio(source) -> Mesh:
     m = source if isinstance(source, meshio.Mesh) else _read(meshio, source)
     kinds = [b.type for b in m.cells if b.type in _AREA_CELLS]
     if len(set(kinds)) != 1:
-        raise ValueError(f"{name}: 2D cell types {sorted(set(kinds))} found; allowed exactly one "
+        raise InputError(f"{name}: 2D cell types {sorted(set(kinds))} found; allowed exactly one "
                          f"of {sorted(_AREA_CELLS)}")
     element = by_meshio(kinds[0])
     cells = np.concatenate([b.data for b in m.cells if b.type == kinds[0]]).astype(int)
@@ -43,7 +44,7 @@ def _read(meshio, path):
     try:
         return meshio.read(path)
     except Exception as err:                   # meshio raises many kinds on a broken file
-        raise ValueError(f"{path}: cannot be read as a mesh ({type(err).__name__}: {err})") from None
+        raise InputError(f"{path}: cannot be read as a mesh ({type(err).__name__}: {err})") from None
 
 
 def _named_sets(m, cell_type: str, facet_type: str) -> tuple[dict, dict]:

@@ -7,6 +7,7 @@ import numpy as np
 from .mesh import Mesh
 from .rectangle import rectangle
 from .transform import moved
+from ..errors import InputError
 
 #: the named boundaries (and facet sets) of :func:`quarter_disc`
 QUARTER_DISC_SIDES = ("axis", "equator", "surface", "left", "bottom")
@@ -78,9 +79,9 @@ def quarter_disc(radius: float, n: int, element: str = "q4") -> Mesh:
     [2.0, 2.0, 2.0, 2.0, 2.0]
     """
     if not (isinstance(radius, (int, float, np.floating)) and np.isfinite(radius) and radius > 0):
-        raise ValueError(f"radius = {radius!r} is out of range: allowed a finite number > 0 (m)")
+        raise InputError(f"radius = {radius!r} is out of range: allowed a finite number > 0 (m)")
     if not (isinstance(n, (int, np.integer)) and n >= 1):
-        raise ValueError(f"n = {n!r} is out of range: allowed an integer >= 1")
+        raise InputError(f"n = {n!r} is out of range: allowed an integer >= 1")
     square = rectangle(1.0, 1.0, n, n, element)
 
     def concentric(points):

@@ -6,6 +6,7 @@ import numpy as np
 
 from ..fem.elements import get
 from .mesh import Mesh
+from ..errors import InputError
 
 SIDES = ("left", "right", "bottom", "top")
 
@@ -22,7 +23,7 @@ def graded_coordinates(length: float, n: int, ratio_start: float = 1.0,
     """
     for name, r in (("ratio_start", ratio_start), ("ratio_end", ratio_end)):
         if not (np.isfinite(r) and r >= 1.0):
-            raise ValueError(f"{name} = {r!r} is out of range: allowed a finite number >= 1")
+            raise InputError(f"{name} = {r!r} is out of range: allowed a finite number >= 1")
 
     def towards_end(n_el, ratio):
         q = ratio ** (1.0 / max(n_el - 1, 1)) if n_el > 1 else 1.0
@@ -42,13 +43,13 @@ def graded_coordinates(length: float, n: int, ratio_start: float = 1.0,
 def _check(lx, ly, nx, ny, grading):
     for name, v in (("lx", lx), ("ly", ly)):
         if not (np.isfinite(v) and v > 0):
-            raise ValueError(f"{name} = {v!r} is out of range: allowed a finite number > 0")
+            raise InputError(f"{name} = {v!r} is out of range: allowed a finite number > 0")
     for name, v in (("nx", nx), ("ny", ny)):
         if not (isinstance(v, (int, np.integer)) and v >= 1):
-            raise ValueError(f"{name} = {v!r} is out of range: allowed an integer >= 1")
+            raise InputError(f"{name} = {v!r} is out of range: allowed an integer >= 1")
     unknown = set(grading) - set(SIDES)
     if unknown:
-        raise ValueError(f"grading: sides {sorted(unknown)} out of range: allowed {SIDES}")
+        raise InputError(f"grading: sides {sorted(unknown)} out of range: allowed {SIDES}")
 
 
 def rectangle(lx: float, ly: float, nx: int, ny: int, element: str = "q4",

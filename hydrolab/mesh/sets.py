@@ -6,6 +6,7 @@ from dataclasses import replace
 import numpy as np
 
 from .mesh import Mesh
+from ..errors import InputError
 
 
 def with_node_set(mesh: Mesh, name: str, where) -> Mesh:
@@ -19,7 +20,7 @@ def with_node_set(mesh: Mesh, name: str, where) -> Mesh:
     """
     ids = np.flatnonzero(where(mesh.nodes)) if callable(where) else np.asarray(where, dtype=int)
     if ids.size == 0:
-        raise ValueError(f"where: the node set {name!r} is empty; allowed: at least one node")
+        raise InputError(f"where: the node set {name!r} is empty; allowed: at least one node")
     return replace(mesh, boundaries={**mesh.boundaries, name: ids})
 
 
@@ -28,11 +29,11 @@ def with_facet_set(mesh: Mesh, name: str, side: str, where) -> Mesh:
     callable of coordinates (n, dim) -> mask) as a named boundary (facets and nodes), e.g. the
     loaded part of an edge."""
     if side not in mesh.facets:
-        raise ValueError(f"side = {side!r} is out of range: allowed one of {sorted(mesh.facets)}")
+        raise InputError(f"side = {side!r} is out of range: allowed one of {sorted(mesh.facets)}")
     facets = mesh.facets[side]
     keep = where(mesh.nodes[facets.ravel()]).reshape(facets.shape).all(axis=1)
     if not keep.any():
-        raise ValueError(f"where: the facet set {name!r} is empty; allowed: at least one facet")
+        raise InputError(f"where: the facet set {name!r} is empty; allowed: at least one facet")
     return replace(mesh, facets={**mesh.facets, name: facets[keep]},
                    boundaries={**mesh.boundaries, name: np.unique(facets[keep])})
 
@@ -43,5 +44,5 @@ def with_region(mesh: Mesh, name: str, where) -> Mesh:
     centroids = mesh.nodes[mesh.cells].mean(axis=1)
     ids = np.flatnonzero(where(centroids)) if callable(where) else np.asarray(where, dtype=int)
     if ids.size == 0:
-        raise ValueError(f"where: the region {name!r} is empty; allowed: at least one cell")
+        raise InputError(f"where: the region {name!r} is empty; allowed: at least one cell")
     return replace(mesh, regions={**mesh.regions, name: ids})

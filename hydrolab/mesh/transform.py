@@ -14,6 +14,7 @@ import numpy as np
 from ..fem.elements import get
 from ..fem.geometry import geometry
 from .mesh import Mesh
+from ..errors import InputError
 
 #: the largest allowed ``amplitude`` of :func:`distorted` (excluded), per element: 1/(2π c)
 #: with c the bound of the element's interpolant, |∂₁f_h + ∂₂f_h| <= c·max|∇f| (c = 2 for
@@ -39,7 +40,7 @@ def moved(mesh: Mesh, fn: Callable[[np.ndarray], np.ndarray]) -> Mesh:
 
     Raises
     ------
-    ValueError
+    InputError
         The output is not finite or not (n_nodes, dim) (the shape is named), or a cell is
         inverted or degenerate (det J <= 0, or below 1e-12 of its size^dim, at one of its
         nodes or quadrature points): the first such cell is named.
@@ -51,31 +52,31 @@ def moved(mesh: Mesh, fn: Callable[[np.ndarray], np.ndarray]) -> Mesh:
     >>> moved(m, lambda p: p * [-1.0, 1.0])  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    ValueError: fn = <lambda> is out of range: cell 0 is inverted (Jacobian determinant -1 ...
+    hydrolab.errors.InputError: fn = <lambda> is out of range: cell 0 is inverted (Jacobian determinant -1 ...
     """
     el = get(mesh.element)
     new = np.asarray(fn(mesh.nodes.copy()), dtype=float)
     name = getattr(fn, "__name__", type(fn).__name__)
     if new.shape != mesh.nodes.shape:
-        raise ValueError(f"fn = {name} is out of range: it returned shape {new.shape}; allowed "
+        raise InputError(f"fn = {name} is out of range: it returned shape {new.shape}; allowed "
                          f"(n_nodes, dim) = {mesh.nodes.shape}")
     finite = np.all(np.isfinite(new), axis=1)
     if not finite.all():
         bad = int(np.argmin(finite))
-        raise ValueError(f"fn = {name} is out of range: node {bad} is moved to "
+        raise InputError(f"fn = {name} is out of range: node {bad} is moved to "
                          f"{new[bad].tolist()}; allowed finite coordinates")
     _check_orientation(new, mesh.cells, el, name)
     return replace(mesh, nodes=new)
 
 
 def _check_orientation(nodes, cells, el, name) -> None:
-    """ValueError naming the first cell whose det J is not clearly positive at a node or a
+    """InputError naming the first cell whose det J is not clearly positive at a node or a
     quadrature point (``geometry`` checks the sign; the size test catches round-off)."""
     pts = np.vstack([np.asarray(el.nodes, dtype=float), el.quadrature()[0]])
     coords = nodes[cells]
     try:
         det = geometry(el, coords, rule=(pts, np.ones(len(pts))), gradients=False).wdet
-    except ValueError:        # geometry refused a cell (det <= 0): find it, with its det
+    except InputError:        # geometry refused a cell (det <= 0): find it, with its det
         det = np.linalg.det(np.einsum("eai,qak->eqik", coords, el.dshape(pts)))
     flat = det <= 1e-12 * np.ptp(coords, axis=1).max(axis=1)[:, None] ** el.dim
     if flat.any():
@@ -83,7 +84,7 @@ def _check_orientation(nodes, cells, el, name) -> None:
         q = int(np.argmin(det[bad]))
         where = f"local node {q}" if q < el.nen else f"quadrature point {q - el.nen}"
         kind = "inverted" if det[bad, q] < 0 else "degenerate"
-        raise ValueError(f"fn = {name} is out of range: cell {bad} is {kind} (Jacobian "
+        raise InputError(f"fn = {name} is out of range: cell {bad} is {kind} (Jacobian "
                          f"determinant {det[bad, q]:.3g} at its {where}, nodes "
                          f"{cells[bad].tolist()}); allowed maps that keep every cell "
                          f"counter-clockwise ({el.name}: nodes counter-clockwise) with "
@@ -120,7 +121,7 @@ def distorted(mesh: Mesh, amplitude: float) -> Mesh:
     el = get(mesh.element, dim=2)
     limit = DISTORTION_LIMITS[el.name]
     if not (isinstance(amplitude, (int, float, np.floating)) and 0 <= amplitude < limit):
-        raise ValueError(f"amplitude = {amplitude!r} is out of range: allowed 0 <= amplitude "
+        raise InputError(f"amplitude = {amplitude!r} is out of range: allowed 0 <= amplitude "
                          f"< {limit:.4g} ({el.name}, in units of the bounding box)")
     low, size = mesh.nodes.min(axis=0), np.ptp(mesh.nodes, axis=0)
 
@@ -136,7 +137,7 @@ def distorted(mesh: Mesh, amplitude: float) -> Mesh:
 def _point(mesh: Mesh, point) -> np.ndarray:
     p = np.atleast_1d(np.asarray(point, dtype=float))
     if p.shape != (mesh.dim,) or not np.all(np.isfinite(p)):
-        raise ValueError(f"point = {point!r} is out of range: allowed {mesh.dim} finite "
+        raise InputError(f"point = {point!r} is out of range: allowed {mesh.dim} finite "
                          "coordinate(s) in m" + (" (a float or shape (1,))" if mesh.dim == 1
                                                  else f" (shape ({mesh.dim},))"))
     return p
@@ -158,7 +159,7 @@ def nodes_at(mesh: Mesh, point, tol: float | None = None) -> int:
     ``tol`` (m); by default ``REL_TOL`` times the smallest distance between the first node of
     a cell and its other nodes.
 
-    Raises ValueError naming the point and the nearest node's distance if none is within tol.
+    Raises InputError naming the point and the nearest node's distance if none is within tol.
 
     >>> from hydrolab.mesh import line, rectangle
     >>> m = rectangle(2.0, 1.0, 2, 1)
@@ -167,18 +168,18 @@ def nodes_at(mesh: Mesh, point, tol: float | None = None) -> int:
     >>> nodes_at(m, (0.9, 0.2))  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    ValueError: point = [0.9, 0.2] is out of range: ... node 1 at [1.0, 0.0], is 0.224 m away
+    hydrolab.errors.InputError: point = [0.9, 0.2] is out of range: ... node 1 at [1.0, 0.0], is 0.224 m away
     """
     p = _point(mesh, point)
     if tol is None:
         coords = mesh.nodes[mesh.cells]
         tol = REL_TOL * np.linalg.norm(coords[:, 1:] - coords[:, :1], axis=-1).min()
     elif not (np.isfinite(tol) and tol >= 0):
-        raise ValueError(f"tol = {tol!r} is out of range: allowed a finite number >= 0 (m)")
+        raise InputError(f"tol = {tol!r} is out of range: allowed a finite number >= 0 (m)")
     near = nearest_node(mesh, p)
     dist = float(np.linalg.norm(mesh.nodes[near] - p))
     if dist > tol:
-        raise ValueError(f"point = {p.tolist()} is out of range: allowed within tol = "
+        raise InputError(f"point = {p.tolist()} is out of range: allowed within tol = "
                          f"{tol:.3g} m of a node; the nearest, node {near} at "
                          f"{mesh.nodes[near].tolist()}, is {dist:.3g} m away")
     return near

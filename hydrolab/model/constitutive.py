@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .material import Material
+from ..errors import InputError
 
 
 @dataclass(frozen=True)
@@ -76,10 +77,10 @@ def case_for(dim: int, plane: str | None) -> Case:
     """
     if dim == 1:
         if plane is not None:
-            raise ValueError(f"plane = {plane!r} is out of range for a 1D mesh: allowed None "
+            raise InputError(f"plane = {plane!r} is out of range for a 1D mesh: allowed None "
                              "(uniaxial strain)")
         return CASES["uniaxial"]
     plane = "strain" if plane is None else plane
     if plane not in PLANES:
-        raise ValueError(f"plane = {plane!r} is out of range: allowed one of {sorted(PLANES)}")
+        raise InputError(f"plane = {plane!r} is out of range: allowed one of {sorted(PLANES)}")
     return CASES[PLANES[plane]]

@@ -8,6 +8,7 @@ from __future__ import annotations
 import math
 import numbers
 from dataclasses import dataclass
+from ..errors import InputError
 
 #: Names of the two sign conventions of the chemical term in the stress.
 #: ``"swelling"``: σ = C:ε − RT c I (a rise of c swells a free body; the paper's figures).
@@ -22,7 +23,7 @@ STORAGE_TOLERANCE = 1e-9
 
 def _require(name: str, value: float, ok: bool, allowed: str) -> None:
     if not ok:
-        raise ValueError(f"{name} = {value!r} is out of range: allowed {allowed}")
+        raise InputError(f"{name} = {value!r} is out of range: allowed {allowed}")
 
 
 def _real(value) -> bool:
@@ -130,11 +131,11 @@ class Material:
 
         Raises
         ------
-        ValueError
+        InputError
             If the storage S = 1 − χ RT c0/modulus is not above :data:`STORAGE_TOLERANCE`.
         """
         if self.storage(modulus) <= STORAGE_TOLERANCE:
-            raise ValueError(
+            raise InputError(
                 f"ill-posed: convention='{self.convention}' needs RT*c0 < modulus of the scene "
                 f"({scene}); RT*c0 = {self.RTc0:.6g} Pa, modulus = {modulus:.6g} Pa. "
                 "Lower c0 or T, raise E, or use convention='swelling'.")

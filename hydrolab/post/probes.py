@@ -6,6 +6,7 @@ from scipy.spatial import cKDTree
 
 from ..fem.elements import Element
 from ..mesh import Mesh
+from ..errors import InputError
 
 
 def as_points(mesh: Mesh, points) -> np.ndarray:
@@ -34,7 +35,7 @@ def _inverse_map(element: Element, coords: np.ndarray, points: np.ndarray, n_ite
 def locate(mesh: Mesh, element: Element, points, candidates: int = 8):
     """Cell index (n_p,) and reference coordinates (n_p, dim) of each point (n_p, dim) in m.
 
-    Raises ValueError naming the first point that lies outside the mesh.
+    Raises InputError naming the first point that lies outside the mesh.
     """
     points = as_points(mesh, points)
     centroids = mesh.nodes[mesh.cells].mean(axis=1)
@@ -48,7 +49,7 @@ def locate(mesh: Mesh, element: Element, points, candidates: int = 8):
     if not found.all():
         bad = int(np.argmin(found))
         shown = points[bad].tolist() if mesh.dim > 1 else float(points[bad, 0])
-        raise ValueError(f"points[{bad}] = {shown!r} is out of range: allowed points inside "
+        raise InputError(f"points[{bad}] = {shown!r} is out of range: allowed points inside "
                          "the mesh")
     first = np.argmax(inside, axis=1)
     rows = np.arange(points.shape[0])

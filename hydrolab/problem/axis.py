@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from .timefunctions import bounds
+from ..errors import InputError
 
 
 def check_axis(problem) -> None:
@@ -24,16 +25,16 @@ def check_axis(problem) -> None:
     r = nodes[:, 0]
     if r.min() < -1e-12 * size:
         k = int(np.argmin(r))
-        raise ValueError(f"plane = 'axisymmetric': node {k} lies at r = x = {r[k]:.6g} m; "
+        raise InputError(f"plane = 'axisymmetric': node {k} lies at r = x = {r[k]:.6g} m; "
                          "allowed: the body of revolution at r >= 0 (x is the radius)")
     if problem.model != "linear":
-        raise ValueError(f"model = {problem.model!r} is out of range for plane = "
+        raise InputError(f"model = {problem.model!r} is out of range for plane = "
                          "'axisymmetric': allowed 'linear'")
     on_axis = np.flatnonzero(r <= 1e-12 * size)
     held = [problem.mesh.boundaries[d.boundary] for d in problem.all_dirichlet
             if d.field == "ux" and bounds(d.value) == (0.0, 0.0)]
     loose = np.setdiff1d(on_axis, np.concatenate(held) if held else [])
     if loose.size:
-        raise ValueError(f"plane = 'axisymmetric': {loose.size} node(s) on the axis r = 0 (first: "
+        raise InputError(f"plane = 'axisymmetric': {loose.size} node(s) on the axis r = 0 (first: "
                          f"node {loose[0]}) have u_r free; allowed: u_r = 0 on the axis, e.g. "
                          "Dirichlet('ux', 'left', 0.0) on a mesh whose left side is the axis")

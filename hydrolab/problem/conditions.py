@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .timefunctions import Field, as_time_function, evaluate
+from ..errors import InputError
 
 #: the fields a condition can prescribe: "u" (1D, = "ux"), "ux", "uy", and "c"
 FIELDS = ("u", "ux", "uy", "c")
@@ -27,7 +28,7 @@ class Dirichlet:
 
     def __post_init__(self):
         if self.field not in FIELDS:
-            raise ValueError(f"field = {self.field!r} is out of range: allowed one of {FIELDS}")
+            raise InputError(f"field = {self.field!r} is out of range: allowed one of {FIELDS}")
         object.__setattr__(self, "value", as_time_function(self.value))
 
 
@@ -91,14 +92,14 @@ class RigidPlate:
 
     def __post_init__(self):
         if self.field not in COMPONENT:
-            raise ValueError(f"plate field = {self.field!r} is out of range: allowed one of "
+            raise InputError(f"plate field = {self.field!r} is out of range: allowed one of "
                              f"{tuple(COMPONENT)} (the plate's normal displacement)")
         if not isinstance(self.frictionless, bool):
-            raise ValueError(f"plate frictionless = {self.frictionless!r} is out of range: "
+            raise InputError(f"plate frictionless = {self.frictionless!r} is out of range: "
                              "allowed True or False")
         object.__setattr__(self, "force", as_time_function(self.force))
         if isinstance(self.force, Field):
-            raise ValueError("plate force: a Field is out of range: allowed a number, a time "
+            raise InputError("plate force: a Field is out of range: allowed a number, a time "
                              "function or a function of t (a resultant has no position)")
 
     def implied(self, dim: int) -> tuple:
@@ -129,7 +130,7 @@ def rollers(*boundaries: str) -> tuple:
     normal = {"left": "ux", "right": "ux", "bottom": "uy", "top": "uy"}
     bad = [b for b in boundaries if b not in normal]
     if bad:
-        raise ValueError(f"boundaries {bad} out of range: allowed {sorted(normal)}")
+        raise InputError(f"boundaries {bad} out of range: allowed {sorted(normal)}")
     return tuple(Dirichlet(normal[b], b, 0.0) for b in boundaries)
 
 
@@ -171,7 +172,7 @@ class DirichletDofs:
         return f"dirichlet[{k}] ({d.field} on {d.boundary!r})"
 
     def _refuse(self, a: int, b: int, node: int, detail: str) -> None:
-        raise ValueError(f"{self._describe(a)} and {self._describe(b)} prescribe different "
+        raise InputError(f"{self._describe(a)} and {self._describe(b)} prescribe different "
                          f"values on the same dof (node {node}{detail}); allowed: each dof "
                          "prescribed once, or twice with the same value")
 

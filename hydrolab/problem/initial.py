@@ -21,6 +21,7 @@ from ..fem.elements import Element
 from ..fem.geometry import geometry
 from ..fem.quadrature import subdivided
 from ..mesh import Mesh
+from ..errors import InputError
 
 
 @dataclass(frozen=True)
@@ -37,12 +38,12 @@ class Boxes:
 
     def __post_init__(self):
         if len(self.boxes) != len(self.values) or not self.boxes:
-            raise ValueError(f"boxes: {len(self.boxes)} box(es) for {len(self.values)} value(s); "
+            raise InputError(f"boxes: {len(self.boxes)} box(es) for {len(self.values)} value(s); "
                              "allowed: one value per box, at least one box")
         for k, box in enumerate(self.boxes):
             b = np.asarray(box, dtype=float)
             if b.size not in (2, 4) or np.any(b[1::2] <= b[0::2]):
-                raise ValueError(f"boxes[{k}] = {tuple(box)} is out of range: allowed (x0, x1) or "
+                raise InputError(f"boxes[{k}] = {tuple(box)} is out of range: allowed (x0, x1) or "
                                  "(x0, x1, y0, y1) with x0 < x1, y0 < y1")
 
     def __call__(self, xy: np.ndarray) -> np.ndarray:
@@ -53,7 +54,7 @@ class Boxes:
         for box, value in zip(self.boxes, self.values):
             b = np.asarray(box, dtype=float).reshape(-1, 2)
             if b.shape[0] != xy.shape[1]:
-                raise ValueError(f"boxes: a box of dimension {b.shape[0]} for points of "
+                raise InputError(f"boxes: a box of dimension {b.shape[0]} for points of "
                                  f"dimension {xy.shape[1]}; allowed the mesh's dimension")
             inside = np.all((xy >= b[:, 0]) & (xy <= b[:, 1]), axis=1)
             out[inside] = value

@@ -27,6 +27,7 @@ from ..fem import kernels
 from ..fem.assembly import assemble_rect
 from ..fem.geometry import geometry
 from ..model import generated_content as law
+from ..errors import InputError
 
 MODELS = ("linear", "log-small-strain", "finite-strain")
 MODELS_2D = ("linear", "log-small-strain")
@@ -34,11 +35,11 @@ MODELS_2D = ("linear", "log-small-strain")
 
 def check_model(model, dim: int = 1) -> str:
     """``model`` if it is one of :data:`MODELS` (of :data:`MODELS_2D` on a 2D mesh), else a
-    ValueError naming it."""
+    InputError naming it."""
     allowed = MODELS if dim == 1 else MODELS_2D
     if model not in allowed:
         where = "" if model not in MODELS else f" for a {dim}D mesh"
-        raise ValueError(f"model = {model!r} is out of range{where}: allowed one of {allowed}")
+        raise InputError(f"model = {model!r} is out of range{where}: allowed one of {allowed}")
     return model
 
 
@@ -113,7 +114,7 @@ class FiniteStrain1D(ExcessContent):
 
     def __init__(self, problem, scale: float = 1.0):
         if problem.mesh.dim != 1:
-            raise ValueError(f"model = 'finite-strain' is out of range for a {problem.mesh.dim}D "
+            raise InputError(f"model = 'finite-strain' is out of range for a {problem.mesh.dim}D "
                              "mesh: allowed on 1D layers")
         super().__init__(problem, scale, 3 * problem.element.order + 2)
         self.lame, self.D = (problem.material.lam, problem.material.mu), problem.material.D

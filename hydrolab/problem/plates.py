@@ -6,6 +6,7 @@ import numpy as np
 
 from .conditions import COMPONENT, RigidPlate
 from .timefunctions import bounds
+from ..errors import InputError
 
 
 def plate_dofs(problem) -> list[np.ndarray]:
@@ -25,16 +26,16 @@ def check_plates(plates, dirichlet, tractions, boundaries: dict, dim: int) -> No
     seen = np.zeros(0, dtype=int)
     for k, pl in enumerate(plates):
         if not isinstance(pl, RigidPlate):
-            raise ValueError(f"plates[{k}] = {pl!r} is out of range: allowed a RigidPlate")
+            raise InputError(f"plates[{k}] = {pl!r} is out of range: allowed a RigidPlate")
         if pl.boundary not in boundaries:
-            raise ValueError(f"plates[{k}]: boundary = {pl.boundary!r} is out of range: allowed "
+            raise InputError(f"plates[{k}]: boundary = {pl.boundary!r} is out of range: allowed "
                              f"one of {sorted(boundaries)}")
         if pl.field not in fields:
-            raise ValueError(f"plates[{k}]: field = {pl.field!r} is out of range for a {dim}D "
+            raise InputError(f"plates[{k}]: field = {pl.field!r} is out of range for a {dim}D "
                              f"mesh: allowed one of {fields}")
         nodes = np.asarray(boundaries[pl.boundary])
         if np.isin(nodes, seen).any():
-            raise ValueError(f"plates[{k}] on {pl.boundary!r} shares nodes with another plate; "
+            raise InputError(f"plates[{k}] on {pl.boundary!r} shares nodes with another plate; "
                              "allowed: plates on disjoint boundaries")
         seen = np.concatenate([seen, nodes])
         _check_against_dirichlet(k, pl, nodes, dirichlet, boundaries)
@@ -45,7 +46,7 @@ def _check_against_dirichlet(k: int, pl, nodes, dirichlet, boundaries) -> None:
     for j, d in enumerate(dirichlet):
         if d.field != "c" and COMPONENT[d.field] == COMPONENT[pl.field]:
             if np.isin(boundaries[d.boundary], nodes).any():
-                raise ValueError(f"plates[{k}] ({pl.field} on {pl.boundary!r}) and dirichlet[{j}] "
+                raise InputError(f"plates[{k}] ({pl.field} on {pl.boundary!r}) and dirichlet[{j}] "
                                  f"({d.field} on {d.boundary!r}) both set the plate's displacement "
                                  "on shared nodes; allowed: a plate (force given) or a prescribed "
                                  "displacement there, not both")
@@ -55,7 +56,7 @@ def _check_against_tractions(k: int, pl, tractions) -> None:
     for j, tr in enumerate(tractions):
         value = tr.components()[COMPONENT[pl.field]]
         if tr.boundary == pl.boundary and bounds(value) != (0.0, 0.0):
-            raise ValueError(f"plates[{k}] ({pl.field} on {pl.boundary!r}) and traction[{j}] load "
+            raise InputError(f"plates[{k}] ({pl.field} on {pl.boundary!r}) and traction[{j}] load "
                              "the same face along the plate's axis; allowed: the plate's force "
                              "alone (give the load as the plate's resultant)")
 

@@ -21,6 +21,7 @@ from .plates import check_plates
 from .system import assemble_blocks
 from .timefunctions import Field, bounds
 from .wellposed import check_well_posed
+from ..errors import InputError
 
 InitialC = Union[float, dict, Callable[[np.ndarray], np.ndarray]]
 INTEGRATIONS = ("full", "selective")
@@ -91,7 +92,7 @@ class Problem:
     def __post_init__(self):
         check_model(self.model, self.mesh.dim)
         if self.mesh.dim == 1 and self.plane is not None:
-            raise ValueError(f"plane = {self.plane!r} is out of range for a 1D mesh (a line "
+            raise InputError(f"plane = {self.plane!r} is out of range for a 1D mesh (a line "
                              "mesh is a laterally confined layer: uniaxial strain): allowed "
                              "None; use a 2D mesh for plane strain, plane stress or a body of "
                              "revolution")
@@ -127,10 +128,10 @@ class Problem:
 
     def _check_integration(self) -> None:
         if self.integration not in INTEGRATIONS:
-            raise ValueError(f"integration = {self.integration!r} is out of range: allowed "
+            raise InputError(f"integration = {self.integration!r} is out of range: allowed "
                              f"one of {INTEGRATIONS}")
         if self.integration == "selective" and self.element.reference != "quad":
-            raise ValueError(f"integration = 'selective' is out of range for element "
+            raise InputError(f"integration = 'selective' is out of range for element "
                              f"{self.element.name}: allowed for q4 and q9")
 
     def _check_conditions(self) -> None:
@@ -139,25 +140,25 @@ class Problem:
         components."""
         mesh, el, dim = self.mesh, self.element, self.mesh.dim
         if el.dim != dim or mesh.cells.shape[1] != el.nen:
-            raise ValueError(f"element = {el.name!r} ({el.dim}D, {el.nen} nodes) does not fit "
+            raise InputError(f"element = {el.name!r} ({el.dim}D, {el.nen} nodes) does not fit "
                              f"the mesh's {dim}D cells of {mesh.cells.shape[1]} nodes")
         check_cells(mesh, el)
         fields = ("u", "c") if dim == 1 else ("ux", "uy", "c")
         for d in self.dirichlet:
             if d.field not in fields:
-                raise ValueError(f"field = {d.field!r} is out of range: allowed one of {fields}")
+                raise InputError(f"field = {d.field!r} is out of range: allowed one of {fields}")
         checks = [(d, mesh.boundaries) for d in self.dirichlet]
         checks += [(q, mesh.facets) for q in (*self.tractions, *self.fluxes, *self.pressures)]
         if self.pressures and dim != 2:
-            raise ValueError(f"pressures: given on a {dim}D mesh; allowed on 2D meshes (in 1D "
+            raise InputError(f"pressures: given on a {dim}D mesh; allowed on 2D meshes (in 1D "
                              "a traction is the normal stress)")
         for bc, names in checks:
             if bc.boundary not in names:
-                raise ValueError(f"boundary = {bc.boundary!r} is out of range: allowed one of "
+                raise InputError(f"boundary = {bc.boundary!r} is out of range: allowed one of "
                                  f"{sorted(names)}")
         for tr in self.tractions:
             if len(tr.components()) != dim:
-                raise ValueError(f"traction on {tr.boundary!r}: {len(tr.components())} "
+                raise InputError(f"traction on {tr.boundary!r}: {len(tr.components())} "
                                  f"component(s) given, allowed {dim}")
 
     def _check_physical(self) -> None:
@@ -167,18 +168,18 @@ class Problem:
         for name in ("body_force", "source"):
             value = getattr(self, name)
             if value is not None and not isinstance(value, Field):
-                raise ValueError(f"{name} = {value!r} is out of range: allowed None or a "
+                raise InputError(f"{name} = {value!r} is out of range: allowed None or a "
                                  "Field(fn) with fn(points, t)")
         c0 = self.material.c0
         for k, d in enumerate(self.dirichlet):
             low = bounds(d.value)
             if d.field == "c" and low is not None and low[0] < -c0:
-                raise ValueError(f"dirichlet[{k}] (c on {d.boundary!r}) prescribes c = {low[0]:.6g} "
+                raise InputError(f"dirichlet[{k}] (c on {d.boundary!r}) prescribes c = {low[0]:.6g} "
                                  f"mol/m³, so c0 + c = {low[0] + c0:.6g} < 0 (c0 = {c0:.6g}); "
                                  "allowed c >= -c0")
         for v in _given_values(self.initial_c):
             if float(v) < -c0:
-                raise ValueError(f"initial_c = {float(v):.6g} mol/m³ is out of range: allowed "
+                raise InputError(f"initial_c = {float(v):.6g} mol/m³ is out of range: allowed "
                                  f">= -c0 = {-c0:.6g} (c0 + c is the total concentration)")
         self._check_traction_against_displacement()
 
@@ -198,7 +199,7 @@ class Problem:
                 nodes = np.concatenate([bnd[d.boundary] for _, d in held]) if held else []
                 if held and np.isin(loaded, nodes).all():
                     which = ", ".join(f"dirichlet[{j}] ({d.field} on {d.boundary!r})" for j, d in held)
-                    raise ValueError(f"traction[{i}] (t_{names[comp]} on {tr.boundary!r}) acts only on "
+                    raise InputError(f"traction[{i}] (t_{names[comp]} on {tr.boundary!r}) acts only on "
                                      f"nodes whose {names[comp]}-displacement {which} prescribe(s); "
                                      "allowed a traction or a displacement there, not both")
 
@@ -231,7 +232,7 @@ class Problem:
         names = ("the translation" if self.mesh.dim == 1 else "z translation" if
                  self.case.axisymmetric else "x and y translation, rotation")
         if rank < modes.shape[0]:
-            raise ValueError(f"dirichlet: the displacement conditions fix {rank} of the "
+            raise InputError(f"dirichlet: the displacement conditions fix {rank} of the "
                              f"{modes.shape[0]} rigid motions ({names}), so u is not "
                              "determined; allowed: displacement conditions that fix all")
 
@@ -258,7 +259,7 @@ class Problem:
         per_cell = np.zeros(mesh.n_el)
         for name, value in values.items():
             if name not in mesh.regions:
-                raise ValueError(f"initial_c: region {name!r} out of range: allowed one of "
+                raise InputError(f"initial_c: region {name!r} out of range: allowed one of "
                                  f"{sorted(mesh.regions)}")
             per_cell[mesh.regions[name]] = value
         size = geometry(self.element, mesh.nodes[mesh.cells],

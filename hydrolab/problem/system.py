@@ -23,6 +23,7 @@ from ..fem.normals import outward_normals
 from .conditions import DirichletDofs, dof_map
 from .plates import plate_dofs
 from .timefunctions import Field, evaluate
+from ..errors import InputError
 
 CAPACITIES = ("consistent", "lumped")
 
@@ -75,9 +76,9 @@ def _elastic(problem, geo, c_voigt: np.ndarray) -> np.ndarray:
 def assemble_system(problem, capacity: str = "consistent") -> "System":
     """The :class:`System` of ``problem`` with a "consistent" or row-sum "lumped" capacity."""
     if capacity not in CAPACITIES:
-        raise ValueError(f"capacity = {capacity!r} is out of range: allowed one of {CAPACITIES}")
+        raise InputError(f"capacity = {capacity!r} is out of range: allowed one of {CAPACITIES}")
     if capacity == "lumped" and not problem.element.lumping:
-        raise ValueError(f"capacity = 'lumped' is out of range for element {problem.element.name} "
+        raise InputError(f"capacity = 'lumped' is out of range for element {problem.element.name} "
                          "(its row sums vanish at the corners); allowed 'consistent'")
     b = problem.blocks
     return System(problem, b.K_s, b.K_c, b.M, lump(b.X) if capacity == "lumped" else b.X, b.beta)

@@ -9,6 +9,7 @@ import bisect
 from dataclasses import dataclass
 
 import numpy as np
+from ..errors import InputError
 
 
 @dataclass(frozen=True)
@@ -40,7 +41,7 @@ class TimeFunction:
 def _finite(name: str, value) -> float:
     ok = isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool)
     if not (ok and np.isfinite(value)):
-        raise ValueError(f"{name} = {value!r} is out of range: allowed a finite number")
+        raise InputError(f"{name} = {value!r} is out of range: allowed a finite number")
     return float(value)
 
 
@@ -53,7 +54,7 @@ def constant(value: float) -> TimeFunction:
 def ramp(value: float, duration: float, start: float = 0.0) -> TimeFunction:
     """0 until ``start``, linear to ``value`` over ``duration`` (s), then held."""
     if not (np.isfinite(duration) and duration > 0):
-        raise ValueError(f"duration = {duration!r} is out of range: allowed a finite number > 0")
+        raise InputError(f"duration = {duration!r} is out of range: allowed a finite number > 0")
     return TimeFunction((float(start), float(start + duration)), (0.0, _finite("value", value)))
 
 
@@ -71,9 +72,9 @@ def staircase(increment: float, interval: float, count: int) -> TimeFunction:
     [0.0, 20.0, 20.0, 40.0, 60.0]
     """
     if not (np.isfinite(interval) and interval > 0):
-        raise ValueError(f"interval = {interval!r} is out of range: allowed a finite number > 0")
+        raise InputError(f"interval = {interval!r} is out of range: allowed a finite number > 0")
     if not (isinstance(count, (int, np.integer)) and count >= 1):
-        raise ValueError(f"count = {count!r} is out of range: allowed an integer >= 1")
+        raise InputError(f"count = {count!r} is out of range: allowed an integer >= 1")
     inc = _finite("increment", increment)
     return TimeFunction(tuple(interval * np.arange(count)), tuple(inc * np.arange(count + 1)),
                         kind="steps")
@@ -84,12 +85,12 @@ def table(times, values) -> TimeFunction:
     t = np.asarray(times, dtype=float)
     v = np.asarray(values, dtype=float)
     if t.ndim != 1 or t.shape != v.shape or t.size < 1:
-        raise ValueError(f"times, values: shapes {t.shape}, {v.shape} out of range: allowed two "
+        raise InputError(f"times, values: shapes {t.shape}, {v.shape} out of range: allowed two "
                          "1D arrays of the same length >= 1")
     if np.any(np.diff(t) <= 0) or not np.all(np.isfinite(t)):
-        raise ValueError(f"times = {t.tolist()} out of range: allowed finite, strictly increasing")
+        raise InputError(f"times = {t.tolist()} out of range: allowed finite, strictly increasing")
     if not np.all(np.isfinite(v)):
-        raise ValueError(f"values = {v.tolist()} out of range: allowed finite numbers")
+        raise InputError(f"values = {v.tolist()} out of range: allowed finite numbers")
     return TimeFunction(tuple(t), tuple(v))
 
 
@@ -102,7 +103,7 @@ class Field:
 
     def __post_init__(self):
         if not callable(self.fn):
-            raise ValueError(f"Field: fn = {self.fn!r} is out of range: allowed a function "
+            raise InputError(f"Field: fn = {self.fn!r} is out of range: allowed a function "
                              "fn(points, t) of points (n, dim) in m and t in s")
 
     def at(self, points: np.ndarray, t: float) -> np.ndarray:
@@ -128,7 +129,7 @@ def as_time_function(value):
     if callable(value):
         return FunctionOfTime(value)
     if not isinstance(value, (int, float, np.integer, np.floating)) or isinstance(value, bool):
-        raise ValueError(f"value = {value!r} is out of range: allowed a number, a time function "
+        raise InputError(f"value = {value!r} is out of range: allowed a number, a time function "
                          "(constant, ramp, step, staircase, table), a Field or a function of t")
     return constant(value)
 
@@ -161,10 +162,10 @@ class Piecewise:
 
     def __post_init__(self):
         if len(self.values) != len(self.breaks) + 1:
-            raise ValueError(f"values: {len(self.values)} given, out of range: allowed "
+            raise InputError(f"values: {len(self.values)} given, out of range: allowed "
                              f"len(breaks) + 1 = {len(self.breaks) + 1}")
         if np.any(np.diff(self.breaks) <= 0):
-            raise ValueError(f"breaks = {self.breaks} out of range: allowed strictly increasing")
+            raise InputError(f"breaks = {self.breaks} out of range: allowed strictly increasing")
 
     def __call__(self, x: np.ndarray) -> np.ndarray:
         return np.asarray(self.values, dtype=float)[np.searchsorted(self.breaks, x, side="right")]

@@ -19,8 +19,9 @@ import scipy.sparse.linalg as spla
 
 from ..fem.ties import tie_matrix
 from .plates import plate_dofs
+from ..errors import InputError
+from ..sizes import DENSE_UP_TO
 
-DENSE_UP_TO = 600            # c dofs: below this the eigenvalue is computed densely
 TOLERANCE = 1e-9             # s_h must exceed this (a storage at the bound is refused)
 
 
@@ -66,13 +67,13 @@ def check_well_posed(problem) -> None:
     detail = (f"RT*c0 = {m.RTc0:.6g} Pa; for a body free of constraints ({problem.case.name}, "
               f"{name}) the modulus is {modulus:.6g} Pa")
     if capacity <= TOLERANCE:
-        raise ValueError(f"ill-posed: convention='printed' needs RT*c0 < λ+2μ in plane stress "
+        raise InputError(f"ill-posed: convention='printed' needs RT*c0 < λ+2μ in plane stress "
                          f"(capacity 1 − RT*c0/(λ+2μ) = {capacity:.4g}); {detail}. "
                          "Lower c0 or T, raise E, or use convention='swelling'.")
     fixed = problem.fixed_displacement_dofs()
     s_h = discrete_storage(problem.blocks, fixed, m.RTc0, capacity, plate_dofs(problem))
     if s_h <= TOLERANCE:
-        raise ValueError(
+        raise InputError(
             f"ill-posed: convention='printed' needs a positive storage, but this scene's "
             f"constraints leave s_h = {s_h:.4g} (smallest eigenvalue of X − RT c0 β² Mᵀ K_s⁻¹ M "
             f"against X, u eliminated): RT*c0 is not below the modulus the scene leaves, "

@@ -21,6 +21,7 @@ from .bounds import sudden_loads
 from .integrate import State, check_finite, initial_state, operators_for
 from .newton import NonlinearOperators, as_newton, equilibrate
 from .stepping import BACKWARD_EULER, BDF2
+from ..errors import InputError
 
 LADDER = math.sqrt(2.0)
 SMALLEST = 1e-12      # of max(t, Δt0): a step below it no longer advances t (t + Δt == t)
@@ -51,12 +52,12 @@ def integrate_adaptive(problem, t_end: float, tol: float = 1e-4, dt0: float | No
     ``log`` as in :func:`~hydrolab.solve.integrate.integrate`), the model the fixed steps use.
     """
     if not (np.isfinite(t_end) and t_end > 0):
-        raise ValueError(f"t_end = {t_end!r} is out of range: allowed a finite number > 0")
+        raise InputError(f"t_end = {t_end!r} is out of range: allowed a finite number > 0")
     if not (np.isfinite(tol) and 0 < tol < 1):
-        raise ValueError(f"tol = {tol!r} is out of range: allowed 0 < tol < 1")
+        raise InputError(f"tol = {tol!r} is out of range: allowed 0 < tol < 1")
     dt0 = t_end * 1e-7 if dt0 is None else dt0
     if not (np.isfinite(dt0) and 0 < dt0 < t_end):
-        raise ValueError(f"dt0 = {dt0!r} is out of range: allowed 0 < dt0 < t_end")
+        raise InputError(f"dt0 = {dt0!r} is out of range: allowed 0 < dt0 < t_end")
     system = assemble_system(problem, capacity)
     ops = operators_for(system, solver, as_newton(newton), log)     # Newton for a nonlinear rung
     n_u = system.n_u

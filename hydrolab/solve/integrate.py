@@ -18,7 +18,8 @@ from ..problem.system import assemble_system
 from .bounds import warn_if_not_monotone
 from .dirichlet import DirichletSolver
 from .newton import Newton, NonlinearOperators, as_newton, equilibrate
-from .stepping import Operators, make_scheme
+from .stepping import DEFAULT_SCHEME, Operators, make_scheme
+from ..errors import InputError
 
 
 @dataclass(frozen=True)
@@ -69,7 +70,7 @@ def check_times(times) -> np.ndarray:
     """``times`` as a float array, refused unless 1D, finite, strictly increasing, ≥ 2."""
     t = np.asarray(times, dtype=float)
     if t.ndim != 1 or t.size < 2 or not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
-        raise ValueError(f"times (shape {t.shape}) out of range: allowed a 1D array of >= 2 "
+        raise InputError(f"times (shape {t.shape}) out of range: allowed a 1D array of >= 2 "
                          "finite, strictly increasing times (s)")
     return t
 
@@ -78,7 +79,7 @@ def check_scheme_for_model(scheme, model: str) -> None:
     """Refuse the literal Eq. (38) schemes for a nonlinear model (Newton serves the θ family
     and BDF2, whose new content enters with one coefficient)."""
     if model != "linear" and scheme.name.startswith("paper-"):
-        raise ValueError(f"scheme = {scheme.name!r} is out of range for model = {model!r}: "
+        raise InputError(f"scheme = {scheme.name!r} is out of range for model = {model!r}: "
                          "allowed the theta family and bdf2")
 
 
@@ -118,7 +119,7 @@ def operators_for(system, solver: str, newton: Newton, log) -> Operators:
     return NonlinearOperators(system, excess, newton, solver, log)
 
 
-def integrate(problem, times, scheme="backward-euler", theta: float | None = None,
+def integrate(problem, times, scheme=DEFAULT_SCHEME, theta: float | None = None,
               capacity: str = "consistent", solver: str = "auto",
               startup: int = 0, newton: str | Newton = "full",
               log: list | None = None, jump: str = "undrained") -> Iterator[tuple[float, State]]:
@@ -145,7 +146,7 @@ def integrate(problem, times, scheme="backward-euler", theta: float | None = Non
     """
     t = check_times(times)
     if jump not in JUMPS:
-        raise ValueError(f"jump = {jump!r} is out of range: allowed one of {JUMPS}")
+        raise InputError(f"jump = {jump!r} is out of range: allowed one of {JUMPS}")
     newton = as_newton(newton)
     method = make_scheme(scheme, theta, startup) if isinstance(scheme, str) else scheme
     check_scheme_for_model(method, problem.model)

@@ -27,12 +27,12 @@ import weakref
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
+from ..errors import InputError
+from ..sizes import DENSE_UP_TO, PARDISO_FROM
 
 KINDS = ("auto", "dense", "pardiso", "qdldl", "superlu", "lu", "krylov")
 
 
-PARDISO_FROM = 20_000   # unknowns; below it PARDISO's set-up (~0.1 s) costs more than it saves
-DENSE_UP_TO = 200       # unknowns; up to it a dense LU (~0.2 ms with its set-up) beats a sparse one (~1.5 ms)
 
 
 def available_direct(n: int = PARDISO_FROM) -> str:
@@ -93,7 +93,7 @@ class Factorized:
     def __init__(self, a: sp.spmatrix, kind: str = "auto", n_u: int | None = None,
                  overwrite: bool = False, plan=None):
         if kind not in KINDS:
-            raise ValueError(f"solver = {kind!r} is out of range: allowed one of {KINDS}")
+            raise InputError(f"solver = {kind!r} is out of range: allowed one of {KINDS}")
         self.kind = available_direct(a.shape[0]) if kind == "auto" else kind
         d = np.abs(a.diagonal())
         self.scale = 1.0 / np.sqrt(np.where(d > 0, d, 1.0))
@@ -247,7 +247,7 @@ def _checked_symmetric(a_s, requested: str, kind: str, plan=None) -> str:
                       f"{gap:.3g} of max |A|): solver 'auto' uses 'lu' instead of {kind!r}",
                       UserWarning, stacklevel=4)
         return "lu"
-    raise ValueError(f"solver = {requested!r} assumes a symmetric matrix, but max |A - A^T| = "
+    raise InputError(f"solver = {requested!r} assumes a symmetric matrix, but max |A - A^T| = "
                      f"{gap:.3g} of max |A| (allowed <= {SYMMETRY_TOL:g}); allowed for this "
                      "matrix: 'lu', or 'auto' (which falls back to it)")
 

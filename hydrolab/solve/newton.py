@@ -25,6 +25,7 @@ import scipy.sparse as sp
 
 from .linsolve import Factorized
 from .stepping import Operators
+from ..errors import InputError
 
 METHODS = ("full", "chord", "modified")
 #: relative updates above this are "far" from the root: only there does the line search act
@@ -51,12 +52,12 @@ class Newton:
 
     def __post_init__(self):
         if self.method not in METHODS:
-            raise ValueError(f"newton method = {self.method!r} is out of range: allowed one "
+            raise InputError(f"newton method = {self.method!r} is out of range: allowed one "
                              f"of {METHODS}")
         if not (isinstance(self.tol, numbers.Real) and 0 < self.tol < 1):
-            raise ValueError(f"newton tol = {self.tol!r} is out of range: allowed 0 < tol < 1")
+            raise InputError(f"newton tol = {self.tol!r} is out of range: allowed 0 < tol < 1")
         if not (isinstance(self.max_iter, numbers.Integral) and self.max_iter >= 1):
-            raise ValueError(f"newton max_iter = {self.max_iter!r} is out of range: allowed "
+            raise InputError(f"newton max_iter = {self.max_iter!r} is out of range: allowed "
                              "an integer >= 1")
 
 

@@ -11,6 +11,7 @@ from pathlib import Path
 
 from .store import Store
 from .task import run_batch, scene_of
+from ..errors import InputError
 
 
 def _times(sweep):
@@ -18,7 +19,7 @@ def _times(sweep):
     if any(o.kind == "history" for o in sweep.outputs):
         swept = [p.path for p in sweep.parameters if p.path.startswith("time.")]
         if swept:
-            raise ValueError(f"output history with the time grid swept ({swept}): allowed "
+            raise InputError(f"output history with the time grid swept ({swept}): allowed "
                              "final, peak or error outputs when time entries vary")
     return scene_of(sweep.scene, sweep.source, sweep.points()[0][1]).times()
 

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from ..errors import InputError
 
 OUTPUT_KINDS = ("history", "final", "peak", "settle", "error")
 FIELDS = ("c", "u")
@@ -89,7 +90,7 @@ class Sweep:
 
 
 def _fail(where: str, message: str):
-    raise ValueError(f"{where}: {message}")
+    raise InputError(f"{where}: {message}")
 
 
 def _values(p: dict, where: str) -> tuple:
@@ -190,7 +191,7 @@ def from_toml(path) -> Sweep:
         try:
             data = tomllib.load(f)
         except tomllib.TOMLDecodeError as err:
-            raise ValueError(f"{path}: not valid TOML: {err}") from None
+            raise InputError(f"{path}: not valid TOML: {err}") from None
     return from_dict(data, str(path), path.parent)
 
 

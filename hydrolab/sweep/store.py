@@ -15,6 +15,7 @@ import json
 from pathlib import Path
 
 import numpy as np
+from ..errors import InputError
 
 PENDING, OK, FAILED = 0, 1, 2
 MESSAGE = 300                      # characters of a failure message kept
@@ -61,7 +62,7 @@ class Store:
             ds.to_zarr(self.path, mode="w", encoding=chunks, zarr_format=2, consolidated=True)
         self.group = zarr.open_group(str(self.path), mode="r+", zarr_format=2)
         if self.group.attrs["sweep_key"] != sweep_key(sweep):
-            raise ValueError(f"store = {self.path} holds another sweep (its scene, parameters or "
+            raise InputError(f"store = {self.path} holds another sweep (its scene, parameters or "
                              "outputs differ); allowed: the same sweep, to resume it, or a new store")
 
     def pending(self) -> list[tuple]:

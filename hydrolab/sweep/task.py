@@ -14,9 +14,10 @@ from ..solve.newton import NewtonError
 from ..verify.gallery import benchmarks, terzaghi
 from ..verify.gallery.measure import histories, peak
 from .spec import Output, set_path
+from ..errors import InputError
 
 #: what a failed run is recorded with (a run that raises anything else is a bug, and raises)
-FAILURES = (ValueError, NewtonError, FloatingPointError, np.linalg.LinAlgError)
+FAILURES = (InputError, NewtonError, FloatingPointError, np.linalg.LinAlgError)
 
 
 def scene_of(scene: dict, source: str, point: tuple) -> Scene:
@@ -34,7 +35,7 @@ def _errors(case: str, sc, run: dict) -> tuple[float, float]:
     if case in terzaghi.CASES:
         e = terzaghi.measured(sc, run)
         return e["c"], e["u"]
-    raise ValueError(f"output error: case = {case!r} is out of range: allowed one of "
+    raise InputError(f"output error: case = {case!r} is out of range: allowed one of "
                      f"{benchmarks.CASES + terzaghi.CASES}")
 
 

@@ -15,6 +15,7 @@ from ..model import Material
 from ..problem import Dirichlet, Field, Flux, Problem, Traction, traction
 from ..solve import MonotonicityWarning, integrate
 from .cases import Case
+from ..errors import InputError
 
 L = 1e-3                     # m, the side of the domain
 U_AMP, C_AMP = 1e-5, 10.0    # m, mol/m³
@@ -68,7 +69,7 @@ def plane_case(element: str = "q4", n: int = 8, convention: str = "swelling",
     its exact state at t = 0 to T = 0.05 L²/D; ``model`` is the problem's (its source
     follows)."""
     if plane not in ("strain", "stress"):
-        raise ValueError(f"plane = {plane!r} is out of range: allowed 'strain' or 'stress'")
+        raise InputError(f"plane = {plane!r} is out of range: allowed 'strain' or 'stress'")
     m = Material(convention=convention)
     prm = dict(L=L, T=0.05 * L**2 / m.D, U=U_AMP, C=C_AMP, **_constants(m))
     # the exact fields are those of both plane models; the loads are per model

@@ -24,6 +24,7 @@ from scipy.optimize import minimize_scalar
 from scipy.special import j0, j1, jn_zeros
 
 from ..model.material import STORAGE_TOLERANCE
+from ..errors import InputError
 
 #: smallest positive dimensionless time c t/a² the series serve (t = 0 gives the undrained
 #: limit exactly); at τ_min the first omitted term carries exp(−β_N² τ_min) ≤ exp(−40) ≈ 4e-18
@@ -32,43 +33,43 @@ EXPONENT = 40.0
 
 
 def check_constants(biot) -> None:
-    """Raise ValueError unless λ, G, M, κ are finite, G > 0, K = λ + 2G/3 > 0 and κM > 0."""
+    """Raise InputError unless λ, G, M, κ are finite, G > 0, K = λ + 2G/3 > 0 and κM > 0."""
     given = (f"lam = {biot.lam!r} Pa, G = {biot.G!r} Pa, M = {biot.M!r} Pa, "
              f"kappa = {biot.kappa!r} m^2/(Pa s)")
     if not all(math.isfinite(v) for v in (biot.lam, biot.G, biot.M, biot.kappa)):
-        raise ValueError(f"{given}: allowed finite numbers")
+        raise InputError(f"{given}: allowed finite numbers")
     if not (biot.G > 0 and biot.K > 0):
-        raise ValueError(f"{given}: allowed G > 0 and K = lam + 2G/3 > 0")
+        raise InputError(f"{given}: allowed G > 0 and K = lam + 2G/3 > 0")
     if not biot.kappa * biot.M > 0:
-        raise ValueError(f"{given}: allowed kappa*M > 0 (M and kappa of one sign)")
+        raise InputError(f"{given}: allowed kappa*M > 0 (M and kappa of one sign)")
 
 
 def _refuse(biot, case: str, name: str, value: float, scale: float, allowed: str):
     if not value > STORAGE_TOLERANCE * scale:
-        raise ValueError(f"ill-posed {case}: needs {name} > 0, but lam = {biot.lam:.6g} Pa, "
+        raise InputError(f"ill-posed {case}: needs {name} > 0, but lam = {biot.lam:.6g} Pa, "
                          f"G = {biot.G:.6g} Pa, M = {biot.M:.6g} Pa give {name} = {value:.6g} "
                          f"Pa; allowed {allowed}")
 
 
 def check_terzaghi(biot) -> None:
-    """Raise ValueError unless λ+2G+M > 0 (c > 0: the undrained constrained modulus)."""
+    """Raise InputError unless λ+2G+M > 0 (c > 0: the undrained constrained modulus)."""
     m = biot.oedometric
     _refuse(biot, "Terzaghi column", "lam+2G+M", m + biot.M, m, f"M > {-m:.6g} Pa")
 
 
 def check_mandel(biot) -> None:
-    """Raise ValueError unless λ+G+M > 0 (the undrained plane-strain modulus λ_u + G)."""
+    """Raise InputError unless λ+G+M > 0 (the undrained plane-strain modulus λ_u + G)."""
     s = biot.lam + biot.G
     _refuse(biot, "Mandel problem", "lam+G+M", s + biot.M, s, f"M > {-s:.6g} Pa")
 
 
 def check_cryer(biot, case: str = "Cryer sphere") -> None:
-    """Raise ValueError unless K_u = K + M > 0 (also the cylinder's condition)."""
+    """Raise InputError unless K_u = K + M > 0 (also the cylinder's condition)."""
     _refuse(biot, case, "K_u = K+M", biot.K_u, biot.K, f"M > {-biot.K:.6g} Pa")
 
 
 def check_cylinder(biot) -> None:
-    """Raise ValueError unless K_u = K + M > 0."""
+    """Raise InputError unless K_u = K + M > 0."""
     check_cryer(biot, "unconfined cylinder")
 
 
@@ -85,13 +86,13 @@ def as_array(x) -> np.ndarray:
 
 
 def time_factor(t, c: float, length: float) -> np.ndarray:
-    """τ = c t / length² for times t (m,) ≥ 0 (s); raises ValueError for t < 0 or for
+    """τ = c t / length² for times t (m,) ≥ 0 (s); raises InputError for t < 0 or for
     0 < τ < :data:`TAU_MIN`, where the series would need more than ~2000 terms."""
     t = np.atleast_1d(np.asarray(t, dtype=float))
     tau = c * t / length**2
     bad = (t < 0) | np.isnan(t) | ((tau > 0) & (tau < TAU_MIN * (1 - 1e-9)))
     if bad.any():
-        raise ValueError(f"t = {float(t[bad][0])!r} s is out of range: allowed t = 0 "
+        raise InputError(f"t = {float(t[bad][0])!r} s is out of range: allowed t = 0 "
                          f"(undrained) or c t/a^2 >= {TAU_MIN:g}, i.e. t >= "
                          f"{TAU_MIN * length**2 / c:.6g} s")
     return tau

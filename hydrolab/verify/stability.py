@@ -19,6 +19,7 @@ from ..solve.bounds import line2_bound
 from ..problem import wellposed
 from ..solve.stepping import Operators
 from . import analytic
+from ..errors import InputError
 
 M = Material()
 L, CB = 1e-3, 10.0
@@ -92,7 +93,7 @@ def printed_near_bound(fractions=(0.5, 0.9, 0.99, 0.999), n_el: int = 8) -> dict
     try:
         layer(Material(convention="printed", c0=1.01 * M.oedometric / M.RT), L, n_el, c_b=1.0)
         refused = ""
-    except ValueError as err:
+    except InputError as err:
         refused = str(err)
     return {"rows": rows, "refused": refused}
 

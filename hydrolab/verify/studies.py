@@ -23,6 +23,7 @@ from . import analytic
 from .cases import Case
 from .manufactured import L as SIDE
 from .manufactured import plane_case
+from ..errors import InputError
 
 LENGTH = 1e-3          # m
 C_LOAD = 10.0          # mol/m³, the boundary concentration increment
@@ -48,7 +49,7 @@ def series_case(name: str = "concentration", convention: str = "swelling", n_el:
     """The layer under ``name`` ("concentration" or "traction") started from its exact state
     at τ1 and compared at τ2."""
     if name not in LOADS:
-        raise ValueError(f"name = {name!r} is out of range: allowed one of {LOADS}")
+        raise InputError(f"name = {name!r} is out of range: allowed one of {LOADS}")
     m = Material(convention=convention)
     scale = LENGTH**2 / m.effective_diffusivity()
     t1, t2 = TAU1 * scale, TAU2 * scale

@@ -34,6 +34,7 @@ from ..model import Material
 from ..problem import Dirichlet, Problem, layer, step
 from ..io.linearisation import Tracker
 from ..solve import MonotonicityWarning, integrate
+from ..errors import InputError
 
 LENGTH = 1e-3                                 # m
 LEVELS = (0.01, 0.05, 0.20)
@@ -55,7 +56,7 @@ def scene(family: str, load: float, material: Material | None = None) -> Problem
         return Problem(rectangle(LENGTH, LENGTH, 8, 8, "q4"), get("q4", dim=2), m,
                        dirichlet=(Dirichlet("ux", "left", 0.0), Dirichlet("uy", "bottom", 0.0),
                                   Dirichlet("c", "right", cb), Dirichlet("c", "top", cb)))
-    raise ValueError(f"family = {family!r} is out of range: allowed one of {sorted(LOADS)}")
+    raise InputError(f"family = {family!r} is out of range: allowed one of {sorted(LOADS)}")
 
 
 def times(material: Material | None = None) -> np.ndarray:

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from . import line2, line3, point, q4, q9, t3, t6
 from .element import Element
+from ...errors import InputError
 
 ELEMENTS: dict[str, Element] = {m.ELEMENT.name: m.ELEMENT
                                 for m in (point, line2, line3, q4, q9, t3, t6)}
@@ -22,7 +23,7 @@ def get(name: str, dim: int | None = None) -> Element:
     """
     allowed = CELLS.get(dim, CELLS[1] + CELLS[2])
     if name not in allowed:
-        raise ValueError(f"element = {name!r} is out of range: allowed one of {sorted(allowed)}")
+        raise InputError(f"element = {name!r} is out of range: allowed one of {sorted(allowed)}")
     return ELEMENTS[name]
 
 
@@ -31,7 +32,7 @@ def by_meshio(cell_type: str) -> Element:
     for el in ELEMENTS.values():
         if el.meshio == cell_type and el.dim > 0:
             return el
-    raise ValueError(f"cell type {cell_type!r} is out of range: allowed one of "
+    raise InputError(f"cell type {cell_type!r} is out of range: allowed one of "
                      f"{sorted(e.meshio for e in ELEMENTS.values() if e.dim > 0)}")
 
 

@@ -21,9 +21,11 @@ from .operators import Operators
 from .scheme import Scheme
 from .startup import WithStartup
 from .theta import BACKWARD_EULER, CRANK_NICOLSON, Theta
+from ...errors import InputError
 
 SCHEMES = ("backward-euler", "crank-nicolson", "theta", "bdf2", "paper-printed",
            "paper-corrected")
+DEFAULT_SCHEME = "backward-euler"   # integrate's, a scene's and the sliders' default
 _FIXED = {"backward-euler": BACKWARD_EULER, "crank-nicolson": CRANK_NICOLSON, "bdf2": BDF2()}
 
 
@@ -31,7 +33,7 @@ def _theta(name: str, theta, low_open: bool) -> float:
     theta = 0.5 if theta is None else theta
     ok = isinstance(theta, numbers.Real) and 0 <= theta <= 1 and (theta > 0 or not low_open)
     if not ok:
-        raise ValueError(f"theta = {theta!r} is out of range for scheme {name!r}: allowed "
+        raise InputError(f"theta = {theta!r} is out of range for scheme {name!r}: allowed "
                          + ("0 < theta <= 1" if low_open else "0 <= theta <= 1"))
     return float(theta)
 
@@ -40,13 +42,13 @@ def make_scheme(name: str, theta: float | None = None, startup: int = 0) -> Sche
     """The scheme called ``name`` (see the table above), with its θ and ``startup``
     backward-Euler steps first.  A θ that the scheme fixes otherwise is refused."""
     if name not in SCHEMES:
-        raise ValueError(f"scheme = {name!r} is out of range: allowed one of {SCHEMES}")
+        raise InputError(f"scheme = {name!r} is out of range: allowed one of {SCHEMES}")
     if not (isinstance(startup, numbers.Integral) and startup >= 0):
-        raise ValueError(f"startup = {startup!r} is out of range: allowed an integer >= 0")
+        raise InputError(f"startup = {startup!r} is out of range: allowed an integer >= 0")
     if name in _FIXED:
         scheme = _FIXED[name]
         if theta is not None and theta != scheme.theta:
-            raise ValueError(f"theta = {theta!r} is out of range for scheme {name!r}: allowed "
+            raise InputError(f"theta = {theta!r} is out of range for scheme {name!r}: allowed "
                              f"None (the scheme's θ is {scheme.theta}); use scheme='theta'")
     elif name == "theta":
         scheme = Theta(_theta(name, theta, low_open=False))
@@ -56,5 +58,5 @@ def make_scheme(name: str, theta: float | None = None, startup: int = 0) -> Sche
     return WithStartup(scheme, startup) if startup else scheme
 
 
-__all__ = ["BACKWARD_EULER", "BDF2", "CRANK_NICOLSON", "Literal38", "Operators", "SCHEMES",
+__all__ = ["BACKWARD_EULER", "BDF2", "CRANK_NICOLSON", "DEFAULT_SCHEME", "Literal38", "Operators", "SCHEMES",
            "Scheme", "Theta", "WithStartup", "make_scheme"]

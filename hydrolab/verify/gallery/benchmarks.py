@@ -13,6 +13,7 @@ import numpy as np
 
 from ..poroelastic import Biot, Cryer, Cylinder, Mandel, overshoot, pressure_sign
 from .measure import histories, peak, relative_max, scene
+from ...errors import InputError
 
 CASES = ("mandel", "mandel_distorted", "cryer", "cylinder")
 TAU_FROM = 0.01
@@ -47,7 +48,7 @@ def errors(case: str, geometry: dict | None = None, n_steps: int | None = None,
     ``c_0`` (the computed c at 0+) and ``c_0_exact``, ``peak`` and ``peak_exact`` (value in
     mol/m³ and time in s of the centre c's maximum), ``ratio`` (peak / c(0+) of the series)."""
     if case not in CASES:
-        raise ValueError(f"case = {case!r} is out of range: allowed one of {CASES}")
+        raise InputError(f"case = {case!r} is out of range: allowed one of {CASES}")
     sc = scene(case, geometry, {} if n_steps is None else {"n_steps": n_steps}, convention)
     run = histories(sc)
     out = measured(sc, run)

@@ -8,6 +8,7 @@ import numpy as np
 
 from .. import analytic
 from .measure import histories, relative_max, scene
+from ...errors import InputError
 
 TRACTION = -1e4            # Pa, the sudden compressive total traction of the scenes
 #: errors are measured from τ = D_eff t / L² = 0.01 on: before it the drained layer at the top
@@ -35,7 +36,7 @@ def errors(case: str, resolution: int, n_steps: int, convention: str = "swelling
     final one), on ``resolution`` cells along the layer and ``n_steps`` time steps; ``c_0``
     is the computed base concentration at 0+ (the undrained response)."""
     if case not in CASES:
-        raise ValueError(f"case = {case!r} is out of range: allowed one of {CASES}")
+        raise InputError(f"case = {case!r} is out of range: allowed one of {CASES}")
     key = "n_el" if case == "terzaghi_1d" else "ny"
     geometry = {key: resolution} | ({"element": element} if element else {})
     sc = scene(case, geometry, {"n_steps": n_steps}, convention)

@@ -1,0 +1,16 @@
+"""Problem sizes at which hydrolab changes method, in one place so that every module that
+chooses between a dense and a sparse path decides alike.
+
+``DENSE_UP_TO`` (unknowns of the matrix at hand): up to it dense LAPACK beats the sparse
+path, both for a linear solve (a dense LU, ~0.2 ms with its set-up, against a sparse one,
+~1.5 ms, at 200 unknowns) and for the well-posedness eigenvalue of
+:mod:`hydrolab.problem.wellposed` (a dense generalized ``eigh`` against shift-free Lanczos:
+measured on a Q4 plate under the printed convention, one BLAS thread, 24 against 43 ms at
+196 concentration dofs and 49 against 29 ms at 225, 753 against 202 ms at 841).
+"""
+from __future__ import annotations
+
+DENSE_UP_TO = 200
+PARDISO_FROM = 20_000   # unknowns; below it PARDISO's set-up (~0.1 s) costs more than it saves
+
+__all__ = ["DENSE_UP_TO", "PARDISO_FROM"]
