@@ -112,3 +112,25 @@ def test_adaptive_steps_a_nonlinear_rung_with_its_own_model():
     assert models > 0.05
     assert rel(adaptive[1e-5], fixed["rung"]) < 0.01 * models
     assert rel(adaptive[1e-5], fixed["rung"]) < rel(adaptive[1e-4], fixed["rung"])
+
+
+def test_every_accepted_step_meets_the_tolerance_and_some_are_rejected():
+    """The error estimate recomputed here from the accepted states alone (the predictor the
+    quadratic through the three before, LTE ≈ (2/11)(y − y^P), per field over tol times the
+    largest |u| and |c| seen before the step): at most 1 on every BDF2 step, and a first step
+    too long for the tolerance is rejected rather than kept."""
+    stats, tol = {}, 1e-4
+    run = list(integrate_adaptive(P, T_END, tol=tol, dt0=50.0, stats=stats))
+    t = np.array([s for s, _ in run])
+    u = np.array([st.u.ravel() for _, st in run])
+    c = np.array([st.c for _, st in run])
+    worst = 0.0
+    for k in range(3, t.size):                 # steps 1 and 2 are backward Euler
+        basis = [np.prod([(t[k] - t[m]) / (t[j] - t[m]) for m in range(k - 3, k) if m != j])
+                 for j in range(k - 3, k)]
+        for y in (u, c):
+            pred = sum(w * y[j] for w, j in zip(basis, range(k - 3, k)))
+            scale = max(np.abs(y[:k]).max(), 1e-300)
+            worst = max(worst, (2 / 11) * np.abs(y[k] - pred).max() / (tol * scale))
+    assert stats["rejected"] >= 1 and t.size > 10
+    assert worst <= 1 + 1e-6                   # round-off of the recomputation only

@@ -239,6 +239,24 @@ def test_summary_labels_calibrated_numbers_as_calibrated(results):
     assert "calibrated" in format_summary(list(rows.values()))
 
 
+def test_the_printed_summary_speaks_the_papers_units(results):
+    """The numbers `hydrolab reproduce` prints, read back from the text, against the paper's
+    own (kmol/m³, as its Figs. 11-13): S1's and S3's starts are inputs (exact to the three
+    digits printed), the balance and the peak the calibrated values (±0.005, ±0.01)."""
+    import re
+    from hydrolab.course.examples import format_summary, summary
+    cells = {}
+    for line in format_summary(summary(results)).splitlines()[2:]:
+        quantity, paper, predicted, computed, kind = re.split(r"\s{2,}", line.strip())
+        cells[quantity] = [float(v) for v in computed.split("/")]
+    assert abs(cells["Ex. 4: balance concentration (kmol/m³)"][0] - 0.17) <= 0.005
+    assert abs(cells["Ex. 4: peak at S2 (kmol/m³)"][0] - 0.275) <= 0.01
+    s1_start, s1_end = cells["Ex. 4: S1 starts at / falls to (kmol/m³)"]
+    s3_start, s3_end = cells["Ex. 4: S3 rises from / to (kmol/m³)"]
+    assert (s1_start, s3_start) == (0.600, 0.159)
+    assert abs(s1_end - 0.17) <= 0.005 and abs(s3_end - 0.17) <= 0.005
+
+
 @pytest.mark.parametrize("name", EXAMPLES + ("example2_reduced_1d",))
 def test_the_papers_scenes_run_without_a_monotonicity_warning(name):
     """`make demo` is clean: no scene of the paper takes a step below its monotonicity bound

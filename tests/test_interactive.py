@@ -259,3 +259,29 @@ def test_a_cached_result_cannot_be_changed_by_its_caller(run):
     with pytest.raises(TypeError):
         out["c"] = np.zeros_like(before)                   # the entry: refused
     assert np.array_equal(getattr(ia, run)(s)["c"], before)
+
+
+@pytest.mark.parametrize("nu", [0.1, 0.35])
+def test_the_plate_slider_is_the_plate_of_its_settings(nu):
+    """Every slider reaches the 2D run: the plate the callback draws is the plate built here
+    from the same settings (Example 1 on the coarse mesh: bottom clamped, c_b on the other
+    sides, lumped backward Euler), to round-off; ν moves the top's rise by a third between
+    0.1 and 0.35 (the constrained modulus λ + 2μ rises by 57 %), so a run that drops ν fails."""
+    from hydrolab.fem.elements import get
+    from hydrolab.mesh import rectangle
+    from hydrolab.problem import Dirichlet, Problem
+    from hydrolab.solve import integrate
+    s = ia.settings(nu=nu, E=2e6, c_b=30.0, n=8)
+    m = Material(E=2e6, nu=nu, D=s.D, c0=s.c0, convention=s.convention)
+    bcs = (Dirichlet("ux", "bottom", 0.0), Dirichlet("uy", "bottom", 0.0),
+           *(Dirichlet("c", side, 30.0) for side in ("left", "right", "top")))
+    p = Problem(rectangle(ia.LENGTH, ia.THICKNESS, 20, 4, "q4"), get("q4"), m, dirichlet=bcs)
+    *_, (t, ref) = integrate(p, ia.plate_times(s), "backward-euler", capacity="lumped")
+    got = ia.plate_run(s)
+    assert got["t"] == t == s.t_end
+    scale = np.abs(ref.u).max()
+    assert np.abs(got["u"] - ref.u).max() <= 1e-10 * scale
+    assert np.abs(got["c"] - ref.c).max() <= 1e-10 * 30.0
+    other = ia.plate_run(ia.settings(nu=0.45 - nu, E=2e6, c_b=30.0, n=8))
+    rise = lambda run: run["u"][:, 1].max()
+    assert abs(rise(other) / rise(got) - 1) > 0.3

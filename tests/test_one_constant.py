@@ -61,3 +61,9 @@ def test_well_posedness_dense_and_lanczos_agree_at_the_threshold(monkeypatch):
     monkeypatch.setattr(wp, "DENSE_UP_TO", 0)
     lanczos = wp.discrete_storage(*args)
     assert 0 < dense < capacity and abs(dense - lanczos) <= 1e-8 * capacity
+
+
+def test_the_readme_quotes_the_sizes():
+    text = (ROOT.parent / "README.md").read_text()
+    assert f"dense up to {sizes.DENSE_UP_TO} unknowns" in text
+    assert f"PARDISO from\n              {sizes.PARDISO_FROM:,}".replace(",", " ") in text
