@@ -134,3 +134,23 @@ def test_every_accepted_step_meets_the_tolerance_and_some_are_rejected():
             worst = max(worst, (2 / 11) * np.abs(y[k] - pred).max() / (tol * scale))
     assert stats["rejected"] >= 1 and t.size > 10
     assert worst <= 1 + 1e-6                   # round-off of the recomputation only
+
+
+@pytest.mark.parametrize("jump", ["undrained", "smeared"])
+def test_adaptive_meets_a_sudden_load_as_jump_says(jump):
+    """A traction applied at t = 0+ on a drained layer: "undrained" yields at t = 0 the
+    undrained response the fixed steps give (content kept, equilibrium under the load),
+    "smeared" the drained start, its first step meeting the load."""
+    from hydrolab.problem import step
+    p = Problem(line(L, 8, 1), get("line2"), M,
+                dirichlet=(Dirichlet("u", "left", 0.0), Dirichlet("c", "right", 0.0)),
+                tractions=(Traction("right", step(-1e4)),))
+    first = next(iter(integrate_adaptive(p, T_END, tol=1e-4, jump=jump)))[1]
+    fixed = next(iter(integrate(p, [0.0, 1.0], jump=jump)))[1]
+    assert np.allclose(first.u, fixed.u, rtol=1e-12, atol=0) and np.allclose(first.c, fixed.c, rtol=1e-12, atol=0)
+    assert (np.abs(first.c).max() > 0) == (jump == "undrained")   # undrained: c moves at once
+
+
+def test_adaptive_refuses_an_unknown_jump():
+    with pytest.raises(ValueError, match="jump = 'sudden' is out of range"):
+        next(iter(integrate_adaptive(P, T_END, jump="sudden")))

@@ -211,5 +211,5 @@ def test_quarter_disc_refuses_bad_arguments():
     for kwargs, name in (({"radius": 0.0, "n": 2}, "radius"), ({"radius": 1.0, "n": 0}, "n"),
                          ({"radius": np.nan, "n": 2}, "radius"), ({"radius": 1.0, "n": 2.0}, "n"),
                          ({"radius": 1.0, "n": 2, "element": "line2"}, "element")):
-        with pytest.raises(ValueError, match=f"{name} = .* is out of range: allowed"):
+        with pytest.raises(ValueError, match=f"{name} = .* is out of range( for a 2D mesh)?: allowed"):
             quarter_disc(**kwargs)

@@ -3,6 +3,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import InputError
+from ..model import generated_content as law
 from .probes import locate
 
 
@@ -42,10 +44,21 @@ def stress(problem, u: np.ndarray, c: np.ndarray, points) -> np.ndarray:
     cells, n, _ = _gradients_at(problem, points)
     c_p = np.einsum("pa,pa->p", n, c[problem.mesh.cells[cells]])
     chem = m.chi * m.RT * beta * c_p[:, None] * np.asarray(problem.case.trace)
-    return strain(problem, u, points) @ c_voigt.T + chem
+    eps = strain(problem, u, points)
+    if problem.model == "finite-strain":            # rung 2: the neo-Hookean P_el (1st Piola)
+        return eps @ c_voigt.T + law.stress_excess(eps, m.lam, m.mu) + chem
+    return eps @ c_voigt.T + chem
 
 
-def ion_flux(problem, c: np.ndarray, points) -> np.ndarray:
-    """J = −D ∇c at points: (n_p, dim) in mol/(m² s)."""
+def ion_flux(problem, c: np.ndarray, points, u: np.ndarray | None = None) -> np.ndarray:
+    """J = −D ∇c at points: (n_p, dim) in mol/(m² s).  For model = "finite-strain" (1D) the
+    flux per reference area, −D (∂c/∂X) / λ with λ = 1 + ∂u/∂X, which needs ``u``."""
     cells, _, g = _gradients_at(problem, points)
-    return -problem.material.D * np.einsum("pa,pai->pi", c[problem.mesh.cells[cells]], g)
+    flux = -problem.material.D * np.einsum("pa,pai->pi", c[problem.mesh.cells[cells]], g)
+    if problem.model != "finite-strain":
+        return flux
+    if u is None:
+        raise InputError("ion_flux: u = None is out of range for model = 'finite-strain': "
+                         "allowed the displacement (the flux per reference area divides by "
+                         "the stretch 1 + ∂u/∂X)")
+    return flux / (1 + strain(problem, u, points))

@@ -3,6 +3,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .conserved import internal_forces
+
 
 def plate_displacements(system, u: np.ndarray) -> np.ndarray:
     """Each plate's normal displacement (n_plates,) in m, from u (n_nodes,) or (n_nodes,
@@ -18,7 +20,7 @@ def plate_forces(system, u: np.ndarray, c: np.ndarray, t: float) -> np.ndarray:
     axisymmetry, Pa in 1D).  It equals the prescribed force when (31) holds: an
     equilibrium check, not an echo of the input."""
     f_s, _ = system.loads(t)
-    internal = system.K_s @ np.ravel(u) + system.coupling * (system.M @ c)
+    internal = internal_forces(system, u, c)
     out = []
     for group, pl in zip(system.ties(), system.problem.plates):
         other = f_s[group].sum() - pl.force(t)             # tractions, body force on its nodes

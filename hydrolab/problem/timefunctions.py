@@ -11,6 +11,9 @@ from dataclasses import dataclass
 import numpy as np
 from ..errors import InputError
 
+#: the time functions by name, as a scene's ``{kind = ...}`` tables name them
+KINDS = ("constant", "ramp", "step", "staircase", "table")
+
 
 @dataclass(frozen=True)
 class TimeFunction:

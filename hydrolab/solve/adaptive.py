@@ -18,7 +18,8 @@ import numpy as np
 
 from ..problem.system import assemble_system
 from .bounds import sudden_loads
-from .integrate import State, check_finite, initial_state, operators_for
+from .integrate import (JUMPS, State, check_finite, initial_state, mechanical_jump,
+                        operators_for, undrained_jump)
 from .newton import NonlinearOperators, as_newton, equilibrate
 from .stepping import BACKWARD_EULER, BDF2
 from ..errors import InputError
@@ -33,6 +34,15 @@ def _on_ladder(dt: float, dt0: float) -> float:
     return dt0 * LADDER**k
 
 
+def floors(problem) -> tuple[float, float]:
+    """The smallest scales of u (m) and c (mol/m³) the error is measured against: 1e-9 of the
+    body's largest extent and 1e-6 of c0.  Without them a field that stays at zero (c under
+    a load applied from the start, drained) would be measured against its round-off, and
+    every step rejected."""
+    extent = float(np.ptp(problem.mesh.nodes, axis=0).max())
+    return 1e-9 * extent, 1e-6 * problem.material.c0
+
+
 def _error(y_new, y_pred, n_u, scale_u, scale_c, tol):
     """max over fields of |LTE| / (tol · field scale)."""
     lte = (2.0 / 11.0) * (y_new - y_pred)
@@ -42,19 +52,25 @@ def _error(y_new, y_pred, n_u, scale_u, scale_c, tol):
 def integrate_adaptive(problem, t_end: float, tol: float = 1e-4, dt0: float | None = None,
                        capacity: str = "consistent", solver: str = "auto", outputs=(),
                        stats: dict | None = None, newton="full",
-                       log: list | None = None) -> Iterator[tuple[float, State]]:
+                       log: list | None = None, jump: str = "undrained") -> Iterator[tuple[float, State]]:
     """Yield ``(t, State)`` at the accepted steps up to ``t_end`` (s).
 
-    ``tol``: local error per step relative to the largest |u| and |c| seen so far;
+    ``tol``: local error per step relative to the largest |u| and |c| seen so far, never
+    less than :func:`floors` (a field that stays at zero is not held to its round-off);
     ``dt0``: the first step (default t_end·1e-7); ``outputs``: times (s) that steps land on
     exactly (besides t_end).  ``stats`` (optional dict) receives "accepted", "rejected" and
     "factorizations".  A nonlinear ``problem.model`` is stepped by Newton (``newton`` and
     ``log`` as in :func:`~hydrolab.solve.integrate.integrate`), the model the fixed steps use.
+    ``jump``: a mechanical load applied suddenly just after t = 0 is met by the undrained
+    response ("undrained", the state yielded at 0) or by the first step ("smeared"), as in
+    :func:`~hydrolab.solve.integrate.integrate`.
     """
     if not (np.isfinite(t_end) and t_end > 0):
         raise InputError(f"t_end = {t_end!r} is out of range: allowed a finite number > 0")
     if not (np.isfinite(tol) and 0 < tol < 1):
         raise InputError(f"tol = {tol!r} is out of range: allowed 0 < tol < 1")
+    if jump not in JUMPS:
+        raise InputError(f"jump = {jump!r} is out of range: allowed one of {JUMPS}")
     dt0 = t_end * 1e-7 if dt0 is None else dt0
     if not (np.isfinite(dt0) and 0 < dt0 < t_end):
         raise InputError(f"dt0 = {dt0!r} is out of range: allowed 0 < dt0 < t_end")
@@ -64,9 +80,15 @@ def integrate_adaptive(problem, t_end: float, tol: float = 1e-4, dt0: float | No
     state = initial_state(system, 0.0)
     if isinstance(ops, NonlinearOperators):               # a nonlinear equilibrium row
         state = State(equilibrate(ops, state.y, 0.0).reshape(system.u_shape), state.c)
+    if jump == "undrained" and mechanical_jump(system, 0.0):
+        ops.step_index = 0
+        y = undrained_jump(ops, state.y, 0.0)
+        check_finite(y, n_u, 0, 0.0)
+        state = State(y[:n_u].reshape(system.u_shape).copy(), y[n_u:].copy())
     yield 0.0, state
     hist = [(0.0, state.y)]
-    scale = [max(np.abs(state.u).max(), 1e-300), max(np.abs(state.c).max(), 1e-300)]
+    floor_u, floor_c = floors(problem)
+    scale = [max(np.abs(state.u).max(), floor_u), max(np.abs(state.c).max(), floor_c)]
     counts = {"accepted": 0, "rejected": 0}
     t, dt = 0.0, dt0
     jumps = {float(v) for v, _ in sudden_loads(problem) if 0 < v < t_end}

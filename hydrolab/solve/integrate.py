@@ -83,6 +83,14 @@ def check_scheme_for_model(scheme, model: str) -> None:
                          "allowed the theta family and bdf2")
 
 
+def check_scheme_for_solver(scheme, solver: str) -> None:
+    """Refuse a solver the literal Eq. (38) schemes would not use: their step matrix is not
+    symmetric, and they solve it by LU ("auto" or "lu")."""
+    if scheme.name.startswith("paper-") and solver not in ("auto", "lu"):
+        raise InputError(f"solver = {solver!r} is out of range for scheme = {scheme.name!r}: "
+                         "allowed 'auto' or 'lu' (its step matrix is not symmetric: LU)")
+
+
 JUMPS = ("undrained", "smeared")
 
 
@@ -150,6 +158,7 @@ def integrate(problem, times, scheme=DEFAULT_SCHEME, theta: float | None = None,
     newton = as_newton(newton)
     method = make_scheme(scheme, theta, startup) if isinstance(scheme, str) else scheme
     check_scheme_for_model(method, problem.model)
+    check_scheme_for_solver(method, solver)
     system = assemble_system(problem, capacity)
     warn_if_not_monotone(system, t, method.theta, capacity)
     ops = operators_for(system, solver, newton, log)

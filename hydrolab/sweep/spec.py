@@ -142,7 +142,8 @@ def set_path(data: dict, path: str, value) -> None:
             node = node[int(k)]
 
 
-def _output(o: dict, where: str) -> Output:
+def output_of(o: dict, where: str) -> Output:
+    """The :class:`Output` of one [[output]] table (``where`` names it in a refusal)."""
     allowed = {"kind", "probe", "field", "case", "fraction"}
     if not isinstance(o, dict) or o.get("kind") not in OUTPUT_KINDS or set(o) - allowed:
         _fail(where, f"{o!r} is out of range: allowed kind in {OUTPUT_KINDS} with probe, field, "
@@ -178,7 +179,7 @@ def from_dict(data: dict, source: str = "<dict>", base: Path | None = None) -> S
     batch = data.get("batch", 1)
     if not (isinstance(batch, int) and batch >= 1):
         _fail(f"{source}: batch", f"{batch!r} is out of range: allowed an integer >= 1")
-    outputs = tuple(_output(o, f"{source}: output[{k}]") for k, o in enumerate(data["output"]))
+    outputs = tuple(output_of(o, f"{source}: output[{k}]") for k, o in enumerate(data["output"]))
     store = Path(str(data["store"]))
     return Sweep(scene, str(scene_path), params, combine, outputs,
                  str(store if store.is_absolute() else (base / store).resolve()), batch, source)
@@ -195,4 +196,4 @@ def from_toml(path) -> Sweep:
     return from_dict(data, str(path), path.parent)
 
 
-__all__ = ["Output", "Parameter", "Sweep", "from_dict", "from_toml", "set_path"]
+__all__ = ["Output", "Parameter", "Sweep", "from_dict", "from_toml", "output_of", "set_path"]

@@ -23,7 +23,8 @@ def get(name: str, dim: int | None = None) -> Element:
     """
     allowed = CELLS.get(dim, CELLS[1] + CELLS[2])
     if name not in allowed:
-        raise InputError(f"element = {name!r} is out of range: allowed one of {sorted(allowed)}")
+        where = "" if dim is None else f" for a {dim}D mesh"
+        raise InputError(f"element = {name!r} is out of range{where}: allowed one of {sorted(allowed)}")
     return ELEMENTS[name]
 
 
