@@ -75,3 +75,40 @@ def test_a_released_factor_refuses_to_solve():
     assert solver.release_size(1.0) == ["k"]
     with pytest.raises(RuntimeError, match="released"):
         lu.solve(np.array([1.0, 1.0]))
+
+
+@pytest.mark.parametrize("scheme", ["backward-euler", "bdf2"])
+def test_pardiso_analyses_a_pattern_once_and_factors_each_step_size_into_a_slot(monkeypatch, scheme):
+    """PARDISO's phase 11 (ordering, symbolic factorization) runs once for the run's one
+    pattern, phase 22 once per step size, each factor's slot freed (phase 0) when its size is
+    done; the states equal qdldl's to round-off."""
+    pytest.importorskip("pypardiso")
+    import hydrolab.solve.pardiso as pardiso
+    phases = []
+    call = pardiso._call
+    monkeypatch.setattr(pardiso, "_call", lambda solver, phase, *a, **k: phases.append(phase) or call(solver, phase, *a, **k))
+    got = [s for _, s in integrate(plate(), TIMES, scheme, solver="pardiso")]
+    assert phases.count(11) == 1 and phases.count(22) == len(TIMES) - 1    # a size a step
+    assert phases.count(0) >= len(TIMES) - 2          # every size but the last given up at once
+    want = [s for _, s in integrate(plate(), TIMES, scheme, solver="qdldl")]
+    for a, b in zip(got, want):
+        assert np.abs(a.c - b.c).max() <= 1e-10 * np.abs(b.c).max()
+        assert np.abs(a.u - b.u).max() <= 1e-10 * np.abs(b.u).max()
+
+
+def test_pardiso_past_its_slots_gives_a_factor_its_own_handle():
+    """More live factors of one pattern than the analysis has slots: the rest are factored
+    with handles of their own, and every one solves its own matrix."""
+    pytest.importorskip("pypardiso")
+    from hydrolab.solve.pardiso import MAXFCT
+    from hydrolab.solve.pattern import Symmetric
+    base = sp.diags([4.0] * 30 + [-4.0] * 30) + sp.eye(60, k=30) + sp.eye(60, k=-30)
+    plan = Symmetric(base.tocsr())
+    mats = [(base + 0.1 * k * sp.diags([1.0] * 60)).tocsr() for k in range(MAXFCT + 3)]
+    factors = [linsolve.Factorized(m, "pardiso", plan=plan) for m in mats]
+    b = np.arange(60.0)
+    for m, f in zip(mats, factors):
+        assert np.abs(m @ f.solve(b) - b).max() <= 1e-10 * np.abs(b).max()
+    assert plan.memo["pardiso"].free == []
+    factors[0].recycle()
+    assert len(plan.memo["pardiso"].free) == 1

@@ -1,11 +1,20 @@
 """How much memory a scene will need, estimated from its numbers before anything is built.
 
-Parts (bytes): the mesh (coordinates, cells), assembly (one COO triplet per pair of element
-dofs: 24 bytes each, the peak while a block is summed), the step matrices' factors
-(nested-dissection fill of a 2D mesh, measured on Q4/Q9/T3 meshes of 10³–3·10⁵ unknowns at
-5–8 N log2 N entries: 10 N log2 N at 16 bytes; one factor is kept at a time, BDF2 releasing
-its backward-Euler start before its own step is factored), and the kept time levels (u and c at each, twice: the run's lists and the
-result's arrays).  The estimate is meant to be within a factor of two, on the high side.
+Parts (bytes): the mesh (coordinates, cells); assembly (one COO triplet per pair of element
+dofs: 24 bytes each, the peak while a block is summed); the matrices (the blocks, the step
+matrix with its scaled, reduced and upper-triangle copies, the pattern's gathers:
+:data:`BYTES_PER_NONZERO` per nonzero of the global pattern, counted from the element's
+stencil); the factor (nested-dissection fill, :data:`FACTOR_BYTES` per N log2 N unknowns for
+the solver the size chooses; one factor at a time, each step size released when it is done);
+the kept time levels (u and c at each, twice: the run's lists and the result's arrays).
+Assembly is over before the stepping starts, so the peak is the larger of the two phases
+plus the mesh and the time levels (:func:`total`).
+
+The two per-solver factor constants are **fitted**: to the peaks measured on Q4 plates of
+10⁴ (qdldl) and 10⁵ unknowns (PARDISO) under a uniform time grid
+(``benchmarks/memory_estimate.py``); the same scenes on geometric grids are the check (the
+estimate 0.99 and 0.93 of their measured peaks there).  Other elements and solvers are covered
+by the same constants, roughly (SuperLU taken at twice qdldl's fill).
 """
 from __future__ import annotations
 
@@ -15,6 +24,12 @@ import os
 from ..fem.elements import ELEMENTS
 
 GIB = 2.0**30
+#: the global pattern's nonzeros per node and field pair: the nodes an element couples a
+#: node to (structured meshes, averaged over vertex, edge and interior nodes)
+STENCIL = {"line2": 3, "line3": 4, "q4": 9, "q9": 16, "t3": 7, "t6": 11.5}
+BYTES_PER_NONZERO = 64.0       # 5 sparse copies of 12 bytes, and the pattern's gathers
+#: bytes per N log2 N of the factor (fitted: module docstring)
+FACTOR_BYTES = {"qdldl": 253.0, "pardiso": 189.0, "superlu": 506.0, "lu": 506.0}
 
 
 def available() -> float:
@@ -58,10 +73,31 @@ def estimate(data: dict) -> dict:
     unknowns = (dim + 1) * n_nodes
     pairs = ((dim + 1) * nen) ** 2 * n_cells
     kept = n_steps // every + 2
+    element = data.get("geometry", {}).get("element", "line2" if dim == 1 else "q4")
+    nonzeros = (dim + 1) ** 2 * STENCIL.get(element, 9) * n_nodes
     return {"mesh": 8.0 * (dim * n_nodes + nen * n_cells),
             "assembly": 24.0 * pairs,
-            "factors": 16.0 * 10 * unknowns * math.log2(max(unknowns, 2)),
+            "matrices": BYTES_PER_NONZERO * nonzeros,
+            "factors": _factor(unknowns),
             "time levels": 2 * 8.0 * kept * unknowns}
+
+
+def _factor(unknowns: int) -> float:
+    """Bytes of one factor of ``unknowns`` unknowns, for the solver "auto" chooses."""
+    from ..solve.linsolve import available_direct
+    kind = available_direct(unknowns)
+    if kind == "dense":
+        return 16.0 * unknowns**2
+    return FACTOR_BYTES.get(kind, FACTOR_BYTES["superlu"]) * unknowns * math.log2(max(unknowns, 2))
+
+
+def total(parts: dict) -> float:
+    """The estimated peak (bytes): the mesh and the time levels, and the larger of assembly
+    and stepping (the matrices and the factor)."""
+    if not parts:
+        return 0.0
+    stepping = parts["matrices"] + parts["factors"]
+    return parts["mesh"] + parts["time levels"] + max(parts["assembly"], stepping)
 
 
 def check(data: dict, where: str, limit: float | None = None) -> None:
@@ -70,7 +106,7 @@ def check(data: dict, where: str, limit: float | None = None) -> None:
     parts = estimate(data)
     if not parts:
         return
-    need, limit = sum(parts.values()), available() if limit is None else float(limit)
+    need, limit = total(parts), available() if limit is None else float(limit)
     if need > limit:
         worst = max(parts, key=parts.get)
         raise MemoryError(f"{where}: the scene needs about {need / GIB:.3g} GiB (the largest "

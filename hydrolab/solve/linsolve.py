@@ -19,10 +19,7 @@ for very large meshes).
 """
 from __future__ import annotations
 
-import functools
-import os
 import warnings
-import weakref
 
 import numpy as np
 import scipy.sparse as sp
@@ -49,34 +46,6 @@ def available_direct(n: int = PARDISO_FROM) -> str:
         except ImportError:
             continue
     return "superlu"
-
-
-@functools.cache
-def _locate_mkl() -> None:
-    """Find MKL's runtime library once per process, as pypardiso would, and hand it its path
-    through its own setting ``PYPARDISO_MKL_RT``: without it, every PyPardisoSolver searches
-    the environment's whole library tree again (about 0.8 s a factorization, measured on a
-    12 × 6 Q9 plate whose factorization itself takes a millisecond)."""
-    if os.environ.get("PYPARDISO_MKL_RT"):
-        return
-    import ctypes
-    import glob
-    import site
-    import sys
-    from ctypes.util import find_library
-    found = find_library("mkl_rt") or find_library("mkl_rt.1")
-    if found is None:                   # the first loadable of the shortest paths, as pypardiso
-        paths = (glob.glob(f"{sys.prefix}/[Ll]ib*/**/*mkl_rt*", recursive=True)
-                 or glob.glob(f"{site.USER_BASE}/[Ll]ib*/**/*mkl_rt*", recursive=True))
-        for path in sorted(paths, key=len):
-            try:
-                ctypes.CDLL(path)
-            except OSError:
-                continue
-            found = path
-            break
-    if found is not None:
-        os.environ["PYPARDISO_MKL_RT"] = found
 
 
 class Factorized:
@@ -110,31 +79,20 @@ class Factorized:
     def recycle(self) -> None:
         """Give this factor up: a qdldl solver goes to its plan's pool, where the next matrix
         of the pattern is factored numerically only (its ordering and elimination tree
-        kept); solving with this object afterwards is an error."""
-        pool = getattr(self._solve, "pool", None)
-        if pool is not None:
-            pool.append(self._solve.solver)
+        kept), a PARDISO factor frees its slot of the pattern's analysis; solving with this
+        object afterwards is an error."""
+        give_up = getattr(self._solve, "recycle", None)
+        if give_up is not None:
+            give_up()
         self._solve = _released
 
     @staticmethod
-    def _pardiso(a, _, _plan):
-        """Symmetric indefinite LDLᵀ (mtype −2) of the upper triangle; solves go straight to
-        PARDISO's phase 33 (pypardiso's solve() would compare the matrix with its copy, and
-        its call would convert the index arrays at every solve: see :func:`_substitution`),
-        without iterative refinement unless pivots were perturbed (iparm[7] = 0) and with
-        parallel substitution (iparm[24] = 2)."""
-        import pypardiso
-        _locate_mkl()
-        solver = pypardiso.PyPardisoSolver(mtype=-2)
-        solver.size_limit_storage = 0                 # keep a hash, not a copy, of the matrix
-        upper = sp.triu(a, format="csr")
-        upper.sort_indices()
-        solver.factorize(upper)
-        solver.iparm[7], solver.iparm[24] = 0, 2    # (the factorization phase resets them)
-        solve = _substitution(solver, upper)
-        # MKL keeps the factors until told: free them when this solve function is dropped
-        weakref.finalize(solve, solver.free_memory, True)
-        return solve, int(solver.iparm[17])
+    def _pardiso(a, _, plan):
+        """Symmetric indefinite LDLᵀ (MKL PARDISO, mtype −2) of the upper triangle: with a
+        pattern plan, its analysis (METIS ordering, symbolic factorization) is done once and
+        every matrix of the pattern is factored numerically only (:mod:`.pardiso`)."""
+        from .pardiso import factor
+        return factor(a, plan)
 
     @staticmethod
     def _dense(a, _, _plan):
@@ -193,36 +151,12 @@ class _Bound:
     def __call__(self, b):
         return self.solver.solve(b)
 
+    def recycle(self) -> None:
+        self.pool.append(self.solver)
+
 
 def _released(b):
     raise RuntimeError("this factor was released (its solver now serves another matrix)")
-
-
-def _substitution(solver, upper: sp.csr_matrix):
-    """solve(b): PARDISO's phase 33 for the factored ``upper`` triangle, with its 1-based
-    int32 index arrays made once (not at every solve).  The arguments follow MKL's
-    pardiso(pt, maxfct, mnum, mtype, phase, n, a, ia, ja, perm, nrhs, iparm, msglvl, b, x,
-    error)."""
-    import ctypes
-    c_int, byref = ctypes.c_int32, ctypes.byref
-    p_int, p_dbl = ctypes.POINTER(c_int), ctypes.POINTER(ctypes.c_double)
-    ia, ja = (upper.indptr + 1).astype(np.int32), (upper.indices + 1).astype(np.int32)
-    data = np.ascontiguousarray(upper.data, dtype=float)
-    const = (solver.pt.ctypes.data_as(ctypes.POINTER(solver._pt_type[0])), byref(c_int(1)),
-             byref(c_int(1)), byref(c_int(solver.mtype)), byref(c_int(33)),
-             byref(c_int(upper.shape[0])), data.ctypes.data_as(p_dbl), ia.ctypes.data_as(p_int),
-             ja.ctypes.data_as(p_int), solver.perm.ctypes.data_as(p_int), byref(c_int(1)),
-             solver.iparm.ctypes.data_as(p_int), byref(c_int(0)))
-
-    def solve(b):
-        b = np.ascontiguousarray(b, dtype=float)
-        x, error = np.empty_like(b), c_int(0)
-        solver._mkl_pardiso(*const, b.ctypes.data_as(p_dbl), x.ctypes.data_as(p_dbl), byref(error))
-        if error.value != 0:
-            raise RuntimeError(f"PARDISO's substitution failed (error {error.value})")
-        return x
-    solve.keep = (ia, ja, data)                      # the arrays the pointers point into
-    return solve
 
 
 SYMMETRIC = ("pardiso", "qdldl", "superlu", "krylov")   # kinds that read one triangle or assume Aᵀ = A

@@ -84,6 +84,20 @@ class Symmetric:
         big = np.abs(a.data).max(initial=0.0)
         return float(np.abs(a.data - a.data[self.transpose]).max() / big) if big > 0 else 0.0
 
+    def upper_csr(self, a: sp.csr_matrix) -> sp.csr_matrix:
+        """The upper triangle of ``a`` (diagonal included) as CSR, sorted indices (the rows
+        and columns gathered once per pattern)."""
+        if "upper_csr" not in self.memo:
+            r = np.repeat(np.arange(self.n), np.diff(self.indptr))
+            keep = np.flatnonzero(r <= self.indices)
+            keep = keep[np.lexsort((self.indices[keep], r[keep]))]
+            indptr = np.concatenate([[0], np.cumsum(np.bincount(r[keep], minlength=self.n))])
+            self.memo["upper_csr"] = (keep, self.indices[keep], indptr)
+        keep, indices, indptr = self.memo["upper_csr"]
+        out = sp.csr_matrix((a.data[keep], indices, indptr), shape=a.shape)
+        out.has_sorted_indices = True
+        return out
+
     def upper_csc(self, a: sp.csr_matrix) -> sp.csc_matrix:
         """The upper triangle of ``a`` (diagonal included) as CSC, sorted indices."""
         out = sp.csc_matrix((a.data[self.upper], self.upper_indices.copy(),
