@@ -165,3 +165,31 @@ def test_a_stretch_through_zero_stops_newton_with_its_step():
         list(integrate(p, [0.0, 20.0], capacity="lumped"))
     with pytest.raises(NewtonError, match=r"step 1 \(t = 20 s\): the residual is not finite.*stretch"):
         list(integrate(p, [0.0, 20.0], capacity="lumped", jump="smeared"))
+
+
+@pytest.mark.parametrize("element", ["line2", "line3"])
+def test_the_flux_and_the_stress_at_finite_strain_are_rung_2s(element):
+    """Mid-way through swelling by c_b = 100 mol/m³ (strains of ~20 %): post.ion_flux is the
+    flux per reference area −D (∂c/∂X) / λ and post.stress the first Piola stress
+    P_el(λ) + χRTc, each against central differences of the interpolated fields inside a
+    cell; the linear forms differ from them by more than 1 %, so dropping λ shows."""
+    from hydrolab.post import interpolate, ion_flux, stress
+    from hydrolab.verify.pairs.exact import neo_hookean
+    m = Material()
+    p = dataclasses.replace(layer(m, 2e-3, 6, element, c_b=100.0), model="finite-strain")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", MonotonicityWarning)
+        *_, (t, s) = integrate(p, np.linspace(0.0, 2e3, 21), "backward-euler")
+    x = np.array([[0.71e-3], [1.53e-3]])
+    h = 1e-9
+    d = lambda v: (interpolate(p.mesh, p.element, v, x + h) - interpolate(p.mesh, p.element, v, x - h)) / (2 * h)
+    stretch = 1 + d(s.u)
+    want = -m.D * d(s.c) / stretch
+    got = ion_flux(p, s.c, x, u=s.u)[:, 0]
+    assert np.abs(got - want).max() <= 1e-6 * np.abs(want).max()
+    assert np.abs(stretch - 1).min() > 0.01                        # λ matters here
+    c = interpolate(p.mesh, p.element, s.c, x)
+    sigma = np.array([neo_hookean(lam) for lam in stretch]) + m.chi * m.RT * c
+    assert np.abs(stress(p, s.u, s.c, x)[:, 0] - sigma).max() <= 1e-6 * np.abs(sigma).max()
+    with pytest.raises(ValueError, match="u = None is out of range for model = 'finite-strain'"):
+        ion_flux(p, s.c, x)
