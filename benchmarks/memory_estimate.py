@@ -94,7 +94,10 @@ def main(argv=None) -> int:
               for u, g, e, p, parts in rows]
     OUT.write_text("# The memory pre-flight against the measured peak\n\n"
                    "`benchmarks/memory_estimate.py`: each run in a fresh process, its peak "
-                   "resident memory less the resident memory after the imports.\n\n"
+                   "resident memory (VmHWM, reset after a warm-up that steps a small plate by "
+                   "every solver) less the resident memory then.  The 1e4 and 1e5 uniform "
+                   "rows fixed the two factor constants (fitted); the geometric rows are the "
+                   "check.\n\n"
                    + "\n".join(lines) + "\n")
     print("\n".join(lines))
     return 0

@@ -1,0 +1,35 @@
+"""The benchmark figures the README quotes are the ones the benchmarks wrote: each number
+of a results table that the README cites appears there as written."""
+import re
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+RESULTS = ROOT / "benchmarks" / "results"
+
+
+def _rows(name: str) -> list[list[str]]:
+    lines = (RESULTS / name).read_text().splitlines()
+    return [[c.strip() for c in line.strip("|").split("|")] for line in lines
+            if line.startswith("|") and not line.startswith("|---")][1:]
+
+
+def test_the_readme_quotes_the_factor_reuse_benchmark():
+    readme = " ".join((ROOT / "README.md").read_text().split())
+    rows = {(r[0].split(",")[0].split(" ")[0] + (" plate" if "plate" in r[0] else ""), r[1]): r
+            for r in _rows("factor_reuse.md")}
+    for key in (("Mandel", "qdldl"), ("Mandel", "pardiso"), ("Q4 plate", "pardiso"), ("Q4 plate", "qdldl")):
+        r = rows[key]
+        assert f"{r[2]} → {r[3]}" in readme, key
+        assert float(r[5]) == 0.0                                    # the same states
+    assert "100467 unknowns" in readme and "457 geometric BDF2 steps" in readme
+
+
+def test_the_readme_quotes_the_memory_estimate_benchmark():
+    readme = " ".join((ROOT / "README.md").read_text().split())
+    rows = {(r[0], r[1]): float(r[4]) for r in _rows("memory_estimate.md")}
+    for n in ("10092", "100467"):
+        u, g = rows[(n, "uniform")], rows[(n, "geometric")]
+        assert f"{u:.2f} and {g:.2f} at {n}" in readme.replace("of it at ", "at ")
+        assert abs(u - 1) <= 0.25 and abs(g - 1) <= 0.25          # the target: within 25 %
