@@ -154,3 +154,35 @@ def test_adaptive_meets_a_sudden_load_as_jump_says(jump):
 def test_adaptive_refuses_an_unknown_jump():
     with pytest.raises(ValueError, match="jump = 'sudden' is out of range"):
         next(iter(integrate_adaptive(P, T_END, jump="sudden")))
+
+
+@pytest.mark.parametrize("kind", ["plate", "u", "pressure"])
+def test_a_late_mechanical_step_restarts_the_history_too(kind):
+    """A plate's force, a prescribed displacement or a pressure jumping at t = 5000 s: a step
+    lands on the jump and the history restarts (before, only concentrations, tractions and
+    fluxes did, and the steps fell to nothing there); at 6000 s the run agrees with the
+    Richardson limit of fixed-step BDF2 better than the finer fixed run does."""
+    import warnings
+
+    from hydrolab.problem import Pressure, RigidPlate, step
+    from hydrolab.solve import integrate
+    drained = (Dirichlet("c", "right" if kind != "pressure" else "top", 0.0),)
+    if kind == "pressure":
+        from hydrolab.mesh import rectangle
+        p = Problem(rectangle(L, L, 2, 2), get("q4"), M, plane="strain",
+                    dirichlet=(Dirichlet("ux", "left", 0.0), Dirichlet("uy", "bottom", 0.0)) + drained,
+                    pressures=(Pressure("top", step(1e4, 5000.0)),))
+    else:
+        extra = {"plates": (RigidPlate("right", "u", step(-1e4, 5000.0)),)} if kind == "plate" else {}
+        held = (Dirichlet("u", "right", step(-1e-6, 5000.0)),) if kind == "u" else ()
+        p = Problem(line(L, 8), get("line2"), M, dirichlet=(Dirichlet("u", "left", 0.0),) + drained + held,
+                    **extra)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        fixed = {n: {t: s for t, s in integrate(p, np.linspace(0, 2e4, n), "bdf2")}[6000.0].c
+                 for n in (4001, 8001)}
+        run = dict(integrate_adaptive(p, 2e4, tol=1e-5, outputs=[6000.0]))
+    assert 5000.0 in run and 6000.0 in run
+    limit = 2 * fixed[8001] - fixed[4001]
+    gap = lambda c: np.abs(c - limit).max() / np.abs(limit).max()
+    assert gap(run[6000.0].c) < gap(fixed[8001])

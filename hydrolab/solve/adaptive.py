@@ -17,7 +17,8 @@ from typing import Iterator
 import numpy as np
 
 from ..problem.system import assemble_system
-from .bounds import sudden_loads
+from ..problem.timefunctions import as_time_function
+from .bounds import jumps, sudden_loads
 from .integrate import (JUMPS, State, check_finite, initial_state, mechanical_jump,
                         operators_for, undrained_jump)
 from .newton import NonlinearOperators, as_newton, equilibrate
@@ -32,6 +33,18 @@ def _on_ladder(dt: float, dt0: float) -> float:
     """The ladder value Δt0·√2^k not above dt."""
     k = math.floor(math.log(dt / dt0, LADDER) + 1e-9)
     return dt0 * LADDER**k
+
+
+def load_jumps(problem) -> list[float]:
+    """Times (s) at which any load jumps: the sudden loads of the monotonicity bound (a
+    prescribed c, a traction, a flux) and the mechanical ones it leaves out, a pressure, a
+    plate's force and a prescribed displacement (each a restart: the error estimate cannot
+    bridge a jump)."""
+    out = [t for t, _ in sudden_loads(problem)]
+    out += [t for pr in problem.pressures for t in jumps(as_time_function(pr.value))]
+    out += [t for pl in problem.plates for t in jumps(pl.force)]
+    out += [t for d in problem.dirichlet if d.field != "c" for t in jumps(d.value)]
+    return sorted(set(out))
 
 
 def floors(problem) -> tuple[float, float]:
@@ -91,8 +104,8 @@ def integrate_adaptive(problem, t_end: float, tol: float = 1e-4, dt0: float | No
     scale = [max(np.abs(state.u).max(), floor_u), max(np.abs(state.c).max(), floor_c)]
     counts = {"accepted": 0, "rejected": 0}
     t, dt = 0.0, dt0
-    jumps = {float(v) for v, _ in sudden_loads(problem) if 0 < v < t_end}
-    stops = sorted({float(v) for v in outputs if 0 < v < t_end} | jumps | {float(t_end)})
+    restarts = {float(v) for v in load_jumps(problem) if 0 < v < t_end}
+    stops = sorted({float(v) for v in outputs if 0 < v < t_end} | restarts | {float(t_end)})
     while t < t_end * (1 - 1e-12):
         next_stop = next(v for v in stops if v > t * (1 + 1e-12))
         dt_try = min(dt, next_stop - t)
@@ -117,7 +130,7 @@ def integrate_adaptive(problem, t_end: float, tol: float = 1e-4, dt0: float | No
                 dt = _on_ladder(dt_try * factor, dt0)   # else keep dt (a cut does not shrink it)
         t = next_stop if abs(t + dt_try - next_stop) <= 1e-12 * next_stop else t + dt_try
         hist = (hist + [(t, y_new)])[-3:]
-        if t in jumps:                   # a load jumps just after t: start again from t,
+        if t in restarts:                # a load jumps just after t: start again from t,
             hist, dt = [(t, y_new)], dt0  # backward Euler twice, then BDF2 (as at t = 0)
         u, c = y_new[:n_u].reshape(system.u_shape), y_new[n_u:]
         scale = [max(scale[0], np.abs(u).max()), max(scale[1], np.abs(c).max())]
