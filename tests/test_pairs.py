@@ -18,6 +18,8 @@ from hydrolab.verify.pairs import AXES, all_pairs, cover, judge, refused
 from hydrolab.verify.pairs import axes as axes_module
 from hydrolab.verify.pairs import table
 
+pytestmark = pytest.mark.xdist_group("test_pairs")   # one worker: the time test sees all runs
+
 ROOT = Path(__file__).resolve().parent.parent
 ACCEPTED, REFUSED = cover()
 SECONDS = {}
