@@ -41,6 +41,18 @@ def memory_size(text: str) -> float:
     return value
 
 
+def workers_count(text: str) -> int:
+    """The --workers value: an integer >= 0 (0 runs the points in this process)."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = -1
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"--workers {text!r}: allowed an integer >= 0 "
+                                         "(0 runs the points in this process)")
+    return value
+
+
 def _run(args) -> int:
     from .io import Scene, linearisation, run, write_results
     from .io.outputs import ResultsLock, check_output_dir
@@ -130,7 +142,7 @@ def parser() -> argparse.ArgumentParser:
     p_sw.add_argument("sweep", help="a sweep TOML file")
     p_sw.add_argument("--scheduler", default=None, help="a Dask scheduler's address "
                       "(default: a local cluster)")
-    p_sw.add_argument("--workers", type=int, default=None,
+    p_sw.add_argument("--workers", type=workers_count, default=None,
                       help="local workers (default: the cores; 0 runs in this process)")
     p_sw.add_argument("--batch", type=int, default=None, help="runs per task (default: the file's)")
     p_sw.add_argument("--quiet", action="store_true", help="no progress bar")

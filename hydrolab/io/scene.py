@@ -71,6 +71,9 @@ class Scene:
                 data = tomllib.load(f)
             except tomllib.TOMLDecodeError as err:
                 raise InputError(f"{path}: not valid TOML: {err}") from None
+            except UnicodeDecodeError as err:
+                raise InputError(f"{path}: not UTF-8 text (byte {err.start} is {err.object[err.start]:#04x}); "
+                                 "allowed a TOML file in UTF-8 (save it as UTF-8)") from None
         return cls(data, str(path), memory_limit)
 
     @property

@@ -22,7 +22,7 @@ def graded_coordinates(length: float, n: int, ratio_start: float = 1.0,
     True
     """
     for name, r in (("ratio_start", ratio_start), ("ratio_end", ratio_end)):
-        if not (np.isfinite(r) and r >= 1.0):
+        if not (_real(r) and np.isfinite(r) and r >= 1.0):
             raise InputError(f"{name} = {r!r} is out of range: allowed a finite number >= 1")
 
     def towards_end(n_el, ratio):
@@ -42,7 +42,7 @@ def graded_coordinates(length: float, n: int, ratio_start: float = 1.0,
 
 def _check(lx, ly, nx, ny, grading):
     for name, v in (("lx", lx), ("ly", ly)):
-        if not (np.isfinite(v) and v > 0):
+        if not (_real(v) and np.isfinite(v) and v > 0):
             raise InputError(f"{name} = {v!r} is out of range: allowed a finite number > 0")
     for name, v in (("nx", nx), ("ny", ny)):
         if not (isinstance(v, (int, np.integer)) and v >= 1):
@@ -50,6 +50,13 @@ def _check(lx, ly, nx, ny, grading):
     unknown = set(grading) - set(SIDES)
     if unknown:
         raise InputError(f"grading: sides {sorted(unknown)} out of range: allowed {SIDES}")
+    for side, r in grading.items():
+        if not (_real(r) and np.isfinite(r) and r >= 1.0):
+            raise InputError(f"grading.{side} = {r!r} is out of range: allowed a finite number >= 1")
+
+
+def _real(v) -> bool:
+    return isinstance(v, (int, float, np.floating, np.integer)) and not isinstance(v, bool)
 
 
 def rectangle(lx: float, ly: float, nx: int, ny: int, element: str = "q4",

@@ -48,12 +48,30 @@ def _template(sweep, times: np.ndarray | None, version: str):
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
+def check_store_path(path: Path) -> None:
+    """Refuse, naming it, a ``store`` that is not free for a new sweep store nor a sweep store
+    already (to resume): a symbolic link, a file, or a folder holding anything else.  Nothing
+    is ever deleted or written through a link."""
+    if path.is_symlink():
+        raise InputError(f"store = {path}: a symbolic link; allowed a new folder, an empty one, "
+                         "or this sweep's store (to resume it)")
+    if path.exists() and not path.is_dir():
+        raise InputError(f"store = {path}: exists and is a file; allowed a new folder, an empty "
+                         "one, or this sweep's store (to resume it)")
+    if path.is_dir() and not (path / ".zgroup").exists() and any(path.iterdir()):
+        n = sum(1 for _ in path.iterdir())
+        raise InputError(f"store = {path}: a folder of {n} entries that is not a sweep store "
+                         "(its contents would be lost); allowed a new folder, an empty one, or "
+                         "this sweep's store (to resume it)")
+
+
 class Store:
     """The Zarr folder ``path`` of ``sweep``: created on first use, reopened after."""
 
     def __init__(self, sweep, times: np.ndarray | None, version: str):
         import zarr
         self.path, self.sweep = Path(sweep.store), sweep
+        check_store_path(self.path)
         if not (self.path / ".zgroup").exists():
             ds = _template(sweep, times, version)
             chunks = {v: {"chunks": (1,) * len(sweep.dims()) + ds[v].shape[len(sweep.dims()):]}
@@ -61,7 +79,7 @@ class Store:
             self.path.parent.mkdir(parents=True, exist_ok=True)
             ds.to_zarr(self.path, mode="w", encoding=chunks, zarr_format=2, consolidated=True)
         self.group = zarr.open_group(str(self.path), mode="r+", zarr_format=2)
-        if self.group.attrs["sweep_key"] != sweep_key(sweep):
+        if self.group.attrs.get("sweep_key") != sweep_key(sweep):
             raise InputError(f"store = {self.path} holds another sweep (its scene, parameters or "
                              "outputs differ); allowed: the same sweep, to resume it, or a new store")
 
