@@ -71,3 +71,14 @@ def test_a_sweep_store_in_the_way_is_refused_and_left_whole(tmp_path, kind):
         assert [p.name for p in store.iterdir()] == ["chapter1.tex"]
     else:
         assert list((tmp_path / "elsewhere").iterdir()) == []
+
+
+def test_a_link_planted_as_the_lock_is_refused_and_its_target_left_whole(tmp_path, capsys):
+    out, target = tmp_path / "out", tmp_path / "precious.txt"
+    out.mkdir()
+    target.write_text("not hydrolab's")
+    (out / ".example2_reduced_1d.lock").symlink_to(target)
+    assert cli.main(["run", str(SCENES / "example2_reduced_1d.toml"), "--out", str(out), "--quiet"]) == 2
+    assert "a symbolic link where a run keeps its lock" in capsys.readouterr().err
+    assert target.read_text() == "not hydrolab's"
+    assert sorted(p.name for p in out.iterdir()) == [".example2_reduced_1d.lock"]   # nothing written

@@ -88,7 +88,14 @@ class ResultsLock:
         """A descriptor of the lock file, locked; retried while the file we locked has been
         removed by a run that just ended (the lock is then on a name no one else sees)."""
         while True:
-            fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
+            try:                        # never through a link: it could point outside --out
+                fd = os.open(self.path, os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW, 0o644)
+            except OSError as err:
+                if not self.path.is_symlink():
+                    raise
+                raise InputError(f"{self.path}: a symbolic link where a run keeps its lock "
+                                 f"(to {os.readlink(self.path)}); allowed no file of that name: "
+                                 "remove the link, or choose another --out") from err
             try:
                 fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
             except BlockingIOError:
