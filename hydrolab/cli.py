@@ -55,13 +55,15 @@ def workers_count(text: str) -> int:
 
 def _run(args) -> int:
     from .io import Scene, linearisation, run, write_results
-    from .io.outputs import ResultsLock, check_output_dir
+    from .io.outputs import ResultsLock, check_output_dir, check_targets
+    from .io.results import result_names
     out = check_output_dir(args.out)
     scene = Scene.from_toml(args.scene, memory_limit=args.memory_limit)
     first = linearisation.before(scene.problem)
     print(f"{scene.name}: model = {scene.problem.model!r}; {first}")
     _advise(scene, first)
     with ResultsLock(out, scene.name):
+        check_targets(out, result_names(scene.name))     # before the run, not after it
         result = run(scene, progress=not args.quiet)
         for path in write_results(result, out):
             print(f"wrote {path}")

@@ -82,3 +82,27 @@ def test_a_link_planted_as_the_lock_is_refused_and_its_target_left_whole(tmp_pat
     assert "a symbolic link where a run keeps its lock" in capsys.readouterr().err
     assert target.read_text() == "not hydrolab's"
     assert sorted(p.name for p in out.iterdir()) == [".example2_reduced_1d.lock"]   # nothing written
+
+
+def test_a_folder_in_a_result_files_place_is_refused_before_the_run(tmp_path, capsys):
+    """NAME.h5 taken by a folder: refused before computing, the previous set whole (before,
+    the .npz and .xdmf were replaced and the third rename failed: a mixed set)."""
+    scene = SCENES / "example2_reduced_1d.toml"
+    out = tmp_path / "out"
+    assert cli.main(["run", str(scene), "--out", str(out), "--quiet"]) == 0
+    before = {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()}
+    (out / "example2_reduced_1d.h5").unlink()
+    (out / "example2_reduced_1d.h5").mkdir()
+    assert cli.main(["run", str(scene), "--out", str(out), "--quiet"]) == 2
+    assert "example2_reduced_1d.h5: a folder where a result file goes" in capsys.readouterr().err
+    for name in ("example2_reduced_1d.npz", "example2_reduced_1d.xdmf"):
+        assert (out / name).read_bytes() == before[name]
+
+
+def test_publish_itself_checks_every_target_before_the_first_rename(tmp_path):
+    from hydrolab.io.outputs import publish
+    (tmp_path / "b.txt").mkdir()
+    (tmp_path / "a.txt").write_text("old")
+    with pytest.raises(InputError, match="b.txt: a folder where a result file goes"):
+        publish(tmp_path, "x", {"a.txt": lambda p: p.write_text("new"), "b.txt": lambda p: p.write_text("new")})
+    assert (tmp_path / "a.txt").read_text() == "old"

@@ -159,6 +159,7 @@ def publish(out, name: str, writers: dict) -> list[Path]:
     """
     out = Path(out)
     check_name(name)
+    check_targets(out, writers)
     out.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(dir=out, prefix=f".{name}.tmp"))
     try:
@@ -175,6 +176,16 @@ def publish(out, name: str, writers: dict) -> list[Path]:
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return [out / f for f in writers]
+
+
+def check_targets(out, filenames) -> None:
+    """Refuse, before anything is written, a result file's name taken in ``out`` by a folder:
+    its rename would fail after the others had replaced the previous set (a mixed set)."""
+    for filename in filenames:
+        target = Path(out) / filename
+        if target.is_dir() and not target.is_symlink():
+            raise InputError(f"{target}: a folder where a result file goes; allowed a file of "
+                             "that name or none: move the folder, or choose another --out")
 
 
 def disk_full(err: OSError) -> bool:

@@ -68,13 +68,18 @@ def _save_xdmf(result: Result, directory: Path, name: str) -> None:
                result.times, {"c": result.c, "u": u})
 
 
+def result_names(name: str) -> tuple[str, str, str]:
+    """The files one result is published as: NAME.npz, NAME.xdmf, NAME.h5."""
+    return f"{name}.npz", f"{name}.xdmf", f"{name}.h5"
+
+
 def result_files(result: Result, name: str) -> dict:
     """The writers of one result, {file name: write(path)}: ``NAME.npz``, and ``NAME.xdmf``
     with its ``NAME.h5`` (written together, the XML refers to the HDF5 file by name)."""
     def xdmf_pair(path: Path):
         _save_xdmf(result, path.parent, name)
-    return {f"{name}.npz": lambda path: _save_npz(result, path),
-            f"{name}.xdmf": xdmf_pair, f"{name}.h5": lambda path: None}
+    npz, xdmf, h5 = result_names(name)
+    return {npz: lambda path: _save_npz(result, path), xdmf: xdmf_pair, h5: lambda path: None}
 
 
 def write_results(result: Result, out, name: str | None = None) -> list[Path]:
