@@ -106,3 +106,37 @@ def test_publish_itself_checks_every_target_before_the_first_rename(tmp_path):
     with pytest.raises(InputError, match="b.txt: a folder where a result file goes"):
         publish(tmp_path, "x", {"a.txt": lambda p: p.write_text("new"), "b.txt": lambda p: p.write_text("new")})
     assert (tmp_path / "a.txt").read_text() == "old"
+
+
+SWEEP = """
+scene = "{scene}"
+store = "{store}"
+
+[[parameter]]
+path = "geometry.n_el"
+values = [4, 8]
+
+[[output]]
+kind = "final"
+probe = "{probe}"
+"""
+
+
+@pytest.mark.parametrize("case", ["probe", "store"])
+def test_a_sweep_file_with_a_missing_probe_or_a_store_in_the_way_is_refused_on_load(tmp_path, case, capsys):
+    """Before any point runs and before the store is made: an output's probe the scene lacks
+    (before: a KeyError traceback and a partial store) and a store folder of something else."""
+    pytest.importorskip("zarr")
+    scene = SCENES.parent / "scenes" / "gallery_terzaghi_1d.toml"
+    store = tmp_path / "results"
+    if case == "store":
+        store.mkdir()
+        (store / "thesis.tex").write_text("x")
+    probe = "nowhere" if case == "probe" else "base"
+    path = tmp_path / "s.toml"
+    path.write_text(SWEEP.format(scene=scene, store=store, probe=probe))
+    assert cli.main(["sweep", str(path), "--workers", "0", "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert ("output[0].probe: 'nowhere' is out of range" in err) if case == "probe" else \
+        ("is not a sweep store" in err)
+    assert (not store.exists()) if case == "probe" else [p.name for p in store.iterdir()] == ["thesis.tex"]

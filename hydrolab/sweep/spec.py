@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 from ..errors import InputError
+from .store import check_store_path
 
 OUTPUT_KINDS = ("history", "final", "peak", "settle", "error")
 FIELDS = ("c", "u")
@@ -180,9 +181,16 @@ def from_dict(data: dict, source: str = "<dict>", base: Path | None = None) -> S
     if not (isinstance(batch, int) and batch >= 1):
         _fail(f"{source}: batch", f"{batch!r} is out of range: allowed an integer >= 1")
     outputs = tuple(output_of(o, f"{source}: output[{k}]") for k, o in enumerate(data["output"]))
+    probes = sorted(str(p.get("name")) for p in scene.get("probe", []) if isinstance(p, dict))
+    for k, o in enumerate(outputs):
+        if o.kind != "error" and o.probe not in probes:
+            _fail(f"{source}: output[{k}].probe", f"{o.probe!r} is out of range: allowed one "
+                  f"of the scene's probes {probes}")
     store = Path(str(data["store"]))
-    return Sweep(scene, str(scene_path), params, combine, outputs,
-                 str(store if store.is_absolute() else (base / store).resolve()), batch, source)
+    store = store if store.is_absolute() else base / store
+    check_store_path(store)                            # before any work, not at the first write
+    return Sweep(scene, str(scene_path), params, combine, outputs, str(store.resolve()), batch,
+                 source)
 
 
 def from_toml(path) -> Sweep:
