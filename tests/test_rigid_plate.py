@@ -145,6 +145,8 @@ def test_bonded_plate_holds_the_tangential_displacement():
     (dict(plates=(plate("top", "u"),)), "field = 'u' is out of range"),
     (dict(plates=(plate("top", "uy"),), tractions=(traction("top", ty=-5.0),)), "same face"),
     (dict(plates=(plate("top", "uy"), plate("top", "uy"))), "shares nodes"),
+    (dict(plates=(plate("right", "ux"), plate("top", "uy", frictionless=False))),
+     r"plates\[1\] \(uy on 'top'\) shares nodes with plates\[0\] \(ux on 'right'\)"),
 ])
 def test_plate_refusals_name_the_parties(kwargs, match):
     mesh = rectangle(A, B, 2, 2, "q4")
@@ -226,3 +228,26 @@ def test_a_plate_keeps_one_factorisation_per_step_size():
         for k, t in enumerate(np.linspace(10.0, 100.0, 10), 1):
             past = [(t, method.step(ops, past, t, k))]
         assert ops.linear.n_factorizations == 2
+
+
+@pytest.mark.parametrize("element", ["q4", "t6"])
+def test_perpendicular_frictionless_plates_sharing_a_corner_make_a_drained_biaxial_test(element):
+    """Plates on the right (u_x) and on the top (u_y) share the corner node, which carries
+    both ties; drained (c = 0 on both faces) the stress is uniform and exact: σ_xx = S_x,
+    σ_yy = S_y, and each plate moves by its exact strain times the side (plane strain,
+    Hooke's law inverted by hand), its force recovered from the state."""
+    from hydrolab.post import stress
+    m = Material()
+    sx, sy = -2e4, 5e3                                             # Pa
+    p = Problem(rectangle(A, A, 2, 2, element), get(element), m,
+                dirichlet=rollers("left", "bottom") + (Dirichlet("c", "right", 0.0), Dirichlet("c", "top", 0.0)),
+                plates=(plate("right", "ux", step(sx * A)), plate("top", "uy", step(sy * A))))
+    *_, (t, s) = integrate(p, np.linspace(0.0, 60 * A**2 / m.D, 121), "backward-euler")
+    lam2, lam = m.lam + 2 * m.mu, m.lam
+    det = lam2**2 - lam**2
+    exx, eyy = (lam2 * sx - lam * sy) / det, (lam2 * sy - lam * sx) / det
+    system = assemble_system(p)
+    assert np.allclose(plate_displacements(system, s.u), [exx * A, eyy * A], rtol=1e-8, atol=0)
+    assert np.allclose(plate_forces(system, s.u, s.c, t), [sx * A, sy * A], rtol=1e-8, atol=0)
+    pts = np.array([[0.3 * A, 0.7 * A], [0.8 * A, 0.15 * A]])
+    assert np.allclose(stress(p, s.u, s.c, pts), [[sx, sy, 0.0]] * 2, rtol=0, atol=1e-8 * abs(sx))

@@ -19,11 +19,12 @@ def plate_dofs(problem) -> list[np.ndarray]:
 
 def check_plates(plates, dirichlet, tractions, boundaries: dict, dim: int) -> None:
     """Refuse plates that are not :class:`RigidPlate`, on unknown boundaries, along a field
-    the mesh does not have, sharing nodes with another plate, on nodes whose normal
+    the mesh does not have, sharing nodes with another plate (unless both are frictionless
+    and along different axes), on nodes whose normal
     displacement a Dirichlet condition prescribes, or with a traction along their axis on
     their boundary (each message names the parties)."""
     fields = ("u",) if dim == 1 else ("ux", "uy")
-    seen = np.zeros(0, dtype=int)
+    seen = []                                        # (plate, its nodes) so far
     for k, pl in enumerate(plates):
         if not isinstance(pl, RigidPlate):
             raise InputError(f"plates[{k}] = {pl!r} is out of range: allowed a RigidPlate")
@@ -34,12 +35,21 @@ def check_plates(plates, dirichlet, tractions, boundaries: dict, dim: int) -> No
             raise InputError(f"plates[{k}]: field = {pl.field!r} is out of range for a {dim}D "
                              f"mesh: allowed one of {fields}")
         nodes = np.asarray(boundaries[pl.boundary])
-        if np.isin(nodes, seen).any():
-            raise InputError(f"plates[{k}] on {pl.boundary!r} shares nodes with another plate; "
-                             "allowed: plates on disjoint boundaries")
-        seen = np.concatenate([seen, nodes])
+        for j, (other, taken) in enumerate(seen):
+            if np.isin(nodes, taken).any() and not _may_share(pl, other):
+                raise InputError(f"plates[{k}] ({pl.field} on {pl.boundary!r}) shares nodes with "
+                                 f"plates[{j}] ({other.field} on {other.boundary!r}); allowed: "
+                                 "disjoint boundaries, or frictionless plates along different "
+                                 "axes (a biaxial test: the shared node carries both ties)")
+        seen.append((pl, nodes))
         _check_against_dirichlet(k, pl, nodes, dirichlet, boundaries)
         _check_against_tractions(k, pl, tractions)
+
+
+def _may_share(a, b) -> bool:
+    """Two plates may share nodes when each ties its own displacement component there and
+    neither holds the other's (a bonded plate fixes its tangential one)."""
+    return a.field != b.field and a.frictionless and b.frictionless
 
 
 def _check_against_dirichlet(k: int, pl, nodes, dirichlet, boundaries) -> None:
