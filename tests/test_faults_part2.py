@@ -1,7 +1,6 @@
 """Nothing lost, part 2: inputs and folders that used to lose or overwrite a user's files or
 end in a traceback, each refused before any work with the parameter, its value and what is
 allowed."""
-import numpy as np
 import pytest
 
 from hydrolab import cli

@@ -5,7 +5,6 @@ import ast
 import inspect
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 from hydrolab import sizes

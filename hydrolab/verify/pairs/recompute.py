@@ -13,7 +13,7 @@ from ...post import energy, interpolate, ion_content, ion_flux, strain, stress
 from ...problem import assemble_system
 from .exact import neo_hookean
 from .scene import probe_points
-from .scenario import A, FINAL
+from .scenario import A
 
 RECOMPUTED = ("probes", "strain", "stress", "flux", "content", "energy")
 H = 1e-6 * A                                 # m: the central differences' half step
