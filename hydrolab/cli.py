@@ -54,11 +54,13 @@ def workers_count(text: str) -> int:
 
 
 def _run(args) -> int:
-    from .io import Scene, linearisation, run, write_results
+    from .io import Scene, linearisation, run, workload, write_results
     from .io.outputs import ResultsLock, check_output_dir, check_targets
     from .io.results import result_names
     out = check_output_dir(args.out)
-    scene = Scene.from_toml(args.scene, memory_limit=args.memory_limit)
+    scene = Scene.from_toml(args.scene, memory_limit=args.memory_limit,
+                            time_limit=None if args.force else workload.LIMIT_SECONDS)
+    print(workload.run_summary(scene.data, scene.name)[0])
     first = linearisation.before(scene.problem)
     print(f"{scene.name}: model = {scene.problem.model!r}; {first}")
     _advise(scene, first)
@@ -113,7 +115,12 @@ def _sweep(args) -> int:
     except ImportError as err:
         raise InputError(f"hydrolab sweep needs the sweep extra: pip install 'hydrolab[sweep]' "
                          f"({err})") from None
+    from .io import workload
     sweep = from_toml(args.sweep)
+    line, seconds, need = workload.sweep_summary(sweep)
+    print(line)                                     # before the store or any point is made
+    workload.check(sweep.source, seconds, None if args.force else workload.LIMIT_SECONDS)
+    workload.check_store_memory(sweep, need)
     ds = run(sweep, scheduler=args.scheduler, workers=args.workers, batch=args.batch,
              progress=not args.quiet)
     status = ds["status"].values
@@ -132,6 +139,8 @@ def parser() -> argparse.ArgumentParser:
     p_run.add_argument("--quiet", action="store_true", help="no progress bar")
     p_run.add_argument("--memory-limit", type=memory_size, default=None,
                        help="refuse scenes estimated to need more (default: the memory available)")
+    p_run.add_argument("--force", action="store_true", help="run even when the estimated "
+                       "time is above the limit (one hour of one core)")
     p_run.set_defaults(func=_run)
     p_rep = sub.add_parser("reproduce", help="run the paper's four examples, write figures")
     p_rep.add_argument("--out", default="out/examples", help="output folder")
@@ -148,6 +157,8 @@ def parser() -> argparse.ArgumentParser:
                       help="local workers (default: the cores; 0 runs in this process)")
     p_sw.add_argument("--batch", type=int, default=None, help="runs per task (default: the file's)")
     p_sw.add_argument("--quiet", action="store_true", help="no progress bar")
+    p_sw.add_argument("--force", action="store_true", help="run even when the estimated "
+                      "time is above the limit (one hour of one core)")
     p_sw.set_defaults(func=_sweep)
     return p
 
@@ -175,6 +186,9 @@ def _explain(err: BaseException) -> tuple[int, str]:
         return 130, "interrupted; earlier results are unchanged"
     if isinstance(err, Terminated):
         return 143, "terminated; earlier results are unchanged"
+    if isinstance(err, MemoryError) and not str(err):
+        return 1, ("error: out of memory while running (the estimate before the run fell "
+                   "short); use a coarser mesh, fewer time levels or points")
     if isinstance(err, INPUT_ERRORS):
         return 2, f"error: {err}"
     from .io.outputs import disk_full

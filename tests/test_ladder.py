@@ -194,3 +194,18 @@ def test_chord_newton_factors_once_per_step_and_converges_where_modified_stalls(
     assert all(r["factorizations"] == 1 for r in logs["chord"])
     assert max(np.abs(a - b).max() / np.abs(a).max() for a, b in zip(runs["full"], runs["chord"])) < 1e-9
     assert np.mean([r["iterations"] for r in logs["chord"]]) > np.mean([r["iterations"] for r in logs["full"]])
+
+
+@pytest.mark.parametrize("plane, dims", [("strain", 2), ("axisymmetric", 3)])
+def test_the_volume_strain_of_a_uniform_expansion_counts_every_direction(plane, dims):
+    """u = a x (every component): ε_v = β·a·(number of stretched directions), the hoop
+    strain u_r/r included in axisymmetry (before, the linearisation measures of every
+    axisymmetric run stopped with a shape error: the hoop row was missing)."""
+    mesh = rectangle(1e-3, 2e-3, 3, 4, "q4")
+    rollers = (Dirichlet("ux", "left", 0.0), Dirichlet("uy", "bottom", 0.0))
+    problem = Problem(mesh, get("q4", dim=2), Material(), rollers, plane=plane)
+    excess = ExcessContent(problem)
+    a = 1e-3
+    y = np.concatenate([a * mesh.nodes.ravel(), np.zeros(mesh.n_nodes)])
+    _, ev = excess.at_points(y)
+    assert np.allclose(ev, excess.beta * dims * a, rtol=1e-13, atol=0)

@@ -74,3 +74,13 @@ def test_cli_reports_a_bad_scene(tmp_path, capsys):
     assert cli.main(["run", str(bad), "--out", str(tmp_path), "--quiet"]) == 2
     assert "geometry.n_el: -4 is out of range" in capsys.readouterr().err
     assert not (tmp_path / "example2_reduced_1d.npz").exists()
+
+
+def test_an_axisymmetric_scene_runs_through_the_command_line(tmp_path, capsys):
+    """Cryer's sphere end to end: the run's linearisation measures (built after the run from
+    the volume strain, hoop strain included) are printed and the files written."""
+    assert cli.main(["run", str(SCENES / "gallery_cryer.toml"), "--out", str(tmp_path), "--quiet"]) == 0
+    out = capsys.readouterr().out
+    assert "gallery_cryer: linearisation after the run" in out
+    assert sorted(p.name for p in tmp_path.iterdir() if not p.name.startswith(".")) == [
+        "gallery_cryer.h5", "gallery_cryer.npz", "gallery_cryer.xdmf"]

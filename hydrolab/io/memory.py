@@ -45,7 +45,7 @@ def available() -> float:
     return float(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
 
 
-def _sizes(geometry: dict) -> tuple[int, int, int, int]:
+def sizes(geometry: dict) -> tuple[int, int, int, int]:
     """(nodes, cells, nodes per cell, dim) of the scene's mesh, from its numbers alone."""
     kind = geometry.get("kind")
     if kind == "line":
@@ -53,7 +53,10 @@ def _sizes(geometry: dict) -> tuple[int, int, int, int]:
         n_el = int(geometry.get("n_el", 1))
         return el.order * n_el + 1, n_el, el.nen, 1
     el = ELEMENTS.get(geometry.get("element", "q4"), ELEMENTS["q4"])
-    nx, ny = int(geometry.get("nx", 1)), int(geometry.get("ny", 1))
+    if kind == "quarter_disc":                  # the square's n × n mesh, mapped
+        nx = ny = int(geometry.get("n", 1))
+    else:
+        nx, ny = int(geometry.get("nx", 1)), int(geometry.get("ny", 1))
     n_nodes = (el.order * nx + 1) * (el.order * ny + 1)
     n_cells = nx * ny * (2 if el.split else 1)
     return n_nodes, n_cells, el.nen, 2
@@ -64,7 +67,7 @@ def estimate(data: dict) -> dict:
     docstring.  Numbers that are missing or of the wrong type count as 1 (validation, which
     follows, names them)."""
     try:
-        n_nodes, n_cells, nen, dim = _sizes(data.get("geometry", {}))
+        n_nodes, n_cells, nen, dim = sizes(data.get("geometry", {}))
         t = data.get("time", {})
         n_steps = max(int(t.get("n_steps", 1)), 1)
         every = max(int(data.get("output", {}).get("every", 1)), 1)

@@ -23,7 +23,7 @@ from ..problem.ladder import MODELS
 from ..solve import SCHEMES, make_scheme
 from ..solve.stepping import DEFAULT_SCHEME
 from ..solve.integrate import JUMPS, check_scheme_for_model
-from . import memory
+from . import memory, workload
 from .outputs import check_name
 from .scene_conditions import conditions, plates, pressures
 from .tables import NUM, check_keys, choice, fail, integer, number
@@ -37,6 +37,7 @@ class Scene:
     data: dict
     source: str = "<dict>"
     memory_limit: float | None = None
+    time_limit: float | None = None
     problem: object = field(init=False, repr=False, default=None)
 
     TOP = ({"name", "geometry", "material", "time"},
@@ -51,6 +52,7 @@ class Scene:
             fail(self.source, str(err))
         self.output()
         memory.check(self.data, self.source, self.memory_limit)   # before anything is built
+        workload.check(self.source, workload.seconds(self.data), self.time_limit)
         object.__setattr__(self, "problem", _build_problem(self.data, self.source))
         self.times(), self.probes()                           # validate the rest now
         opts = self.integrator_options()
@@ -60,9 +62,11 @@ class Scene:
             fail(f"{self.source}: time", str(err))
 
     @classmethod
-    def from_toml(cls, path, memory_limit: float | None = None) -> "Scene":
+    def from_toml(cls, path, memory_limit: float | None = None,
+                  time_limit: float | None = None) -> "Scene":
         """Read and validate a scene file (TOML); ``memory_limit`` (bytes) as in
-        :func:`hydrolab.io.memory.check`."""
+        :func:`hydrolab.io.memory.check`, ``time_limit`` (s of one core, None: none) as in
+        :func:`hydrolab.io.workload.check`."""
         path = Path(path)
         if path.is_dir():
             raise InputError(f"{path}: is a folder; allowed a scene file (TOML)")
@@ -74,7 +78,7 @@ class Scene:
             except UnicodeDecodeError as err:
                 raise InputError(f"{path}: not UTF-8 text (byte {err.start} is {err.object[err.start]:#04x}); "
                                  "allowed a TOML file in UTF-8 (save it as UTF-8)") from None
-        return cls(data, str(path), memory_limit)
+        return cls(data, str(path), memory_limit, time_limit)
 
     @property
     def name(self) -> str:

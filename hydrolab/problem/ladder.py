@@ -65,7 +65,8 @@ class ExcessContent:
         _, self.beta, cap = problem.case.factors(mat)
         self.c_factor = (cap - 1.0) / mat.c0            # ∂ε_v/∂c: plane stress's ε_zz
         self.scale = float(scale)
-        self.geo = geometry(el, mesh.nodes[mesh.cells], 3 * el.order if degree is None else degree)
+        self.geo = geometry(el, mesh.nodes[mesh.cells], 3 * el.order if degree is None else degree,
+                            axisymmetric=problem.case.axisymmetric)   # the hoop strain in ε_v
         self.b_v = np.einsum("i,eqia->eqa", np.asarray(problem.case.trace, dtype=float),
                              kernels.strain_matrix(self.geo))                # (n_el, nq, dim·nen)
         dim, n = mesh.dim, mesh.n_nodes

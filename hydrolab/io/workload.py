@@ -1,0 +1,127 @@
+"""How much work a run or a sweep is, estimated from its numbers before anything is built:
+runs × steps × unknowns, the time that takes and the memory it needs, printed before the work
+starts, and a refusal above :data:`LIMIT_SECONDS` unless the user forces it (``--force``).
+
+The time of one run is ``steps × (PER_STEP + PER_UNKNOWN_STEP × unknowns)`` seconds of one
+core, times :data:`NEWTON` for the nonlinear rungs (a few Newton iterations per step).  The
+two constants are **fitted** on this project's machines (``benchmarks/work_estimate.py``
+prints the measured time over the estimate for shipped scenes; it is an order of magnitude,
+within a factor of three there, not a prediction).  A sweep's time is the mean estimate of up
+to :data:`SAMPLE` of its points, evenly spread, times the number of points; its memory is
+the store's dataset, made in full before the first run (see :mod:`hydrolab.sweep.store`).
+"""
+from __future__ import annotations
+
+import copy
+import math
+
+import numpy as np
+
+from . import memory
+from ..errors import InputError
+
+#: seconds of one core per time step (the step's fixed cost: Python, the right-hand side)
+PER_STEP = 4e-4
+#: seconds of one core per unknown and time step (the solve with the stored factor)
+PER_UNKNOWN_STEP = 2e-7
+#: the nonlinear rungs' cost over the linear model's (Newton iterations per step)
+NEWTON = 4.0
+#: an estimate above this is refused unless forced: one hour of one core
+LIMIT_SECONDS = 3600.0
+#: the points of a sweep whose estimates are averaged
+SAMPLE = 64
+
+
+def _count(data: dict) -> tuple[int, int]:
+    """(time steps, unknowns) of a scene's tables; (0, 0) when its numbers are unusable
+    (validation, which follows, names them)."""
+    try:
+        n_nodes, _, _, dim = memory.sizes(data.get("geometry", {}))
+        steps = max(int(data.get("time", {}).get("n_steps", 1)), 1)
+    except (TypeError, ValueError):
+        return 0, 0
+    return steps, (dim + 1) * n_nodes
+
+
+def seconds(data: dict) -> float:
+    """Estimated seconds of one core for the scene's tables ``data`` (module docstring)."""
+    steps, unknowns = _count(data)
+    factor = 1.0 if data.get("model", "linear") == "linear" else NEWTON
+    return factor * steps * (PER_STEP + PER_UNKNOWN_STEP * unknowns)
+
+
+def duration(s: float) -> str:
+    """``s`` seconds as a person reads it: 40 s, 12 min, 3.5 h, 2.1 days."""
+    if s < 90:
+        return f"{s:.2g} s"
+    if s < 5400:
+        return f"{s / 60:.2g} min"
+    return f"{s / 3600:.2g} h" if s < 172800 else f"{s / 86400:.2g} days"
+
+
+def check(what: str, s: float, limit: float | None = LIMIT_SECONDS) -> None:
+    """Refuse (InputError naming the estimate, the limit and ``--force``) an estimate of
+    ``s`` seconds above ``limit`` (None: no limit, the work was forced)."""
+    if limit is not None and s > limit:
+        raise InputError(f"{what}: estimated {duration(s)} of one core, above the limit of "
+                         f"{duration(limit)}; coarsen it (fewer steps, cells or points), "
+                         "or pass --force to run it anyway")
+
+
+def run_summary(data: dict, name: str) -> tuple[str, float]:
+    """The line printed before a run, and its estimated seconds."""
+    steps, unknowns = _count(data)
+    s = seconds(data)
+    need = memory.total(memory.estimate(data))
+    return (f"{name}: {steps} steps × {unknowns} unknowns, estimated {duration(s)} of one core "
+            f"and {need / memory.GIB:.2g} GiB"), s
+
+
+def _sample(sweep) -> list[dict]:
+    """The scene tables of up to :data:`SAMPLE` of the sweep's points, evenly spread in C
+    order (the points are never all listed: a sweep may have millions)."""
+    from ..sweep.spec import set_path
+    shape = sweep.shape()
+    total = math.prod(shape)
+    flat = np.unique(np.linspace(0, total - 1, min(SAMPLE, total)).round().astype(np.int64))
+    scenes = []
+    for f in flat:
+        index = np.unravel_index(f, shape)
+        picks = index if sweep.combine == "product" else index * len(sweep.parameters)
+        data = copy.deepcopy(sweep.scene)
+        for p, k in zip(sweep.parameters, picks):
+            set_path(data, p.path, p.values[int(k)])
+        scenes.append(data)
+    return scenes
+
+
+def store_bytes(sweep, levels: int) -> float:
+    """Bytes of the sweep store's dataset built in full (status, session, time, message and
+    every output; histories ``levels`` long), twice: the arrays and Zarr's encoded copy."""
+    from ..sweep.store import MESSAGE
+    points = math.prod(sweep.shape())
+    per_point = 1 + 4 + 8 + 4 * MESSAGE
+    for o in sweep.outputs:
+        per_point += 8 * len(o.names()) * (levels if o.kind == "history" else 1)
+    return 2.0 * points * per_point
+
+
+def sweep_summary(sweep) -> tuple[str, float, float]:
+    """The line printed before a sweep, its estimated seconds (all points, one core) and the
+    store's bytes."""
+    points = math.prod(sweep.shape())
+    sample = _sample(sweep)
+    s = points * float(np.mean([seconds(d) for d in sample]))
+    levels = max(_count(d)[0] for d in sample) + 1
+    need = store_bytes(sweep, levels)
+    return (f"{sweep.source}: {points} points, estimated {duration(s)} of one core in all "
+            f"and {need / memory.GIB:.2g} GiB for its store"), s, need
+
+
+def check_store_memory(sweep, need: float) -> None:
+    """Refuse (MemoryError naming both numbers) a store larger than the memory available."""
+    free = memory.available()
+    if need > free:
+        raise MemoryError(f"{sweep.source}: the store of {math.prod(sweep.shape())} points "
+                          f"needs about {need / memory.GIB:.3g} GiB and {free / memory.GIB:.3g} "
+                          "GiB are available; sweep fewer points (or split the sweep)")
