@@ -11,22 +11,14 @@ The output folder is checked before any computing, and results are published as 
 from __future__ import annotations
 
 import argparse
-import signal
 import sys
 
 from .io.memory import GIB
 from .errors import InputError
+from .io.signals import Terminated, raised_as_exceptions
 
 INPUT_ERRORS = (InputError, FileNotFoundError, IsADirectoryError, NotADirectoryError,
                 PermissionError, MemoryError)
-
-
-class Terminated(BaseException):
-    """SIGTERM, raised as an exception so that cleanups run."""
-
-
-def _terminate(signum, frame):
-    raise Terminated()
 
 
 def memory_size(text: str) -> float:
@@ -167,17 +159,15 @@ def main(argv=None) -> int:
     import matplotlib
     matplotlib.use("Agg")            # the command line writes files; notebooks keep theirs
     args = parser().parse_args(argv)
-    previous = signal.signal(signal.SIGTERM, _terminate)
     try:
-        return args.func(args)
+        with raised_as_exceptions():
+            return args.func(args)
     except (KeyboardInterrupt, Terminated, OSError, MemoryError, InputError) as err:
         if args.debug:
             raise
         status, message = _explain(err)
         print(f"hydrolab: {message}", file=sys.stderr)
         return status
-    finally:
-        signal.signal(signal.SIGTERM, previous)
 
 
 def _explain(err: BaseException) -> tuple[int, str]:

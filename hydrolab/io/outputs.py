@@ -17,13 +17,12 @@ import fcntl
 import os
 import re
 import shutil
-import signal
 import tempfile
-import threading
 import time
 from pathlib import Path
 
 from .atomic import umask
+from .signals import checkpoint, signals_held
 from ..errors import InputError
 
 #: a result name: a portable file name (letters, digits, ".", "_", "-"; not starting with ".")
@@ -125,32 +124,6 @@ class ResultsLock:
         os.close(self._fd)
 
 
-@contextlib.contextmanager
-def signals_held():
-    """Hold SIGINT and SIGTERM back around a few renames and deliver them afterwards.
-
-    In the main thread the Python handlers are swapped for ones that only record the signal
-    (a process-directed signal may reach any thread, so blocking the main thread's mask alone
-    would not do); elsewhere (a worker thread) the thread's mask blocks them."""
-    held = (signal.SIGINT, signal.SIGTERM)
-    if threading.current_thread() is not threading.main_thread():
-        old_mask = signal.pthread_sigmask(signal.SIG_BLOCK, set(held))
-        try:
-            yield
-        finally:
-            signal.pthread_sigmask(signal.SIG_SETMASK, old_mask)
-        return
-    caught = []
-    old = {s: signal.signal(s, lambda number, frame: caught.append(number)) for s in held}
-    try:
-        yield
-    finally:
-        for s, handler in old.items():
-            signal.signal(s, handler)
-        if caught:
-            os.kill(os.getpid(), caught[0])          # now delivered to the usual handler
-
-
 def publish(out, name: str, writers: dict) -> list[Path]:
     """Write ``{file name: write(path)}`` as one unit into ``out`` (see the module docstring).
 
@@ -170,6 +143,7 @@ def publish(out, name: str, writers: dict) -> list[Path]:
             except OSError as err:
                 raise OSError(err.errno, f"{err.strerror} while writing {out / filename}") from err
             os.chmod(target, 0o666 & ~umask())
+        checkpoint()                                 # a signal swallowed while writing
         with signals_held():
             for filename in writers:
                 os.replace(tmp / filename, out / filename)

@@ -13,6 +13,7 @@ from ..solve import integrate
 from . import linearisation
 from .results import Result
 from .scene import Scene
+from .signals import checkpoint
 
 
 def _at_probes(located, state):
@@ -72,6 +73,7 @@ def run(scene: Scene, progress: bool = False) -> Result:
                           "[{elapsed}<{remaining}]")
     lowest = _Lowest(problem)
     for k, (t, s) in enumerate(integrate(problem, times, **scene.integrator_options())):
+        checkpoint()                      # a signal whose exception a finaliser swallowed
         bar.update(float(t) - bar.n)
         lowest.see(t, s.c)
         tracker.see(s.y)

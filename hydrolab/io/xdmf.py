@@ -16,6 +16,8 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
+from .signals import checkpoint, signals_held
+
 #: XDMF topology names of the meshio cell types hydrolab writes
 TOPOLOGY = {"line": "Polyline", "line3": "Edge_3", "quad": "Quadrilateral",
             "quad9": "Quadrilateral_9", "triangle": "Triangle", "triangle6": "Triangle_6"}
@@ -55,14 +57,17 @@ def write(directory, name: str, nodes: np.ndarray, cells: np.ndarray, cell_type:
     import h5py
     directory = Path(directory)
     h5name = f"{name}.h5"
-    points = np.pad(np.asarray(nodes, dtype=float), ((0, 0), (0, 3 - nodes.shape[1])))
-    topology = np.asarray(cells, dtype=np.int64)
     # HDF5 writes through a Python file object: a full disk or a file-size limit then raises
     # a plain OSError (HDF5's own file driver fails at its close, messily).  The object must
     # be readable too: HDF5 reads its own metadata back once a file holds a few thousand
-    # datasets
-    with open(directory / h5name, "w+b") as raw, h5py.File(raw, "w") as h5, \
-            open(directory / f"{name}.xdmf", "w", encoding="utf-8") as xml:
+    # datasets.  An interrupt raised inside HDF5's call back into Python would be swallowed
+    # there ("Exception ignored"), so signals are held and the writing stops at the next
+    # level; the signal is delivered once the files are closed
+    with signals_held() as caught, open(directory / h5name, "w+b") as raw, \
+            h5py.File(raw, "w") as h5, open(directory / f"{name}.xdmf", "w", encoding="utf-8") as xml:
+        checkpoint()
+        points = np.pad(np.asarray(nodes, dtype=float), ((0, 0), (0, 3 - nodes.shape[1])))
+        topology = np.asarray(cells, dtype=np.int64)
         h5["geometry"], h5["topology"] = points, topology
         groups = {field: h5.create_group(field).id for field in point_data}
         xml.write('<?xml version=\'1.0\' encoding=\'utf-8\'?>\n'
@@ -76,6 +81,8 @@ def write(directory, name: str, nodes: np.ndarray, cells: np.ndarray, cell_type:
                   '  </Grid>\n'
                   '  <Grid Name="TimeSeries" GridType="Collection" CollectionType="Temporal">\n')
         for k, t in enumerate(times):
+            if caught:
+                break
             xml.write(f'   <Grid Name="step {k}" GridType="Uniform">\n'
                       f'    <xi:include xpointer={quoteattr(_POINTER)} />\n'
                       f'    <Time Value="{float(t)!r}" />\n')

@@ -6,12 +6,19 @@ and the dashboard; this module only hands it the runs."""
 from __future__ import annotations
 
 import contextlib
+import logging
 import os
+import signal
+import time
 from pathlib import Path
 
 from .store import Store
 from .task import run_batch, scene_of
 from ..errors import InputError
+from ..io.signals import checkpoint, signals_held
+
+#: seconds between looks at the finished tasks and the signals caught
+POLL = 0.05
 
 
 def _times(sweep):
@@ -40,7 +47,8 @@ def _client(scheduler: str | None, workers: int | None, say):
         cluster = None
     else:
         cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
-                               processes=True, dashboard_address=":0")
+                               processes=True, dashboard_address=":0",
+                               silence_logs=logging.ERROR)   # not the cancelled tasks' warnings
         client = Client(cluster)
     say(f"dask dashboard: {client.dashboard_link}")
     client.run(warm_worker)                          # every worker imports the package once, now
@@ -53,8 +61,11 @@ def _client(scheduler: str | None, workers: int | None, say):
 
 
 def warm_worker() -> None:
-    """Import what a run needs (the first task would otherwise pay it)."""
+    """Import what a run needs (the first task would otherwise pay it), and leave SIGINT to
+    the client: Ctrl-C in a terminal reaches every process of its group, and a worker that
+    died of it would be restarted, its task rerun, with warnings on stderr."""
     from . import task  # noqa: F401
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 def _bar(total: int, progress: bool, name: str):
@@ -75,15 +86,32 @@ def run(sweep, scheduler: str | None = None, workers: int | None = None,
     with _bar(len(pending), progress, Path(sweep.store).stem) as bar:
         if workers == 0 and not scheduler:
             for chunk in tasks:
+                checkpoint()
                 _record(store, run_batch(*args, chunk, sweep.outputs), session, bar)
         elif tasks:
-            from dask.distributed import as_completed
-            with _client(scheduler, workers, say) as client:
-                futures = [client.submit(run_batch, *args, chunk, sweep.outputs, pure=False)
-                           for chunk in tasks]
-                for future in as_completed(futures):
-                    _record(store, future.result(), session, bar)
+            _on_dask(scheduler, workers, say, store, session, bar,
+                     [(*args, chunk, sweep.outputs) for chunk in tasks])
     return store.dataset()
+
+
+def _on_dask(scheduler, workers, say, store, session: int, bar, tasks: list) -> None:
+    """Run ``tasks`` (run_batch's arguments) on Dask, storing each as it returns.
+
+    SIGINT and SIGTERM are held while Dask runs (an interrupt raised inside its event loop or
+    its close can be lost, or turn into a CancelledError traceback): the loop stops at the
+    next poll, the tasks left are cancelled, the cluster closes, and the signal is delivered
+    then, every finished point stored."""
+    from dask.distributed import as_completed
+    with signals_held() as caught, _client(scheduler, workers, say) as client:
+        futures = as_completed([client.submit(run_batch, *task, pure=False) for task in tasks])
+        while not futures.is_empty() and not caught:
+            if not futures.has_ready():
+                time.sleep(POLL)
+                continue
+            for future in futures.next_batch(block=False):
+                _record(store, future.result(), session, bar)
+        if caught:
+            client.cancel(list(futures.futures))
 
 
 def _record(store, results: list, session: int, bar) -> None:
