@@ -37,6 +37,10 @@ def test_the_counts_are_the_built_problems_own(path):
 
 
 def test_the_limit_is_the_one_the_readme_states():
+    from pathlib import Path
+    readme = " ".join((Path(__file__).parent.parent / "README.md").read_text().split())
+    assert "above **one hour of one core** is refused unless `--force`" in readme
+    assert "sweep estimated above one hour of one core is refused unless `--force`" in readme
     assert workload.LIMIT_SECONDS == 3600.0
     assert workload.duration(workload.LIMIT_SECONDS) == "60 min"
 
@@ -47,7 +51,11 @@ def test_a_run_above_the_limit_is_refused_before_any_work(tmp_path, capsys):
     out = tmp_path / "out"
     assert cli.main(["run", str(path), "--out", str(out), "--quiet"]) == 2
     err = capsys.readouterr().err
-    assert f"{path}: estimated 11 h of one core, above the limit of 60 min" in err
+    data = Scene.from_toml(SCENES / "example2_reduced_1d.toml").data
+    data["time"]["n_steps"] = 10**8
+    hours = workload.duration(workload.seconds(data))
+    assert hours.endswith(" h") and float(hours[:-2]) > 1
+    assert f"{path}: estimated {hours} of one core, above the limit of 60 min" in err
     assert "--force" in err and not out.exists()
 
 

@@ -33,3 +33,16 @@ def test_the_readme_quotes_the_memory_estimate_benchmark():
         u, g = rows[(n, "uniform")], rows[(n, "geometric")]
         assert f"{u:.2f} and {g:.2f} at {n}" in readme.replace("of it at ", "at ")
         assert abs(u - 1) <= 0.25 and abs(g - 1) <= 0.25          # the target: within 25 %
+
+
+def test_the_readme_quotes_the_work_estimate_benchmark():
+    """The range of measured / estimated the README states covers every row the benchmark
+    wrote, its ends attained, and the constants printed are the code's."""
+    from hydrolab.io import workload
+    readme = " ".join((ROOT / "README.md").read_text().split())
+    ratios = [float(r[4]) for r in _rows("work_estimate.md")]
+    assert len(ratios) == 8
+    assert f"{min(ratios):.2f}–{max(ratios):.1f} of the measured time" in readme
+    head = (RESULTS / "work_estimate.md").read_text()
+    assert (f"PER_STEP = {workload.PER_STEP:g} s, PER_UNKNOWN_STEP = "
+            f"{workload.PER_UNKNOWN_STEP:g} s, NEWTON = {workload.NEWTON:g}") in head

@@ -3,10 +3,11 @@ runs × steps × unknowns, the time that takes and the memory it needs, printed 
 starts, and a refusal above :data:`LIMIT_SECONDS` unless the user forces it (``--force``).
 
 The time of one run is ``steps × (PER_STEP + PER_UNKNOWN_STEP × unknowns)`` seconds of one
-core, times :data:`NEWTON` for the nonlinear rungs (a few Newton iterations per step).  The
+core, times :data:`NEWTON` for the nonlinear rungs (Newton iterations and the tangent per step).  The
 two constants are **fitted** on this project's machines (``benchmarks/work_estimate.py``
-prints the measured time over the estimate for shipped scenes; it is an order of magnitude,
-within a factor of three there, not a prediction).  A sweep's time is the mean estimate of up
+prints the measured time over the estimate for shipped scenes: 0.75 to 1.3 there, in
+``benchmarks/results/work_estimate.md``; an order of magnitude for other machines and solvers,
+the basis of a refusal, not a prediction).  A sweep's time is the mean estimate of up
 to :data:`SAMPLE` of its points, evenly spread, times the number of points; its memory is
 the store's dataset, made in full before the first run (see :mod:`hydrolab.sweep.store`).
 """
@@ -21,11 +22,11 @@ from . import memory
 from ..errors import InputError
 
 #: seconds of one core per time step (the step's fixed cost: Python, the right-hand side)
-PER_STEP = 4e-4
+PER_STEP = 8e-4
 #: seconds of one core per unknown and time step (the solve with the stored factor)
-PER_UNKNOWN_STEP = 2e-7
+PER_UNKNOWN_STEP = 4e-6
 #: the nonlinear rungs' cost over the linear model's (Newton iterations per step)
-NEWTON = 4.0
+NEWTON = 18.0
 #: an estimate above this is refused unless forced: one hour of one core
 LIMIT_SECONDS = 3600.0
 #: the points of a sweep whose estimates are averaged
