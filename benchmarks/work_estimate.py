@@ -47,7 +47,7 @@ def main():
     print("|---|---|---|---|---|")
     for label, data in CASES.items():
         scene = Scene(data, label)
-        steps, unknowns = workload._count(data)
+        steps, unknowns = workload.count(data)
         estimate = workload.seconds(data)
         start = time.perf_counter()
         run(scene)

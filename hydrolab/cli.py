@@ -108,11 +108,12 @@ def _sweep(args) -> int:
         raise InputError(f"hydrolab sweep needs the sweep extra: pip install 'hydrolab[sweep]' "
                          f"({err})") from None
     from .io import workload
+    from .sweep import preflight
     sweep = from_toml(args.sweep)
-    line, seconds, need = workload.sweep_summary(sweep)
+    line, seconds, need = preflight.sweep_summary(sweep)
     print(line)                                     # before the store or any point is made
     workload.check(sweep.source, seconds, None if args.force else workload.LIMIT_SECONDS)
-    workload.check_store_memory(sweep, need)
+    preflight.check_store_memory(sweep, need)
     ds = run(sweep, scheduler=args.scheduler, workers=args.workers, batch=args.batch,
              progress=not args.quiet)
     status = ds["status"].values

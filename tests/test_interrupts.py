@@ -108,10 +108,10 @@ def test_ctrl_c_during_a_sweep_on_two_workers_keeps_its_points(tmp_path):
     pytest.importorskip("distributed")
     import os
     import time
-    argv = interrupts._sweep(tmp_path)
-    child, read = interrupts._start(argv, tmp_path)
+    argv = interrupts.sweep_folder(tmp_path)
+    child, read = interrupts.start(argv, tmp_path)
     try:
-        assert interrupts._marks(read, child, "enter sweep")[-1][0] == "enter sweep"
+        assert interrupts.marks(read, child, "enter sweep")[-1][0] == "enter sweep"
         end = time.monotonic() + 120
         while _stored(tmp_path / "runs.zarr") < 1 and time.monotonic() < end:
             time.sleep(0.05)
@@ -121,7 +121,7 @@ def test_ctrl_c_during_a_sweep_on_two_workers_keeps_its_points(tmp_path):
         os.close(read)
     assert child.returncode == 130, err
     assert err.strip() == "hydrolab: interrupted; earlier results are unchanged"
-    assert interrupts._sweep_whole(tmp_path).endswith("points stored")
+    assert interrupts.sweep_whole(tmp_path).endswith("points stored")
     assert 1 <= _stored(tmp_path / "runs.zarr") < 12
 
 
@@ -130,10 +130,10 @@ def test_the_harness_reports_a_mixed_set(previous, tmp_path):
     .xdmf and .h5 is a mixed set."""
     from hydrolab import cli
     out, _ = previous
-    before = interrupts._snapshot(tmp_path)
-    assert interrupts._run_set_whole(tmp_path, before) == "previous"
+    before = interrupts.snapshot(tmp_path)
+    assert interrupts.run_set_whole(tmp_path, before) == "previous"
     other = tmp_path / "other.toml"
     other.write_text(SCENE.read_text().replace("n_steps = 40", "n_steps = 30"))
     assert cli.main(["run", str(other), "--out", str(tmp_path / "o2"), "--quiet"]) == 0
     (out / f"{NAME}.npz").write_bytes((tmp_path / "o2" / f"{NAME}.npz").read_bytes())
-    assert interrupts._run_set_whole(tmp_path, before).startswith("mixed")
+    assert interrupts.run_set_whole(tmp_path, before).startswith("mixed")

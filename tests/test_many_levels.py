@@ -6,7 +6,6 @@ import tracemalloc
 
 import meshio
 import numpy as np
-import pytest
 
 from hydrolab.io import Result, write_results, xdmf
 

@@ -2,9 +2,7 @@
 built, printed with its time and memory, and work estimated above the limit the README states
 (one hour of one core) is refused unless forced; a sweep's store too large for the memory is
 refused before it is made."""
-import math
 
-import numpy as np
 import pytest
 
 from hydrolab import cli
@@ -30,7 +28,7 @@ def test_the_counts_are_the_built_problems_own(path):
     """Steps and unknowns counted from the numbers alone equal those of the built scene (a
     quarter disc's n × n cells once counted as one cell)."""
     scene = Scene.from_toml(path)
-    steps, unknowns = workload._count(scene.data)
+    steps, unknowns = workload.count(scene.data)
     p = scene.problem
     assert steps == scene.times().size - 1
     assert unknowns == p.mesh.n_nodes * (p.mesh.dim + 1)
@@ -113,11 +111,12 @@ def test_the_store_estimate_is_the_made_stores_size(tmp_path):
     encoded copy), for a sweep small enough to make."""
     pytest.importorskip("zarr")
     import hydrolab.sweep as sweeps
+    from hydrolab.sweep import preflight
     from hydrolab.sweep.store import _template
     sweep = sweeps.from_toml(_sweep_file(tmp_path, 3, 4))
     ds = _template(sweep, None, "0")
     made = sum(v.nbytes for v in ds.data_vars.values())
-    assert workload.store_bytes(sweep, 1) == pytest.approx(2 * made, rel=1e-12)
+    assert preflight.store_bytes(sweep, 1) == pytest.approx(2 * made, rel=1e-12)
 
 
 def test_an_empty_memory_error_still_says_what_happened(tmp_path, capsys, monkeypatch):

@@ -15,12 +15,12 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from ..io import Result, Scene, run, write_results
+from ..io.scene import SCENES
 from ..io.outputs import ResultsLock, check_output_dir
 from . import plot
 from .example4 import EX4_TOLERANCE, example4_measured, example4_predictions, within
 from .figures import save
 
-SCENES = Path(__file__).resolve().parent.parent.parent / "scenes"
 EXAMPLES = ("example1_free_swelling", "example2_constrained_ends", "example3_traction",
             "example4_symmetric_load")
 KMOL = 1e3                    # mol/m³ per kmol/m³

@@ -29,6 +29,9 @@ from .scene_conditions import conditions, plates, pressures
 from .tables import NUM, check_keys, choice, fail, integer, number
 from ..errors import InputError
 
+#: the scenes shipped with the project (the repository's ``scenes/`` folder)
+SCENES = Path(__file__).resolve().parents[2] / "scenes"
+
 
 @dataclass(frozen=True)
 class Scene:

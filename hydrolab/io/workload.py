@@ -8,15 +8,10 @@ two constants are **fitted** on this project's machines (``benchmarks/work_estim
 prints the measured time over the estimate for shipped scenes: 0.75 to 1.3 there, in
 ``benchmarks/results/work_estimate.md``; an order of magnitude for other machines and solvers,
 the basis of a refusal, not a prediction).  A sweep's time is the mean estimate of up
-to :data:`SAMPLE` of its points, evenly spread, times the number of points; its memory is
-the store's dataset, made in full before the first run (see :mod:`hydrolab.sweep.store`).
+to :data:`SAMPLE` of its points, evenly spread, times the number of points
+(:mod:`hydrolab.sweep.preflight`).
 """
 from __future__ import annotations
-
-import copy
-import math
-
-import numpy as np
 
 from . import memory
 from ..errors import InputError
@@ -29,11 +24,9 @@ PER_UNKNOWN_STEP = 4e-6
 NEWTON = 18.0
 #: an estimate above this is refused unless forced: one hour of one core
 LIMIT_SECONDS = 3600.0
-#: the points of a sweep whose estimates are averaged
-SAMPLE = 64
 
 
-def _count(data: dict) -> tuple[int, int]:
+def count(data: dict) -> tuple[int, int]:
     """(time steps, unknowns) of a scene's tables; (0, 0) when its numbers are unusable
     (validation, which follows, names them)."""
     try:
@@ -46,7 +39,7 @@ def _count(data: dict) -> tuple[int, int]:
 
 def seconds(data: dict) -> float:
     """Estimated seconds of one core for the scene's tables ``data`` (module docstring)."""
-    steps, unknowns = _count(data)
+    steps, unknowns = count(data)
     factor = 1.0 if data.get("model", "linear") == "linear" else NEWTON
     return factor * steps * (PER_STEP + PER_UNKNOWN_STEP * unknowns)
 
@@ -71,58 +64,8 @@ def check(what: str, s: float, limit: float | None = LIMIT_SECONDS) -> None:
 
 def run_summary(data: dict, name: str) -> tuple[str, float]:
     """The line printed before a run, and its estimated seconds."""
-    steps, unknowns = _count(data)
+    steps, unknowns = count(data)
     s = seconds(data)
     need = memory.total(memory.estimate(data))
     return (f"{name}: {steps} steps × {unknowns} unknowns, estimated {duration(s)} of one core "
             f"and {need / memory.GIB:.2g} GiB"), s
-
-
-def _sample(sweep) -> list[dict]:
-    """The scene tables of up to :data:`SAMPLE` of the sweep's points, evenly spread in C
-    order (the points are never all listed: a sweep may have millions)."""
-    from ..sweep.spec import set_path
-    shape = sweep.shape()
-    total = math.prod(shape)
-    flat = np.unique(np.linspace(0, total - 1, min(SAMPLE, total)).round().astype(np.int64))
-    scenes = []
-    for f in flat:
-        index = np.unravel_index(f, shape)
-        picks = index if sweep.combine == "product" else index * len(sweep.parameters)
-        data = copy.deepcopy(sweep.scene)
-        for p, k in zip(sweep.parameters, picks):
-            set_path(data, p.path, p.values[int(k)])
-        scenes.append(data)
-    return scenes
-
-
-def store_bytes(sweep, levels: int) -> float:
-    """Bytes of the sweep store's dataset built in full (status, session, time, message and
-    every output; histories ``levels`` long), twice: the arrays and Zarr's encoded copy."""
-    from ..sweep.store import MESSAGE
-    points = math.prod(sweep.shape())
-    per_point = 1 + 4 + 8 + 4 * MESSAGE
-    for o in sweep.outputs:
-        per_point += 8 * len(o.names()) * (levels if o.kind == "history" else 1)
-    return 2.0 * points * per_point
-
-
-def sweep_summary(sweep) -> tuple[str, float, float]:
-    """The line printed before a sweep, its estimated seconds (all points, one core) and the
-    store's bytes."""
-    points = math.prod(sweep.shape())
-    sample = _sample(sweep)
-    s = points * float(np.mean([seconds(d) for d in sample]))
-    levels = max(_count(d)[0] for d in sample) + 1
-    need = store_bytes(sweep, levels)
-    return (f"{sweep.source}: {points} points, estimated {duration(s)} of one core in all "
-            f"and {need / memory.GIB:.2g} GiB for its store"), s, need
-
-
-def check_store_memory(sweep, need: float) -> None:
-    """Refuse (MemoryError naming both numbers) a store larger than the memory available."""
-    free = memory.available()
-    if need > free:
-        raise MemoryError(f"{sweep.source}: the store of {math.prod(sweep.shape())} points "
-                          f"needs about {need / memory.GIB:.3g} GiB and {free / memory.GIB:.3g} "
-                          "GiB are available; sweep fewer points (or split the sweep)")

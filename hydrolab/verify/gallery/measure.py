@@ -5,18 +5,16 @@ from __future__ import annotations
 import copy
 import tomllib
 import warnings
-from pathlib import Path
 
 import numpy as np
 
-from ...io.scene import Scene
+from ...io.scene import SCENES, Scene
 from ...post.plates import plate_displacements
 from ...post.probes import evaluate, weights
 from ...problem import assemble_system
 from ...solve import MonotonicityWarning, integrate
 
 #: the scenes of the gallery, ``scenes/gallery_<case>.toml`` in the repository
-SCENES = Path(__file__).resolve().parents[3] / "scenes"
 
 
 def scene(case: str, geometry: dict | None = None, time: dict | None = None,
