@@ -119,6 +119,47 @@ def test_a_sudden_traction_counts_as_a_sudden_load():
         list(integrate(layer(c_b=0.0, traction=step(-1e3), n_el=20), [0.0, 0.5 * bound]))
 
 
+@pytest.mark.parametrize("kind", ["plate", "displacement"])
+def test_a_sudden_plate_force_or_displacement_counts_as_a_sudden_load(kind):
+    """A plate's force or a prescribed displacement that jumps is as sudden as a traction
+    (the same undrained response; before, the warning's rule left them out while the
+    adaptive stepper restarted at them: two rules for one fact)."""
+    import dataclasses
+    from hydrolab.problem import Dirichlet, RigidPlate, step
+    from hydrolab.solve.adaptive import load_jumps
+    from hydrolab.solve.bounds import sudden_loads
+    h = 1e-3 / 20
+    bound = line2_bound(layer().material, h)
+    base = layer(c_b=0.0, n_el=20)
+    if kind == "plate":
+        p = dataclasses.replace(base, tractions=(), plates=(RigidPlate("right", "u", step(-1e3)),))
+        name = r"plate\[0\] \(on 'right'\)"
+    else:
+        p = dataclasses.replace(base, tractions=(), dirichlet=base.dirichlet + (
+            Dirichlet("u", "right", step(-1e-6)),))
+        name = r"dirichlet\[2\] \(u on 'right'\)"
+    assert [t for t, *_ in sudden_loads(p)] == load_jumps(p) == [0.0]    # one rule
+    with pytest.warns(MonotonicityWarning, match=rf"here {name} at t = 0 s"):
+        list(integrate(p, [0.0, 0.5 * bound]))
+
+
+def test_a_closed_body_under_a_sudden_load_is_not_warned_about():
+    """With no boundary held at its concentration the undrained response stays uniform (no
+    layer to overshoot): a sudden traction on a closed layer is silent at any step."""
+    import dataclasses
+    from hydrolab.problem import step
+    h = 1e-3 / 20
+    bound = line2_bound(layer().material, h)
+    p = layer(traction=step(-1e3), n_el=20)
+    assert not any(d.field == "c" for d in p.dirichlet)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", MonotonicityWarning)
+        list(integrate(p, [0.0, 0.5 * bound]))
+    held = dataclasses.replace(p, dirichlet=layer(c_b=0.0, n_el=20).dirichlet)
+    with pytest.warns(MonotonicityWarning, match=r"here traction\[0\]"):
+        list(integrate(held, [0.0, 0.5 * bound]))
+
+
 def test_the_2d_warning_says_the_coupled_solution_can_leave_the_load_range():
     """Example 1 refined with lumped capacity (mesh x1, x2, x2, x4 per direction; steps x1, x1,
     x4, x4; measured once, too slow for the suite): the lowest c is -2.496, -2.476, -2.716,

@@ -17,8 +17,7 @@ from typing import Iterator
 import numpy as np
 
 from ..problem.system import assemble_system
-from ..problem.timefunctions import as_time_function
-from .bounds import jumps, sudden_loads
+from .bounds import sudden_loads
 from .integrate import (JUMPS, State, check_finite, initial_state, mechanical_jump,
                         operators_for, undrained_jump)
 from .newton import NonlinearOperators, as_newton, equilibrate
@@ -36,15 +35,9 @@ def _on_ladder(dt: float, dt0: float) -> float:
 
 
 def load_jumps(problem) -> list[float]:
-    """Times (s) at which any load jumps: the sudden loads of the monotonicity bound (a
-    prescribed c, a traction, a flux) and the mechanical ones it leaves out, a pressure, a
-    plate's force and a prescribed displacement (each a restart: the error estimate cannot
-    bridge a jump)."""
-    out = [t for t, _ in sudden_loads(problem)]
-    out += [t for pr in problem.pressures for t in jumps(as_time_function(pr.value))]
-    out += [t for pl in problem.plates for t in jumps(pl.force)]
-    out += [t for d in problem.dirichlet if d.field != "c" for t in jumps(d.value)]
-    return sorted(set(out))
+    """Times (s) at which any load jumps (:func:`~hydrolab.solve.bounds.sudden_loads`): each
+    a restart, the error estimate cannot bridge a jump."""
+    return sorted({t for t, *_ in sudden_loads(problem)})
 
 
 def floors(problem) -> tuple[float, float]:

@@ -80,22 +80,29 @@ def jumps(value, initial: np.ndarray | None = None, points: np.ndarray | None = 
     return sorted(set(out))
 
 
-def sudden_loads(problem) -> list[tuple[float, str]]:
-    """(time, which load) of every sudden change of a prescribed concentration, a traction
-    or a flux (a traction jump changes c at once through the coupling, the undrained
-    response, and the closed or held boundaries then meet it in a thin layer)."""
+def sudden_loads(problem) -> list[tuple[float, str, bool]]:
+    """(time, which load, whether it is mechanical) of every sudden change of a load, of
+    every kind: a prescribed concentration (also against the initial state at t = 0), a
+    traction, a pressure, a plate's force, a prescribed displacement, a flux.  A mechanical
+    jump changes c at once through the coupling (the undrained response), and a boundary
+    held at its concentration then meets it in a thin layer; the adaptive stepper restarts
+    at each (its error estimate cannot bridge one)."""
     mesh, c_init = problem.mesh, problem.initial_concentration()
     out = []
     for k, d in enumerate(problem.dirichlet):
-        if d.field == "c":
-            ids = mesh.boundaries[d.boundary]
-            out += [(t, f"dirichlet[{k}] (c on {d.boundary!r})")
-                    for t in jumps(d.value, c_init[ids], mesh.nodes[ids])]
+        ids = mesh.boundaries[d.boundary]
+        initial = (c_init[ids], mesh.nodes[ids]) if d.field == "c" else (None, None)
+        out += [(t, f"dirichlet[{k}] ({d.field} on {d.boundary!r})", d.field != "c")
+                for t in jumps(d.value, *initial)]
     for k, load in enumerate(problem.tractions):
         for part in load.components():
-            out += [(t, f"traction[{k}] (on {load.boundary!r})") for t in jumps(part)]
-    for k, load in enumerate(problem.fluxes):
-        out += [(t, f"flux[{k}] (on {load.boundary!r})") for t in jumps(as_time_function(load.value))]
+            out += [(t, f"traction[{k}] (on {load.boundary!r})", True) for t in jumps(part)]
+    for kind, loads, value in (("pressure", problem.pressures, lambda p: p.value),
+                               ("plate", problem.plates, lambda p: as_time_function(p.force)),
+                               ("flux", problem.fluxes, lambda p: as_time_function(p.value))):
+        for k, load in enumerate(loads):
+            out += [(t, f"{kind}[{k}] (on {load.boundary!r})", kind != "flux")
+                    for t in jumps(value(load))]
     return sorted(out)
 
 
@@ -126,7 +133,10 @@ def warn_if_not_monotone(system, times, theta: float, capacity: str) -> None:
     if not np.isfinite(bound) or bound == 0:
         return
     times = np.asarray(times, dtype=float)
-    for when, load in sudden_loads(problem):
+    drained = any(d.field == "c" for d in problem.dirichlet)
+    for when, load, mechanical in sudden_loads(problem):
+        if mechanical and not drained:     # a closed body's undrained response is uniform:
+            continue                       # no boundary held at c, no layer
         small = steps_after(times, when, bound)
         small = small[small < bound]
         if small.size:
