@@ -52,7 +52,7 @@ def _run(args) -> int:
     out = check_output_dir(args.out)
     scene = Scene.from_toml(args.scene, memory_limit=args.memory_limit,
                             time_limit=None if args.force else workload.LIMIT_SECONDS)
-    print(workload.run_summary(scene.data, scene.name)[0])
+    print(workload.run_summary(scene.data, scene.name))
     first = linearisation.before(scene.problem)
     print(f"{scene.name}: model = {scene.problem.model!r}; {first}")
     _advise(scene, first)

@@ -3,8 +3,8 @@ runs × steps × unknowns, the time that takes and the memory it needs, printed 
 starts, and a refusal above :data:`LIMIT_SECONDS` unless the user forces it (``--force``).
 
 The time of one run is ``steps × (PER_STEP + PER_UNKNOWN_STEP × unknowns)`` seconds of one
-core, times :data:`NEWTON` for the nonlinear rungs (Newton iterations and the tangent per step).  The
-two constants are **fitted** on this project's machines (``benchmarks/work_estimate.py``
+core, times :data:`NEWTON` for the nonlinear rungs (Newton iterations and the tangent per
+step).  The three constants are **fitted** on this project's machines (``benchmarks/work_estimate.py``
 prints the measured time over the estimate for shipped scenes: 0.75 to 1.3 there, in
 ``benchmarks/results/work_estimate.md``; an order of magnitude for other machines and solvers,
 the basis of a refusal, not a prediction).  A sweep's time is the mean estimate of up
@@ -62,10 +62,9 @@ def check(what: str, s: float, limit: float | None = LIMIT_SECONDS) -> None:
                          "or pass --force to run it anyway")
 
 
-def run_summary(data: dict, name: str) -> tuple[str, float]:
-    """The line printed before a run, and its estimated seconds."""
+def run_summary(data: dict, name: str) -> str:
+    """The line printed before a run: its size, estimated time and memory."""
     steps, unknowns = count(data)
-    s = seconds(data)
     need = memory.total(memory.estimate(data))
-    return (f"{name}: {steps} steps × {unknowns} unknowns, estimated {duration(s)} of one core "
-            f"and {need / memory.GIB:.2g} GiB"), s
+    return (f"{name}: {steps} steps × {unknowns} unknowns, estimated {duration(seconds(data))} "
+            f"of one core and {need / memory.GIB:.2g} GiB")

@@ -4,13 +4,12 @@ their number) and the memory of its store, whose dataset is made in full before 
 (:mod:`hydrolab.sweep.store`)."""
 from __future__ import annotations
 
-import copy
 import math
 
 import numpy as np
 
 from ..io import memory, workload
-from .spec import set_path
+from .spec import with_point
 from .store import MESSAGE
 
 #: the points of a sweep whose estimates are averaged
@@ -21,17 +20,9 @@ def _sample(sweep) -> list[dict]:
     """The scene tables of up to :data:`SAMPLE` of the sweep's points, evenly spread in C
     order (the points are never all listed: a sweep may have millions)."""
     shape = sweep.shape()
-    total = math.prod(shape)
-    flat = np.unique(np.linspace(0, total - 1, min(SAMPLE, total)).round().astype(np.int64))
-    scenes = []
-    for f in flat:
-        index = np.unravel_index(f, shape)
-        picks = index if sweep.combine == "product" else index * len(sweep.parameters)
-        data = copy.deepcopy(sweep.scene)
-        for p, k in zip(sweep.parameters, picks):
-            set_path(data, p.path, p.values[int(k)])
-        scenes.append(data)
-    return scenes
+    flat = np.linspace(0, math.prod(shape) - 1, min(SAMPLE, math.prod(shape)))
+    return [with_point(sweep.scene, sweep.point(np.unravel_index(f, shape)))
+            for f in np.unique(flat.round().astype(np.int64))]
 
 
 def store_bytes(sweep, levels: int) -> float:

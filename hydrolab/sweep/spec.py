@@ -81,13 +81,14 @@ class Sweep:
     def dims(self) -> tuple:
         return tuple(p.dim for p in self.parameters) if self.combine == "product" else ("point",)
 
+    def point(self, index: tuple) -> tuple:
+        """((path, value), ...) of the run at ``index`` (one entry per dimension)."""
+        picks = index if self.combine == "product" else tuple(index) * len(self.parameters)
+        return tuple((p.path, p.values[int(k)]) for p, k in zip(self.parameters, picks))
+
     def points(self) -> list[tuple]:
         """[(index tuple, ((path, value), ...)), ...] in C order: the sweep's every run."""
-        out = []
-        for index in np.ndindex(*self.shape()):
-            picks = index if self.combine == "product" else index * len(self.parameters)
-            out.append((index, tuple((p.path, p.values[k]) for p, k in zip(self.parameters, picks))))
-        return out
+        return [(index, self.point(index)) for index in np.ndindex(*self.shape())]
 
 
 def _fail(where: str, message: str):
@@ -141,6 +142,14 @@ def set_path(data: dict, path: str, value) -> None:
                 node[int(k)] = value
                 return
             node = node[int(k)]
+
+
+def with_point(scene: dict, point: tuple) -> dict:
+    """A copy of the scene tables ``scene`` with ``point`` ((path, value), ...) set."""
+    data = copy.deepcopy(scene)
+    for path, value in point:
+        set_path(data, path, value)
+    return data
 
 
 def output_of(o: dict, where: str) -> Output:
@@ -204,4 +213,5 @@ def from_toml(path) -> Sweep:
     return from_dict(data, str(path), path.parent)
 
 
-__all__ = ["Output", "Parameter", "Sweep", "from_dict", "from_toml", "output_of", "set_path"]
+__all__ = ["Output", "Parameter", "Sweep", "from_dict", "from_toml", "output_of", "set_path",
+           "with_point"]

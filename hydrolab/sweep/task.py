@@ -3,7 +3,6 @@ integrated, and what the outputs keep of it.  Pure: the same point gives the sam
 any worker, or in the client itself (no Dask here)."""
 from __future__ import annotations
 
-import copy
 import time
 import traceback
 
@@ -13,7 +12,7 @@ from ..io.scene import Scene
 from ..solve.newton import NewtonError
 from ..verify.gallery import benchmarks, terzaghi
 from ..verify.gallery.measure import histories, peak
-from .spec import Output, set_path
+from .spec import Output, with_point
 from ..errors import InputError
 
 #: what a failed run is recorded with (a run that raises anything else is a bug, and raises)
@@ -22,10 +21,7 @@ FAILURES = (InputError, NewtonError, FloatingPointError, np.linalg.LinAlgError)
 
 def scene_of(scene: dict, source: str, point: tuple) -> Scene:
     """The scene ``scene`` (its tables) with ``point`` ((path, value), ...) set."""
-    data = copy.deepcopy(scene)
-    for path, value in point:
-        set_path(data, path, value)
-    return Scene(data, source)
+    return Scene(with_point(scene, point), source)
 
 
 def _errors(case: str, sc, run: dict) -> tuple[float, float]:
