@@ -39,7 +39,7 @@ def exact_problem(element, convention, b):
     return p, exact
 
 
-@pytest.mark.parametrize("scheme", ["backward-euler", "crank-nicolson", "bdf2"])
+@pytest.mark.parametrize("scheme", ["backward-euler", "crank-nicolson", "bdf2", "tr-bdf2"])
 @pytest.mark.parametrize("convention", ["swelling", "printed"])
 @pytest.mark.parametrize("element, b", [("line3", 2e4), ("line2", 0.0)])
 def test_reproduced_to_round_off(element, b, convention, scheme):

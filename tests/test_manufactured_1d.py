@@ -13,7 +13,7 @@ from hydrolab.verify import line_case, nodal_errors
 
 EPS = np.finfo(float).eps
 SCHEMES = [("backward-euler", {}), ("crank-nicolson", {}), ("theta", {"theta": 0.75}),
-           ("bdf2", {}), ("crank-nicolson", {"startup": 2}),
+           ("bdf2", {}), ("tr-bdf2", {}), ("crank-nicolson", {"startup": 2}),
            ("paper-corrected", {"theta": 1.0})]
 
 
@@ -29,6 +29,7 @@ def test_linear_in_time_is_reproduced_to_round_off(element, convention, scheme, 
 
 
 ORDERS = [("backward-euler", {}, 1), ("crank-nicolson", {}, 2), ("theta", {"theta": 0.75}, 1),
+          ("tr-bdf2", {}, 2),
           ("bdf2", {}, 2), ("crank-nicolson", {"startup": 2}, 2), ("paper-corrected", {"theta": 1.0}, 1)]
 
 
@@ -50,7 +51,7 @@ def test_time_order_of_every_scheme(scheme, options, order, convention):
     assert abs(rate_u - order) <= 0.1 and abs(rate_c - order) <= 0.1
 
 
-@pytest.mark.parametrize("scheme, order", [("bdf2", 2), ("crank-nicolson", 2), ("backward-euler", 1)])
+@pytest.mark.parametrize("scheme, order", [("bdf2", 2), ("tr-bdf2", 2), ("crank-nicolson", 2), ("backward-euler", 1)])
 def test_time_order_on_a_smoothly_varying_grid(scheme, order):
     """t = T sin(πs/2) for uniform s: every step is shorter than the last (variable-step BDF2,
     step ratios from 1 down to 0)."""

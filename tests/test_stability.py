@@ -1,6 +1,7 @@
 """The atlas of hard cases: each test asserts the measured failure of the naive choice and the
 bound met by the remedy (numbers from hydrolab.verify.stability)."""
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -22,6 +23,25 @@ def test_crank_nicolson_oscillates_after_a_step_load_and_the_remedies_damp_it():
                    st.step_load_extremes("bdf2", 40, 10.0)):
         assert remedy["overshoot"] <= 1e-12 and remedy["undershoot"] <= 1e-12
         assert remedy["sign_changes"] < 10
+
+
+def test_tr_bdf2_keeps_its_order_after_a_sudden_load_where_crank_nicolson_does_not():
+    r = st.sudden_load_orders()
+    e, rate = r["errors"], r["rates"]
+    # L-stable, second order: the fitted order over 20, 40, 80 steps is 2 within 0.15 (the
+    # next term of the error expansion); Crank–Nicolson's undamped modes leave it far below
+    assert abs(rate["tr-bdf2"] - 2) <= 0.15 and abs(rate["bdf2"] - 2) <= 0.15
+    assert abs(rate["backward-euler"] - 1) <= 0.1
+    assert e["crank-nicolson"][0] > 30 * e["tr-bdf2"][0]
+    # same steps: TR-BDF2's error constant is below BDF2's (two stages per step)
+    assert all(a < b for a, b in zip(e["tr-bdf2"], e["bdf2"]))
+    readme = " ".join((Path(__file__).parents[1] / "README.md").read_text().split())
+    quoted = (f"its measured order is {rate['tr-bdf2']:.2f} and its error at 10 steps "
+              f"{e['tr-bdf2'][0]:.1e} against BDF2's {e['bdf2'][0]:.1e} and Crank–Nicolson's "
+              f"{e['crank-nicolson'][0]:.2g}")
+    assert quoted in readme
+    big = st.step_load_extremes("tr-bdf2", 40, 10.0)     # Δt = 10 h²/D: CN overshoots 24 %
+    assert big["overshoot"] <= 1e-12 and big["undershoot"] <= 1e-12 and big["sign_changes"] < 10
 
 
 def test_consistent_capacity_threshold_equals_the_derived_bound():

@@ -7,6 +7,7 @@ name                scheme
 "crank-nicolson"    θ = ½ on the conservation rows, equilibrium at t_{n+1}
 "theta"             any 0 ≤ θ ≤ 1 (``theta=``, default ½)
 "bdf2"              variable-step BDF2, started by one backward-Euler step
+"tr-bdf2"           TR-BDF2 (γ = 2 − √2): one step, two stages, L-stable, second order
 "paper-printed"     Eq. (38) as printed (θ on both rows, −X, K_c = −∫∇NᵀD∇N)
 "paper-corrected"   Eq. (38) with the derived signs (θ on both rows)
 =================== ======================================================================
@@ -21,12 +22,14 @@ from .operators import Operators
 from .scheme import Scheme
 from .startup import WithStartup
 from .theta import BACKWARD_EULER, CRANK_NICOLSON, Theta
+from .trbdf2 import TRBDF2
 from ...errors import InputError
 
-SCHEMES = ("backward-euler", "crank-nicolson", "theta", "bdf2", "paper-printed",
+SCHEMES = ("backward-euler", "crank-nicolson", "theta", "bdf2", "tr-bdf2", "paper-printed",
            "paper-corrected")
 DEFAULT_SCHEME = "backward-euler"   # integrate's, a scene's and the sliders' default
-_FIXED = {"backward-euler": BACKWARD_EULER, "crank-nicolson": CRANK_NICOLSON, "bdf2": BDF2()}
+_FIXED = {"backward-euler": BACKWARD_EULER, "crank-nicolson": CRANK_NICOLSON, "bdf2": BDF2(),
+          "tr-bdf2": TRBDF2()}
 
 
 def _theta(name: str, theta, low_open: bool) -> float:
@@ -59,4 +62,4 @@ def make_scheme(name: str, theta: float | None = None, startup: int = 0) -> Sche
 
 
 __all__ = ["BACKWARD_EULER", "BDF2", "CRANK_NICOLSON", "DEFAULT_SCHEME", "Literal38", "Operators", "SCHEMES",
-           "Scheme", "Theta", "WithStartup", "make_scheme"]
+           "Scheme", "TRBDF2", "Theta", "WithStartup", "make_scheme"]
