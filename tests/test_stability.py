@@ -1,5 +1,6 @@
 """The atlas of hard cases: each test asserts the measured failure of the naive choice and the
 bound met by the remedy (numbers from hydrolab.verify.stability)."""
+import inspect
 import warnings
 from pathlib import Path
 
@@ -10,7 +11,8 @@ from hydrolab import Material
 from hydrolab.verify import stability as st
 from hydrolab.solve.bounds import MonotonicityWarning, line2_bound
 from hydrolab.problem import layer
-from hydrolab.solve import integrate
+from hydrolab.solve import bounds, integrate
+from hydrolab.problem import assemble_system
 
 EPS = np.finfo(float).eps
 
@@ -180,20 +182,105 @@ def test_a_closed_body_under_a_sudden_load_is_not_warned_about():
         list(integrate(held, [0.0, 0.5 * bound]))
 
 
-def test_the_2d_warning_says_the_coupled_solution_can_leave_the_load_range():
-    """Example 1 refined with lumped capacity (mesh x1, x2, x2, x4 per direction; steps x1, x1,
-    x4, x4; measured once, too slow for the suite): the lowest c is -2.496, -2.476, -2.716,
-    -2.717 mol/m³ under loads of 0 to 100, converging to a nonzero value; so in 2D leaving the
-    load range is not by itself the scheme's fault, and the warning must not say it is."""
+def _example1_plate():
     from hydrolab.fem.elements import get
     from hydrolab.mesh import rectangle
     from hydrolab.problem import Dirichlet, Problem
     mesh = rectangle(22e-3, 4e-3, 22, 4, "q4")
     bcs = (Dirichlet("ux", "bottom", 0.0), Dirichlet("uy", "bottom", 0.0),
            *(Dirichlet("c", side, 20.0) for side in ("left", "right", "top")))
-    p = Problem(mesh, get("q4"), Material(), dirichlet=bcs)
-    with pytest.warns(MonotonicityWarning, match="coupled solution itself can leave"):
-        list(integrate(p, [0.0, 1.0]))
+    return Problem(mesh, get("q4"), Material(), dirichlet=bcs)
+
+
+def _overshoot(p, times, scheme="backward-euler", capacity="consistent", load=None):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", MonotonicityWarning)
+        states = list(integrate(p, times, scheme, capacity=capacity))[1:]
+    load = load or 20.0                                   # Example 1's concentration
+    return max(max(-s.c.min(), s.c.max() - load) / load for _, s in states)
+
+
+def test_the_2d_warning_says_the_coupled_solution_can_leave_the_load_range():
+    """Example 1 refined with lumped capacity (mesh x1, x2, x2, x4 per direction; steps x1, x1,
+    x4, x4; measured once, too slow for the suite): the lowest c is -2.496, -2.476, -2.716,
+    -2.717 mol/m³ under loads of 0 to 100, converging to a nonzero value; so in 2D leaving the
+    load range is not by itself the scheme's fault, and the warning must not say it is."""
+    p = _example1_plate()
+    bound = bounds.monotone_step_bound(*(lambda s: (s.X, s.K_c))(assemble_system(p)),
+                                       bounds.storage(p.material))
+    with pytest.warns(MonotonicityWarning, match=r"predicted \d.* % of the jump.*coupled "
+                      "solution itself can leave"):
+        list(integrate(p, [0.0, 0.1 * bound]))
+
+
+def test_the_2d_estimate_with_its_margin_is_not_below_the_measured_overshoot():
+    """The 2D prediction (the 1D model scaled to the bound, × MARGIN_2D) on Example 1's plate,
+    one to three backward-Euler steps of 0.001 to 0.9 bounds: never below what the run shows,
+    and the largest measured / model ratio is the one the README and the margin's comment
+    quote (so the margin is needed and enough)."""
+    p = _example1_plate()
+    s = assemble_system(p)
+    bound = bounds.monotone_step_bound(s.X, s.K_c, bounds.storage(p.material))
+    ratios = []
+    for fraction in (0.001, 0.01, 0.1, 0.5, 0.9):
+        dt = fraction * bound
+        for n in (1, 3):
+            measured = _overshoot(p, dt * np.arange(n + 1))
+            predicted = bounds.predicted_overshoot(p, [dt] * n, bound, 1.0, "consistent")
+            assert measured <= predicted, (fraction, n)
+            ratios.append(bounds.MARGIN_2D * measured / predicted)
+    assert 1.0 < max(ratios) <= bounds.MARGIN_2D
+    readme = " ".join((Path(__file__).parents[1] / "README.md").read_text().split())
+    assert f"up to {max(ratios):.1f} times the model's" in readme
+    assert f"×{bounds.MARGIN_2D:g} the model" in readme
+    assert f"{100 * bounds.THRESHOLD:g} % of the jump" in readme
+    assert f"up to {max(ratios):.1f} times" in inspect.getsource(bounds)
+
+
+def test_no_shipped_scene_warns():
+    """The README's promise: every scene in scenes/ is silent (the warning means something)."""
+    from hydrolab.io.scene import Scene
+    from hydrolab.solve.stepping import make_scheme
+    for path in sorted((Path(__file__).parents[1] / "scenes").glob("*.toml")):
+        sc = Scene.from_toml(path)
+        o = sc.integrator_options()
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", MonotonicityWarning)
+            bounds.warn_if_not_monotone(assemble_system(sc.problem, o["capacity"]), sc.times(),
+                                        make_scheme(o["scheme"], o.get("theta")).theta,
+                                        o["capacity"])
+
+
+@pytest.mark.parametrize("scheme, theta", [("backward-euler", 1.0), ("crank-nicolson", 0.5)])
+@pytest.mark.parametrize("capacity", ["consistent", "lumped"])
+def test_the_1d_predicted_overshoot_is_the_runs(scheme, theta, capacity):
+    """In 1D (linear elements) the model line is the layer with u eliminated cell by cell: its
+    overshoot after one and after five steps is the run's to 5 digits (the far end, 40 cells
+    away, is at rest to round-off)."""
+    p = layer(c_b=10.0, n_el=40)
+    bound = line2_bound(p.material, 1e-3 / 40, theta, capacity)
+    for fraction in (0.01, 0.1, 0.6):
+        dt = fraction * bound
+        for n in (1, 5):
+            measured = _overshoot(p, dt * np.arange(n + 1), scheme, capacity, load=10.0)
+            predicted = bounds.predicted_overshoot(p, [dt] * n, bound, theta, capacity)
+            assert predicted == pytest.approx(measured, rel=1e-5)
+
+
+def test_steps_below_the_bound_whose_overshoot_is_small_are_not_warned_about():
+    """Below the bound but predicted under THRESHOLD of the jump: silent; the message of a
+    warned run states the predicted size, which is the run's."""
+    p = layer(c_b=10.0, n_el=20)
+    bound = line2_bound(p.material, 1e-3 / 20)
+    near = [0.0, 0.99 * bound]
+    assert bounds.predicted_overshoot(p, np.diff(near), bound, 1.0, "consistent") < bounds.THRESHOLD
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", MonotonicityWarning)
+        list(integrate(p, near))
+    far = 0.1 * bound * np.arange(6)                     # 0.85 % after one step, 2.2 % after 5
+    size = _overshoot(p, far, load=10.0)
+    with pytest.warns(MonotonicityWarning, match=f"predicted {100 * size:.2g} % of the jump"):
+        list(integrate(p, far))
 
 
 def test_printed_convention_near_its_bound():
@@ -286,8 +373,10 @@ def test_a_sudden_traction_on_a_plate_is_seen_in_each_component():
     mesh = rectangle(4e-3, 2e-3, 8, 4, "q4")
     bcs = (Dirichlet("ux", "bottom", 0.0), Dirichlet("uy", "bottom", 0.0), Dirichlet("c", "top", 0.0))
     p = Problem(mesh, get("q4"), Material(), dirichlet=bcs, tractions=(traction("top", 0.0, step(-1e3)),))
+    s = assemble_system(p)
+    bound = bounds.monotone_step_bound(s.X, s.K_c, bounds.storage(p.material))
     with pytest.warns(MonotonicityWarning, match=r"here traction\[0\] \(on 'top'\) at t = 0 s"):
-        list(integrate(p, [0.0, 1.0]))
+        list(integrate(p, [0.0, 0.1 * bound]))
     steady = Problem(mesh, get("q4"), Material(), dirichlet=bcs, tractions=(traction("top", 0.0, -1e3),))
     with warnings.catch_warnings():
         warnings.simplefilter("error", MonotonicityWarning)       # applied at t = 0: no jump

@@ -113,13 +113,70 @@ def steps_after(times: np.ndarray, start: float, window: float) -> np.ndarray:
     return size[(begin >= start) & (begin <= start + window)]
 
 
+#: the predicted overshoot, as a fraction of the jump a sudden load makes, below which no
+#: warning is given (the README states it): 1 % of a load is what a plot starts to show
+THRESHOLD = 0.01
+#: cells of the model line of :func:`model_overshoot` (the layer a bound's steps reach is
+#: about one cell thick: 64 cells hold it with the far end at rest to round-off)
+MODEL_CELLS = 64
+#: the 2D estimate's margin: on Example 1's plate (Q4, c held on three sides, one to three
+#: backward-Euler steps of 0.001 to 0.9 bounds) the measured overshoot was up to 3.7 times
+#: the 1D model's (a corner meets two fronts); so the model is multiplied by 4 (measured,
+#: held by ``tests/test_stability.py``)
+MARGIN_2D = 4.0
+
+
+def model_overshoot(steps, off: float, diag: float, theta: float) -> float:
+    """The largest overshoot or undershoot, as a fraction of the jump, of a uniform line of
+    linear cells (h = 1, D = 1) after its end node's c jumps by 1, over θ steps of the
+    dimensionless sizes ``steps`` (Δt D/h²): max over steps and nodes of max(c − 1, −c).
+    ``off`` and ``diag``: the capacity's off-diagonal and interior diagonal per h (for the
+    layer with u eliminated cell by cell, 1/6 + a/4 and 2/3 + a/2 consistent, a/4 and 1 + a/2
+    lumped; see :func:`line2_bound`).  The first step of backward Euler gives
+    max(−c) = (Δt D/h²) r²/o exactly, r the root of o r² + d r + o = 0 in (−1, 0)."""
+    from scipy.linalg import solve_banded
+    n = MODEL_CELLS
+    c = np.zeros(n + 1)
+    c[0] = 1.0
+    worst = 0.0
+    tri = lambda o, d: (np.full(n - 1, o), np.full(n - 1, d))
+    for k in np.asarray(steps, dtype=float):
+        (o_l, d_l), (o_r, d_r) = tri(off - theta * k, diag + 2 * theta * k), \
+            tri(off + (1 - theta) * k, diag - 2 * (1 - theta) * k)
+        rhs = d_r * c[1:-1] + o_r * (c[:-2] + c[2:])
+        rhs[0] -= o_l[0] * 1.0                     # the end node, held at 1
+        band = np.vstack([np.r_[0.0, o_l[1:]], d_l, np.r_[o_l[:-1], 0.0]])
+        c[1:-1] = solve_banded((1, 1), band, rhs)
+        worst = max(worst, float(np.max(c[1:-1] - 1.0)), float(np.max(-c[1:-1])))
+    return max(worst, 0.0)
+
+
+def predicted_overshoot(problem, steps, bound: float, theta: float, capacity: str) -> float:
+    """The overshoot (fraction of the jump) :func:`model_overshoot` predicts for the step
+    sizes ``steps`` (s) taken within one bound of a sudden load.  In 1D for linear elements
+    it is exact (the largest cell; the tests compare it with the runs to 5 digits).  In 2D it
+    is an estimate: the model line of a consistent capacity with the laterally constrained
+    coupling a = S − 1, its steps scaled to the same bound, times :data:`MARGIN_2D`."""
+    m = problem.material
+    a = -m.chi * m.RTc0 / m.oedometric
+    if problem.mesh.dim == 1 and problem.element.order == 1:
+        h = np.diff(np.sort(problem.mesh.nodes[:, 0])).max()
+        off, diag = (1 / 6 + a / 4, 2 / 3 + a / 2) if capacity == "consistent" else (a / 4, 1 + a / 2)
+        return model_overshoot(np.asarray(steps) * m.D / h**2, off, diag, theta)
+    off, diag = 1 / 6 + a / 4, 2 / 3 + a / 2
+    k = np.asarray(steps) / bound * off / theta          # θk = off where Δt = bound
+    return MARGIN_2D * model_overshoot(k, off, diag, theta)
+
+
 def warn_if_not_monotone(system, times, theta: float, capacity: str) -> None:
-    """Warn (:class:`MonotonicityWarning`) when a step taken just after a sudden load
-    (:func:`sudden_loads`, within one bound of it: :func:`steps_after`) is below the bound:
-    :func:`line2_bound` for linear elements in 1D, else :func:`monotone_step_bound` with the
-    laterally constrained storage S for a consistent capacity (an estimate).  Runs without
-    a sudden load (smooth data, manufactured solutions) are not warned about: the overshoot
-    the bound excludes needs a layer thinner than a cell."""
+    """Warn (:class:`MonotonicityWarning`, once per run) when the steps taken just after a
+    sudden load (:func:`sudden_loads`, within one bound of it: :func:`steps_after`) are
+    below the bound (:func:`line2_bound` for linear elements in 1D, else
+    :func:`monotone_step_bound` with the laterally constrained storage S for a consistent
+    capacity, an estimate) *and* the overshoot they let through is predicted above
+    :data:`THRESHOLD` of the jump (:func:`predicted_overshoot`); the message says how large.
+    Runs without a sudden load (smooth data, manufactured solutions) are not warned about:
+    the overshoot the bound excludes needs a layer thinner than a cell."""
     if theta == 0:
         return
     problem = system.problem
@@ -137,20 +194,23 @@ def warn_if_not_monotone(system, times, theta: float, capacity: str) -> None:
     for when, load, mechanical in sudden_loads(problem):
         if mechanical and not drained:     # a closed body's undrained response is uniform:
             continue                       # no boundary held at c, no layer
-        small = steps_after(times, when, bound)
-        small = small[small < bound]
-        if small.size:
-            _warn(small.min(), bound, when, load, capacity, problem.mesh.dim)
+        steps = steps_after(times, when, bound)
+        if not (steps < bound).any():
+            continue
+        size = predicted_overshoot(problem, steps, bound, theta, capacity)
+        if size > THRESHOLD:
+            _warn(steps.min(), bound, when, load, capacity, problem.mesh.dim, size)
             return
 
 
-def _warn(dt: float, bound: float, when: float, load: str, capacity: str, dim: int) -> None:
+def _warn(dt: float, bound: float, when: float, load: str, capacity: str, dim: int,
+          size: float) -> None:
     remedy = ("use capacity='lumped' or steps of at least the bound"
               if capacity == "consistent" else "use steps of at least the bound")
     caveat = ("" if dim == 1 else
-              " (in 2D the bound is an estimate, and the coupled solution itself can leave "
-              "the range of its loads: compare with a finer run in space and time)")
+              " (in 2D the bound and the size are estimates, and the coupled solution itself "
+              "can leave the range of its loads: compare with a finer run in space and time)")
     warnings.warn(f"dt = {dt:.4g} s is below {bound:.4g} s, the step under which a "
                   f"{capacity} capacity lets c overshoot or go negative near sudden loads "
-                  f"(here {load} at t = {when:.4g} s); {remedy}{caveat}",
-                  MonotonicityWarning, stacklevel=4)
+                  f"(here {load} at t = {when:.4g} s): predicted {100 * size:.2g} % of the "
+                  f"jump; {remedy}{caveat}", MonotonicityWarning, stacklevel=4)
