@@ -1,5 +1,7 @@
 """Adaptive BDF2: tens of steps over five decades of time, at the error thousands of uniform
 steps give; conservation holds with variable steps."""
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -186,3 +188,19 @@ def test_a_late_mechanical_step_restarts_the_history_too(kind):
     limit = 2 * fixed[8001] - fixed[4001]
     gap = lambda c: np.abs(c - limit).max() / np.abs(limit).max()
     assert gap(run[6000.0].c) < gap(fixed[8001])
+
+
+def test_a_tiny_first_step_at_finite_strain_converges_and_failures_name_their_step():
+    """The adaptive first step (t_end·1e-7) under a concentration ramp moves u by ~1e-11 m:
+    Newton's update is measured against the free-swelling displacement of c0 (as δc against
+    c0), so the step converges instead of stalling at δu/u ~ 1e-10 of round-off.  A step
+    that fails is named by its number, not as the undrained response (there is none)."""
+    from hydrolab.problem import ramp
+    from hydrolab.solve import Newton, NewtonError
+    p = dataclasses.replace(layer(c_b=ramp(20.0, duration=50.0), n_el=4), model="finite-strain")
+    log = []
+    run = list(integrate_adaptive(p, 100.0, tol=1e-3, log=log))
+    assert run[-1][0] == pytest.approx(100.0) and max(r["iterations"] for r in log) <= 5
+    assert abs(run[1][1].u).max() < 1e-9                        # the tiny first step
+    with pytest.raises(NewtonError, match=r"^step \d+ \(t = "):
+        list(integrate_adaptive(p, 100.0, newton=Newton(max_iter=1)))

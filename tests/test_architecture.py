@@ -126,3 +126,59 @@ def test_layers_import_only_their_own_or_earlier_layers():
 def test_modules_stay_small(name):
     """Under ~300 lines (the generated kernels excepted)."""
     assert len(MODULES[name].read_text().splitlines()) <= 320
+
+
+#: the layers that must not name an element: an element's facts live in its own file
+#: (``fem/elements/<name>.py``) and its registry; ``verify`` and ``course`` choose elements
+#: for their cases (uses, not facts), and a function's default argument is a choice too
+ELEMENT_FREE = ("errors", "sizes", "model", "fem", "mesh", "problem", "solve", "post", "io",
+                "sweep", "derive", "cli")
+
+
+def _element_names() -> set:
+    from hydrolab.fem.elements import ELEMENTS
+    names = set()
+    for el in ELEMENTS.values():
+        if el.dim > 0:
+            names |= {el.name, el.meshio, el.xdmf}
+    # meshio's "line", "quad", "triangle" are also the reference shapes (and a scene's line
+    # geometry): a shape is not an element
+    return names - {""} - {el.reference for el in ELEMENTS.values()}
+
+
+def _named_elements(path: Path, names: set) -> list:
+    """(line, string) of every string constant in ``path`` equal to an element's name, meshio
+    name or XDMF name, outside docstrings and function defaults."""
+    tree = ast.parse(path.read_text())
+    allowed = set()
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef, ast.Module)):
+            body = node.body
+            if body and isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant):
+                allowed.add(id(body[0].value))
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+            allowed |= {id(d) for d in node.args.defaults + node.args.kw_defaults if d is not None}
+    return [(n.lineno, n.value) for n in ast.walk(tree)
+            if isinstance(n, ast.Constant) and isinstance(n.value, str) and n.value in names
+            and id(n) not in allowed]
+
+
+def test_nothing_outside_an_elements_file_names_an_element():
+    names = _element_names()
+    found = {}
+    for layer in ELEMENT_FREE:
+        paths = [ROOT / f"{layer}.py"] if (ROOT / f"{layer}.py").exists() else \
+            sorted((ROOT / layer).rglob("*.py"))
+        for path in paths:
+            if "elements" in path.relative_to(ROOT).parts:
+                continue
+            hits = _named_elements(path, names)
+            if hits:
+                found[str(path.relative_to(ROOT))] = hits
+    assert not found, found
+
+
+def test_the_element_rule_sees_a_name(tmp_path):
+    bad = tmp_path / "bad.py"
+    bad.write_text('"""doc "q4"."""\n\ndef f(e="q4"):\n    """"q9"."""\n    return e == "t6"\n')
+    assert _named_elements(bad, _element_names()) == [(5, "t6")]

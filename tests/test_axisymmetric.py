@@ -4,6 +4,8 @@ element in space and in time, conservation, the axis and the well-posedness guar
 import dataclasses
 
 import numpy as np
+from pathlib import Path
+
 import pytest
 import sympy as sp
 from scipy.integrate import quad
@@ -12,7 +14,7 @@ from hydrolab import Material
 from hydrolab.derive import axisymmetric as ax
 from hydrolab.derive.manufactured import E, nu
 from hydrolab.fem import kernels
-from hydrolab.fem.elements import ELEMENTS, get
+from hydrolab.fem.elements import CELLS, ELEMENTS, get
 from hydrolab.fem.geometry import geometry
 from hydrolab.mesh import rectangle
 from hydrolab.post import ion_content
@@ -47,7 +49,7 @@ def numeric(name, degree):
             "coupling": kernels.coupling(g, TRACE)[0], "elastic": kernels.elastic(g, C_NUM)[0]}
 
 
-@pytest.fixture(scope="module", params=["q4", "t3", "q9", "t6"])
+@pytest.fixture(scope="module", params=CELLS[2])
 def exact(request):
     name = request.param
     out = ax.cell_integrals(name, sp.Rational(1, 2), sp.Integer(1), sp.Rational(1, 2), C_SYM)
@@ -73,7 +75,7 @@ def test_hoop_term_converges_to_the_exact_logarithms(exact):
     assert errs[0] < 1e-2 and errs[2] < 1e-9 and errs[0] > errs[1] > errs[2]
 
 
-@pytest.mark.parametrize("name", ["q4", "t3", "q9", "t6"])
+@pytest.mark.parametrize("name", CELLS[2])
 def test_only_the_axial_translation_is_free(name):
     """K_s of a ring cell: symmetric, u_z = const costs nothing, u_r = const strains only the
     hoop, with the energy uᵀKu = 2π (λ+2μ) ∫ dA / r (> 0: a body of revolution has no rigid
@@ -91,7 +93,7 @@ def test_only_the_axial_translation_is_free(name):
     assert ur @ k @ ur == pytest.approx(2 * np.pi * C_NUM[3, 3] * area_over_r, rel=1e-9)
 
 
-@pytest.mark.parametrize("name", ["q4", "t3", "q9", "t6"])
+@pytest.mark.parametrize("name", CELLS[2])
 def test_drained_cylinder_under_a_plate_is_exact(name):
     """A cylinder of radius a pressed by a plate with force F, drained: σ_zz = F/(πa²), so
     ε_zz = σ/E and u_r = −ν σ r / E: linear fields, exact on every element (the hoop strain
@@ -108,7 +110,7 @@ def test_drained_cylinder_under_a_plate_is_exact(name):
     assert np.abs(s.u[:, 0] + m.nu * sig / m.E * r).max() <= 1e-12 * m.nu * abs(sig) / m.E * a
 
 
-SPACE = [("q4", "swelling"), ("t3", "swelling"), ("q9", "swelling"), ("t6", "swelling"),
+SPACE = [("q4", "swelling"), ("t3", "swelling"), ("q9", "swelling"), ("t6", "swelling"), ("q8", "swelling"),
          ("q4", "printed"), ("q9", "printed")]
 
 
@@ -121,6 +123,9 @@ def test_manufactured_spatial_rates(element, convention):
                       (4, 8, 16) if quadratic else (8, 16, 32), L, 800 if quadratic else 200)
     assert abs(s["rate_u"] - theory_space(element)) <= 0.15
     assert abs(s["rate_c"] - theory_space(element)) <= 0.15
+    if (element, convention) == ("q8", "swelling"):                       # the README's figures
+        readme = " ".join((Path(__file__).parents[1] / "README.md").read_text().split())
+        assert f"{s['rate_u']:.2f} and {s['rate_c']:.2f} axisymmetric" in readme
 
 
 @pytest.mark.parametrize("scheme", ["backward-euler", "bdf2"])

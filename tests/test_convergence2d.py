@@ -6,11 +6,15 @@ plane-stress cases also test the plane-stress reduction of :mod:`hydrolab.model.
 the capacity factor): a wrong coefficient there leaves an O(1) modelling error that stops the
 convergence.
 """
+from pathlib import Path
+
 import pytest
+
+from hydrolab.fem.elements import CELLS
 
 from hydrolab.verify import THEORY_TIME, plane_spatial_study, plane_time_study, theory_space
 
-ELEMENTS = ("q4", "q9", "t3", "t6")
+ELEMENTS = CELLS[2]
 
 
 SPACE_CASES = ([(el, conv, "strain") for el in ELEMENTS for conv in ("swelling", "printed")]
@@ -25,6 +29,9 @@ def test_spatial_rates(element, convention, plane):
     s = plane_spatial_study(element, convention, plane)
     assert abs(s["rate_u"] - theory_space(element)) <= 0.15
     assert abs(s["rate_c"] - theory_space(element)) <= 0.15
+    if (element, convention, plane) == ("q8", "swelling", "strain"):      # the README's figures
+        readme = " ".join((Path(__file__).parents[1] / "README.md").read_text().split())
+        assert f"{s['rate_u']:.2f} for u and {s['rate_c']:.2f} for c in plane strain" in readme
 
 
 @pytest.mark.parametrize("convention, plane", TIME_CASES)

@@ -9,8 +9,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from hydrolab.fem.elements import CELLS, get
+
 from hydrolab import Material
-from hydrolab.fem.elements import get
 from hydrolab.io.scene import Scene
 from hydrolab.mesh import quarter_disc
 from hydrolab.post import fit_rate
@@ -145,7 +146,7 @@ def test_printed_beyond_the_bound_is_refused_by_the_code_and_by_the_series():
     Scene(mandel, "mandel_printed")                                   # accepted
 
 
-@pytest.mark.parametrize("element", ["q4", "q9", "t3", "t6"])
+@pytest.mark.parametrize("element", CELLS[2])
 def test_sphere_under_pressure_is_exact_drained_and_undrained(element):
     """Uniform pressure P on a polygonal (or isoparametric) quarter disc: σ = −P I is exact on
     any shape, so u = −P x/(3K) drained and u = −P x/(3K_u), c = B P / RT undrained (a closed

@@ -1,7 +1,8 @@
 import numpy as np
 import pytest
 
-from hydrolab.fem.elements import get
+from hydrolab.fem.elements import CELLS, get
+
 from hydrolab.mesh import from_meshio, graded_coordinates, rectangle
 from hydrolab.post import interpolate, locate
 
@@ -31,7 +32,7 @@ $EndElements
 """
 
 
-@pytest.mark.parametrize("element", ["q4", "q9", "t3", "t6"])
+@pytest.mark.parametrize("element", CELLS[2])
 def test_rectangle_covers_the_domain_with_named_sides(element):
     m = rectangle(2.0, 1.0, 4, 3, element, grading={"top": 3.0, "left": 2.0})
     from hydrolab.fem import geometry as pm, kernels as pk
@@ -55,7 +56,7 @@ def test_grading_ratio_and_bad_input():
     with pytest.raises(ValueError, match="^nx"):
         rectangle(1.0, 1.0, 0, 2)
     with pytest.raises(ValueError, match="^element"):
-        rectangle(1.0, 1.0, 2, 2, element="q8")
+        rectangle(1.0, 1.0, 2, 2, element="q12")
 
 
 def test_gmsh_file_through_meshio(tmp_path):
@@ -70,7 +71,7 @@ def test_gmsh_file_through_meshio(tmp_path):
     assert np.all(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0] > 0)
 
 
-@pytest.mark.parametrize("element", ["q4", "q9", "t3", "t6"])
+@pytest.mark.parametrize("element", CELLS[2])
 def test_probes_interpolate_the_element_field(element):
     m = rectangle(2.0, 1.0, 5, 3, element, grading={"right": 2.0})
     order = get(element).order
@@ -101,3 +102,25 @@ def test_named_node_sets_and_regions():
     assert m.boundaries["probe"].tolist() == [3] and "left" in m.boundaries
     with pytest.raises(ValueError, match="^where"):
         with_node_set(m, "none", lambda xy: xy[:, 0] > 5)
+
+
+@pytest.mark.parametrize("element", CELLS[2])
+def test_every_element_reads_back_through_meshio_and_xdmf(element, tmp_path):
+    """The element's own meshio and XDMF names (its file's facts) carry a mesh out and back:
+    gmsh-ordered cells through meshio, and the XDMF topology meshio's reader knows."""
+    import meshio
+    from hydrolab.fem.elements import get as get_element
+    from hydrolab.io import xdmf
+    from hydrolab.mesh import from_meshio
+    m = rectangle(2.0, 1.0, 3, 2, element)
+    el = get_element(element)
+    out = meshio.Mesh(m.nodes, [(el.meshio, m.cells)])
+    back = from_meshio(out)
+    assert back.element == element and np.array_equal(back.cells, m.cells)
+    xdmf.write(tmp_path, "r", m.nodes, m.cells, el.meshio, np.array([0.0, 1.0]),
+               {"c": np.stack([m.nodes[:, 0], 2 * m.nodes[:, 0]])})
+    with meshio.xdmf.TimeSeriesReader(str(tmp_path / "r.xdmf")) as reader:
+        points, cells = reader.read_points_cells()
+        t, data, _ = reader.read_data(1)
+    assert cells[0].type == el.meshio and np.array_equal(cells[0].data, m.cells)
+    assert np.allclose(data["c"].ravel(), 2 * m.nodes[:, 0])

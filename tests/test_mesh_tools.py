@@ -4,13 +4,14 @@ position, and the quarter disc (orientation, nodes on the circle, area convergen
 import numpy as np
 import pytest
 
-from hydrolab.fem.elements import ELEMENTS
+from hydrolab.fem.elements import CELLS, ELEMENTS
+
 from hydrolab.fem.geometry import geometry
 from hydrolab.mesh import (DISTORTION_LIMITS, distorted, line, moved, nearest_node, nodes_at,
                            quarter_disc, rectangle)
 
-ELEMENT_NAMES = ("q4", "q9", "t3", "t6")
-RATE = {"q4": 2.0, "t3": 2.0, "q9": 4.0, "t6": 4.0}          # area error ~ h^RATE
+ELEMENT_NAMES = CELLS[2]
+RATE = {"q4": 2.0, "t3": 2.0, "q8": 4.0, "q9": 4.0, "t6": 4.0}          # area error ~ h^RATE
 
 
 def dets(mesh):

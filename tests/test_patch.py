@@ -5,11 +5,12 @@ needs.  The elastic and chemical stresses are written here from E and ν."""
 import numpy as np
 import pytest
 
+from hydrolab.fem.elements import CELLS, get
+
 from hydrolab import Material
 from hydrolab.problem import Dirichlet, Field
-from hydrolab.fem.elements import get
 from hydrolab.mesh import Mesh
-from hydrolab.mesh import rectangle
+from hydrolab.mesh import compact, rectangle
 from hydrolab.problem import Problem, traction
 from hydrolab.solve import integrate
 
@@ -36,14 +37,14 @@ def distorted(element):
         nodes[m.cells[:, 4:8]] = (nodes[m.cells[:, [0, 1, 2, 3]]] + nodes[m.cells[:, [1, 2, 3, 0]]]) / 2
         nodes[m.cells[:, 8]] = nodes[m.cells[:, :4]].mean(axis=1)
         mesh = Mesh(nodes, m.cells, m.boundaries, m.facets, "q9")
-    if element in ("t3", "t6"):
+    if get(element).split is not None:          # triangles, or q8 (the centres dropped)
         cells = np.concatenate([mesh.cells[:, list(h)] for h in get(element).split[1]])
-        mesh = Mesh(mesh.nodes, cells, mesh.boundaries, mesh.facets, element)
+        mesh = compact(Mesh(mesh.nodes, cells, mesh.boundaries, mesh.facets, element))
     return mesh
 
 
 @pytest.mark.parametrize("convention", ["swelling", "printed"])
-@pytest.mark.parametrize("element", ["q4", "q9", "t3", "t6"])
+@pytest.mark.parametrize("element", CELLS[2])
 def test_linear_fields_are_reproduced(element, convention):
     mat = Material(convention=convention)
     mesh = distorted(element)

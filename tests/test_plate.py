@@ -5,10 +5,11 @@ import dataclasses
 import numpy as np
 import pytest
 
+from hydrolab.fem.elements import CELLS, get
+
 from hydrolab import Material
 from hydrolab.verify import analytic
 from hydrolab.problem import Dirichlet, step
-from hydrolab.fem.elements import get
 from hydrolab.mesh import rectangle
 from hydrolab.problem import Problem, assemble_system, rollers, traction
 from hydrolab.post import fit_rate
@@ -147,7 +148,7 @@ def test_discrete_storage_lies_between_the_uniform_mode_and_the_free_bound(eleme
         assert free - 1e-12 <= column < confined - 1e-3
 
 
-@pytest.mark.parametrize("element", ["q4", "q9", "t3", "t6"])
+@pytest.mark.parametrize("element", CELLS[2])
 def test_reaction_balances_the_applied_traction(element):
     mesh = rectangle(0.5 * L, L, 2, 4, element)
     p = Problem(mesh, get(element), MAT, dirichlet=rollers("left", "bottom"),

@@ -3,10 +3,11 @@ start of a sudden load: exact drained and undrained states, symmetry of the cond
 matrix, the resultant recovered from the state, conservation, and the refusals."""
 import numpy as np
 import pytest
+
+from hydrolab.fem.elements import CELLS, get
 import scipy.sparse as sp
 
 from hydrolab import Material
-from hydrolab.fem.elements import get
 from hydrolab.fem.ties import tie_matrix
 from hydrolab.mesh import rectangle
 from hydrolab.post import ion_content
@@ -37,7 +38,7 @@ def undrained_constants(m: Material):
     return k_u, nu_u, -m.chi * m.RTc0 / k_u
 
 
-@pytest.mark.parametrize("element", ["q4", "q9", "t3", "t6"])
+@pytest.mark.parametrize("element", CELLS[2])
 def test_drained_plate_is_uniaxial_stress_in_plane_strain(element):
     """A constant force is present from the start: the drained state, σ_yy = F/a uniform,
     σ_xx = 0, so ε_yy = (1 − ν²) σ_yy / E: exact on every element (a linear field)."""

@@ -3,6 +3,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..fem.elements import of_cells
+
 
 def profiles(ax, x, numeric, exact, times, label="c (mol/m³)"):
     """Numeric (markers) and exact (lines) profiles; numeric, exact: (nx, nt) arrays."""
@@ -26,15 +28,13 @@ def convergence(ax, sizes, errors, rate, label, xlabel="h (m)"):
 
 
 def _triangles(cells: np.ndarray) -> np.ndarray:
-    """Corner triangles of the cells (quads split along a diagonal), for matplotlib."""
-    if cells.shape[1] in (4, 9):
-        return np.concatenate([cells[:, [0, 1, 2]], cells[:, [0, 2, 3]]])
-    return cells[:, :3]
+    """Corner triangles of the cells (the element's ``corner_triangles``), for matplotlib."""
+    return np.concatenate([cells[:, list(t)] for t in of_cells(cells).corner_triangles])
 
 
 def cell_corners(cells: np.ndarray) -> np.ndarray:
     """The corner nodes of each cell, in order around it: (n_cells, 3 or 4) node indices."""
-    return cells[:, :4] if cells.shape[1] in (4, 9) else cells[:, :3]
+    return cells[:, list(of_cells(cells).corners)]
 
 
 def boundary_edges(cells: np.ndarray) -> np.ndarray:

@@ -14,8 +14,11 @@ import sympy as sp
 
 xi, h = sp.symbols("xi h", real=True)
 
-#: reference node coordinates of each element, in local node order
-NODES = {"line2": [-1, 1], "line3": [-1, 1, 0]}
+from ..fem.elements import CELLS, ELEMENTS
+
+#: reference node coordinates of each element, in local node order (read from the
+#: element's own file)
+NODES = {name: [sp.nsimplify(p[0]) for p in ELEMENTS[name].nodes] for name in CELLS[1]}
 
 
 def shape_functions(name: str) -> list[sp.Expr]:

@@ -1,4 +1,4 @@
-"""2D reference elements (Q4, Q9, T3, T6) and plane-strain/plane-stress elasticity, with sympy.
+"""2D reference elements (Q4, Q8, Q9, T3, T6) and plane-strain/plane-stress elasticity, with sympy.
 
 Quadrilaterals live on ξ, η ∈ [−1, 1]², triangles on {ξ, η ≥ 0, ξ + η ≤ 1}.  Node orders are
 those of gmsh and VTK (corners counter-clockwise, then edge midpoints, then the centre), so
@@ -12,49 +12,37 @@ from __future__ import annotations
 
 import sympy as sp
 
-from ..fem.elements import q4, q9, t3, t6
+from ..errors import InputError
+from ..fem.elements import CELLS, ELEMENTS
 
 xi, eta = sp.symbols("xi eta", real=True)
 E, nu = sp.symbols("E nu", positive=True)
 
-#: reference node coordinates, reference shape and edges of each element, read from the
-#: element's own file (``hydrolab/fem/elements/<name>.py``)
-_FILES = {m.ELEMENT.name: m for m in (q4, q9, t3, t6)}
-NODES = {name: [tuple(sp.nsimplify(v) for v in p) for p in m.NODES] for name, m in _FILES.items()}
-SHAPES = {name: m.ELEMENT.reference for name, m in _FILES.items()}
-EDGES = {name: list(m.EDGES) for name, m in _FILES.items()}
-
-
-def _lagrange_1d(s, nodes, i):
-    expr = sp.Integer(1)
-    for j, sj in enumerate(nodes):
-        if j != i:
-            expr *= (s - sj) / (nodes[i] - sj)
-    return expr
-
-
-def _quad(name):
-    order = 1 if name == "q4" else 2
-    line_nodes = [-1, 1] if order == 1 else [-1, 0, 1]
-    out = []
-    for (a, b) in NODES[name]:
-        i, j = line_nodes.index(a), line_nodes.index(b)
-        out.append(sp.expand(_lagrange_1d(xi, line_nodes, i) * _lagrange_1d(eta, line_nodes, j)))
-    return out
-
-
-def _triangle(name):
-    l1, l2, l3 = 1 - xi - eta, xi, eta
-    if name == "t3":
-        return [sp.expand(v) for v in (l1, l2, l3)]
-    corners = [l * (2 * l - 1) for l in (l1, l2, l3)]
-    mids = [4 * l1 * l2, 4 * l2 * l3, 4 * l3 * l1]
-    return [sp.expand(v) for v in corners + mids]
+#: reference node coordinates, reference shape, edges and polynomial space of each 2D
+#: element, read from the element's own file (``hydrolab/fem/elements/<name>.py``)
+NODES = {name: [tuple(sp.nsimplify(v) for v in p) for p in ELEMENTS[name].nodes]
+         for name in CELLS[2]}
+SHAPES = {name: ELEMENTS[name].reference for name in CELLS[2]}
+EDGES = {name: list(ELEMENTS[name].facets) for name in CELLS[2]}
+MONOMIALS = {name: list(ELEMENTS[name].monomials) for name in CELLS[2]}
 
 
 def shape_functions(name: str) -> list[sp.Expr]:
-    """N_a(ξ, η), a = 0..nen-1, in the node order of :data:`NODES`."""
-    return _quad(name) if SHAPES[name] == "quad" else _triangle(name)
+    """N_a(ξ, η), a = 0..nen-1, in the node order of :data:`NODES`: the basis of the element's
+    polynomial space (its ``monomials`` ξ^i η^j) that is 1 at node a and 0 at the others,
+    N = mᵀ V⁻¹ with V_ab = m_b(node a) (the Vandermonde matrix of the nodes; Ciarlet, *The
+    Finite Element Method for Elliptic Problems*, 1978, §2.2).  One rule for every element:
+    tensor-product Lagrange (Q4, Q9), serendipity (Q8) and triangles (T3, T6) differ only in
+    their nodes and monomials."""
+    mono = [xi**i * eta**j for i, j in MONOMIALS[name]]
+    nodes = NODES[name]
+    if len(mono) != len(nodes):
+        raise InputError(f"monomials of {name!r}: {len(mono)} is out of range: allowed one per "
+                         f"node ({len(nodes)})")
+    vander = sp.Matrix([[m.subs({xi: a, eta: b}) for m in mono] for a, b in nodes])
+    coeffs = vander.inv()                                # column a: the coefficients of N_a
+    return [sp.expand(sum(coeffs[k, a] * mono[k] for k in range(len(mono))))
+            for a in range(len(nodes))]
 
 
 def elasticity_matrix(plane: str = "strain") -> sp.Matrix:

@@ -21,12 +21,9 @@ from __future__ import annotations
 import math
 import os
 
-from ..fem.elements import ELEMENTS
+from ..fem.elements import DEFAULT, ELEMENTS
 
 GIB = 2.0**30
-#: the global pattern's nonzeros per node and field pair: the nodes an element couples a
-#: node to (structured meshes, averaged over vertex, edge and interior nodes)
-STENCIL = {"line2": 3, "line3": 4, "q4": 9, "q9": 16, "t3": 7, "t6": 11.5}
 BYTES_PER_NONZERO = 64.0       # 5 sparse copies of 12 bytes, and the pattern's gathers
 #: bytes per N log2 N of the factor (fitted: module docstring)
 FACTOR_BYTES = {"qdldl": 253.0, "pardiso": 189.0, "superlu": 506.0, "lu": 506.0}
@@ -48,18 +45,26 @@ def available() -> float:
 def sizes(geometry: dict) -> tuple[int, int, int, int]:
     """(nodes, cells, nodes per cell, dim) of the scene's mesh, from its numbers alone."""
     kind = geometry.get("kind")
+    el = element_of(geometry)
     if kind == "line":
-        el = ELEMENTS.get(geometry.get("element", "line2"), ELEMENTS["line2"])
         n_el = int(geometry.get("n_el", 1))
         return el.order * n_el + 1, n_el, el.nen, 1
-    el = ELEMENTS.get(geometry.get("element", "q4"), ELEMENTS["q4"])
     if kind == "quarter_disc":                  # the square's n × n mesh, mapped
         nx = ny = int(geometry.get("n", 1))
     else:
         nx, ny = int(geometry.get("nx", 1)), int(geometry.get("ny", 1))
-    n_nodes = (el.order * nx + 1) * (el.order * ny + 1)
-    n_cells = nx * ny * (2 if el.split else 1)
-    return n_nodes, n_cells, el.nen, 2
+    square = el if el.split is None else ELEMENTS[el.split[0]]
+    pieces = (tuple(range(el.nen)),) if el.split is None else el.split[1]
+    dropped = square.nen - len({a for piece in pieces for a in piece})    # q8: the centre
+    n_nodes = (square.order * nx + 1) * (square.order * ny + 1) - dropped * nx * ny
+    return n_nodes, nx * ny * len(pieces), el.nen, 2
+
+
+def element_of(geometry: dict):
+    """The element a scene's geometry table names (its dimension's default if none; an
+    unknown name counts as the default: validation, which follows, names it)."""
+    default = DEFAULT[1 if geometry.get("kind") == "line" else 2]
+    return ELEMENTS.get(geometry.get("element", default), ELEMENTS[default])
 
 
 def estimate(data: dict) -> dict:
@@ -76,8 +81,7 @@ def estimate(data: dict) -> dict:
     unknowns = (dim + 1) * n_nodes
     pairs = ((dim + 1) * nen) ** 2 * n_cells
     kept = n_steps // every + 2
-    element = data.get("geometry", {}).get("element", "line2" if dim == 1 else "q4")
-    nonzeros = (dim + 1) ** 2 * STENCIL.get(element, 9) * n_nodes
+    nonzeros = (dim + 1) ** 2 * element_of(data.get("geometry", {})).stencil * n_nodes
     return {"mesh": 8.0 * (dim * n_nodes + nen * n_cells),
             "assembly": 24.0 * pairs,
             "matrices": BYTES_PER_NONZERO * nonzeros,

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..fem.elements import CELLS, get
+from ..fem.elements import CELLS, DEFAULT, get
 from ..mesh import line as line_mesh
 from ..mesh import distorted, quarter_disc, rectangle, with_facet_set, with_node_set, with_region
 from ..model import Material
@@ -169,17 +169,17 @@ def _mesh(data, where):
     kind = choice(g, "kind", w, {"line", "rectangle", "quarter_disc"})
     if kind == "quarter_disc":        # boundaries "axis" (x = 0), "equator" (y = 0), "surface"
         check_keys(g, w, {"kind", "radius", "n"}, {"element"})
-        el = get(choice(g, "element", w, set(CELLS[2]), "q4"))
+        el = get(choice(g, "element", w, set(CELLS[2]), DEFAULT[2]))
         return quarter_disc(number(g, "radius", w, 0, strict_low=True), integer(g, "n", w),
                             el.name), el
     if kind == "line":
         check_keys(g, w, {"kind", "length", "n_el"}, {"element"})
-        el = get(choice(g, "element", w, set(CELLS[1]), "line2"))
+        el = get(choice(g, "element", w, set(CELLS[1]), DEFAULT[1]))
         return line_mesh(number(g, "length", w, 0, strict_low=True), integer(g, "n_el", w),
                          el.order), el
     check_keys(g, w, {"kind", "lx", "ly", "nx", "ny"}, {"element", "grading", "node_sets",
                                                         "regions", "distort"})
-    el = get(choice(g, "element", w, set(CELLS[2]), "q4"))
+    el = get(choice(g, "element", w, set(CELLS[2]), DEFAULT[2]))
     mesh = rectangle(number(g, "lx", w, 0, strict_low=True), number(g, "ly", w, 0, strict_low=True),
                      integer(g, "nx", w), integer(g, "ny", w), el.name, g.get("grading"))
     if "distort" in g:                # interior nodes moved, sides kept (hydrolab.mesh.distorted)

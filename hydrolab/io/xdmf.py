@@ -16,11 +16,11 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
+from ..fem.elements import ELEMENTS
 from .signals import checkpoint, signals_held
 
-#: XDMF topology names of the meshio cell types hydrolab writes
-TOPOLOGY = {"line": "Polyline", "line3": "Edge_3", "quad": "Quadrilateral",
-            "quad9": "Quadrilateral_9", "triangle": "Triangle", "triangle6": "Triangle_6"}
+#: XDMF topology names of the meshio cell types hydrolab writes (each element's ``xdmf``)
+TOPOLOGY = {el.meshio: el.xdmf for el in ELEMENTS.values() if el.xdmf}
 _POINTER = 'xpointer(//Grid[@Name="mesh"]/*[self::Topology or self::Geometry])'
 
 

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..fem.elements import line_of_order
 from .mesh import Mesh
 from ..errors import InputError
 
@@ -30,4 +31,4 @@ def line(length: float, n_el: int, order: int = 1) -> Mesh:
     cells = ends if order == 1 else np.column_stack([ends, first + 1])
     ends_of = {"left": np.array([0]), "right": np.array([n_nodes - 1])}
     return Mesh(x[:, None], cells, ends_of, {k: v[:, None] for k, v in ends_of.items()},
-                element="line2" if order == 1 else "line3")
+                element=line_of_order(order).name)

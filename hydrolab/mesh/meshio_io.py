@@ -3,18 +3,18 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..fem.elements import ELEMENTS, by_meshio
+from ..fem.elements import CELLS, ELEMENTS, by_meshio
 from .checks import check_cells
 from .mesh import Mesh
 from ..errors import InputError
 
-_AREA_CELLS = ("quad", "quad9", "triangle", "triangle6")
+_AREA_CELLS = tuple(ELEMENTS[name].meshio for name in CELLS[2])
 
 
 def from_meshio(source) -> Mesh:
     """A :class:`Mesh` from a ``meshio.Mesh`` or a file meshio reads (e.g. gmsh ``.msh``).
 
-    The one 2D cell type present (triangle, triangle6, quad, quad9) gives the element; line
+    The one 2D cell type present (of any 2D element: triangle, quad8, ...) gives it; line
     cells in named ``cell_sets`` (gmsh physical groups) give the named boundaries.  Node
     coordinates beyond x, y are dropped; cells are turned counter-clockwise if needed.
     """

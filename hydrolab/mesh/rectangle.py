@@ -1,5 +1,6 @@
-"""Structured meshes of a rectangle: Q4 or Q9 cells, optionally graded, or each square cut
-into two T3 or T6 triangles."""
+"""Structured meshes of a rectangle: Q4 or Q9 cells, optionally graded, or cells cut from
+those squares as the element's ``split`` says (two T3 or T6 triangles, a Q8 without the
+centre node)."""
 from __future__ import annotations
 
 import numpy as np
@@ -61,8 +62,9 @@ def _real(v) -> bool:
 
 def rectangle(lx: float, ly: float, nx: int, ny: int, element: str = "q4",
               grading: dict | None = None) -> Mesh:
-    """Structured mesh of [0, lx] × [0, ly] with nx × ny Q4 or Q9 cells, or each of those
-    squares cut along its diagonal into two T3 or T6 triangles (the element's ``split``).
+    """Structured mesh of [0, lx] × [0, ly] with nx × ny Q4 or Q9 cells, or the cells the
+    element's ``split`` cuts from each of those squares (two T3 or T6 triangles along the
+    diagonal, a Q8 without the centre; unused nodes dropped).
 
     ``grading`` maps side names to size ratios (>= 1), refining towards those sides, e.g.
     ``{"top": 4.0}``.  Boundaries and facets are named left, right, bottom, top.
@@ -76,14 +78,27 @@ def rectangle(lx: float, ly: float, nx: int, ny: int, element: str = "q4",
     _check(lx, ly, nx, ny, grading)
     x = graded_coordinates(lx, nx, grading.get("left", 1.0), grading.get("right", 1.0))
     y = graded_coordinates(ly, ny, grading.get("bottom", 1.0), grading.get("top", 1.0))
-    if el.order == 2:                               # straight edges, midside nodes at midpoints
+    square = el if el.split is None else get(el.split[0], dim=2)
+    if square.order == 2:                           # straight edges, midside nodes at midpoints
         x = np.insert(x, np.arange(1, x.size), (x[:-1] + x[1:]) / 2)
         y = np.insert(y, np.arange(1, y.size), (y[:-1] + y[1:]) / 2)
-    mesh = _structured(x, y, el.order, "q4" if el.order == 1 else "q9")
+    mesh = _structured(x, y, square.order, square.name)
     if el.split is None:
         return mesh
-    cells = np.concatenate([mesh.cells[:, list(half)] for half in el.split[1]])
-    return Mesh(mesh.nodes, cells, mesh.boundaries, mesh.facets, el.name)
+    cells = np.concatenate([mesh.cells[:, list(piece)] for piece in el.split[1]])
+    return compact(Mesh(mesh.nodes, cells, mesh.boundaries, mesh.facets, el.name))
+
+
+def compact(mesh: Mesh) -> Mesh:
+    """``mesh`` without the nodes no cell uses (the centres a q9 square loses to q8), its
+    nodes renumbered in their order; sets and facets follow."""
+    used = np.unique(mesh.cells)
+    if used.size == mesh.n_nodes:
+        return mesh
+    new = np.full(mesh.n_nodes, -1)
+    new[used] = np.arange(used.size)
+    return Mesh(mesh.nodes[used], new[mesh.cells], {k: new[v] for k, v in mesh.boundaries.items()},
+                {k: new[v] for k, v in mesh.facets.items()}, mesh.element)
 
 
 def _edges(on_line: np.ndarray, p: int) -> np.ndarray:

@@ -11,16 +11,15 @@ from typing import Callable
 
 import numpy as np
 
-from ..fem.elements import get
+from ..fem.elements import CELLS, ELEMENTS, get
 from ..fem.geometry import geometry
 from .mesh import Mesh
 from ..errors import InputError
 
-#: the largest allowed ``amplitude`` of :func:`distorted` (excluded), per element: 1/(2π c)
-#: with c the bound of the element's interpolant, |∂₁f_h + ∂₂f_h| <= c·max|∇f| (c = 2 for
-#: q4 and t3, 5 for q9, 6 for t6); every cell then keeps det J >= (1 − amplitude/limit)·det J₀
-DISTORTION_LIMITS = {"q4": 1 / (4 * np.pi), "t3": 1 / (4 * np.pi),
-                     "q9": 1 / (10 * np.pi), "t6": 1 / (12 * np.pi)}
+#: the largest allowed ``amplitude`` of :func:`distorted` (excluded), per element: its
+#: ``distortion``, 1/(2π c) with c the bound of the element's interpolant,
+#: |∂₁f_h + ∂₂f_h| <= c·max|∇f|; every cell then keeps det J >= (1 − amplitude/limit)·det J₀
+DISTORTION_LIMITS = {name: ELEMENTS[name].distortion for name in CELLS[2]}
 #: the default tolerance of :func:`nodes_at`, relative to the smallest node spacing of a cell
 REL_TOL = 1e-6
 
@@ -105,10 +104,11 @@ def distorted(mesh: Mesh, amplitude: float) -> Mesh:
 
     Parameters
     ----------
-    mesh : a 2D mesh (q4, q9, t3, t6), meant for :func:`~hydrolab.mesh.rectangle` meshes.
+    mesh : a 2D mesh, meant for :func:`~hydrolab.mesh.rectangle` meshes.
     amplitude : the largest displacement in units of the bounding box;
-        0 <= amplitude < ``DISTORTION_LIMITS[element]`` (1/(4π) ≈ 0.080 for q4 and t3,
-        1/(10π) ≈ 0.032 for q9, 1/(12π) ≈ 0.027 for t6). In that range no cell of a
+        0 <= amplitude < ``DISTORTION_LIMITS[element]`` (the element's ``distortion``:
+        1/(4π) ≈ 0.080 for linear cells, 1/(10π) ≈ 0.032 for quadratic quadrilaterals,
+        1/(12π) ≈ 0.027 for the quadratic triangle). In that range no cell of a
         ``rectangle`` mesh (any nx, ny, grading) inverts: det J / det J₀ =
         1 + amplitude·(∂₁ + ∂₂)f_h with f_h the element's interpolant of
         f = sin(2πs₁)sin(2πs₂). Other meshes are checked by :func:`moved`.

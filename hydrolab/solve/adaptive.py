@@ -108,6 +108,7 @@ def integrate_adaptive(problem, t_end: float, tol: float = 1e-4, dt0: float | No
                 f"without meeting tol = {tol:g} (rejected {counts['rejected']} steps); "
                 "a load that changes suddenly there can be given as a step time function "
                 "(its jump is then a restart), or use fixed steps")
+        ops.step_index = counts["accepted"] + 1                 # for Newton's messages
         with np.errstate(over="ignore", invalid="ignore"):      # check_finite reports it
             y_new = _attempt(ops, hist, t + dt_try)
         check_finite(y_new, n_u, counts["accepted"] + 1, t + dt_try)

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import numbers
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import scipy.sparse as sp
@@ -41,8 +42,9 @@ class NewtonError(RuntimeError):
 @dataclass(frozen=True)
 class Newton:
     """Options: ``method`` "full", "chord" or "modified" (module docstring); ``tol`` on the
-    relative update
-    (max of ‖δu‖∞/‖u‖∞ and ‖δc‖∞/(c0 + ‖c‖∞)); ``max_iter`` iterations per step;
+    relative update (max of ‖δu‖∞/(U0 + ‖u‖∞) and ‖δc‖∞/(c0 + ‖c‖∞), U0 the free-swelling
+    displacement of the reference content: ``NonlinearOperators._relative``); ``max_iter``
+    iterations per step;
     ``line_search`` backtracking (at most 6 halvings)."""
 
     method: str = "full"
@@ -198,13 +200,22 @@ class NonlinearOperators(Operators):
         return best[1], best[2]
 
     def _relative(self, delta: np.ndarray, y: np.ndarray) -> float:
-        """max(‖δu‖∞/‖u‖∞, ‖δc‖∞/(c0 + ‖c‖∞)) for δ on the free dofs."""
+        """max(‖δu‖∞/(U0 + ‖u‖∞), ‖δc‖∞/(c0 + ‖c‖∞)) for δ on the free dofs.  U0, the
+        displacement's counterpart of c0, is the free-swelling strain of the reference
+        content over the body, |χ| RT c0/(λ+2μ) × its largest extent: the equilibrium row
+        holds terms of that size, so u's round-off is relative to it (without it a tiny first
+        step, u ~ 1e-11 m, stalls at δu/u ~ 1e-10)."""
         step = np.zeros(y.size)
         step[self.linear.free] = delta
-        n_u, c0 = self.n_u, self.system.problem.material.c0
+        n_u, m = self.n_u, self.system.problem.material
         du, dc = np.abs(step[:n_u]).max(initial=0.0), np.abs(step[n_u:]).max()
         u = np.abs(y[:n_u]).max(initial=0.0)
-        return max(du / u if u > 0 else du, dc / (c0 + np.abs(y[n_u:]).max()))
+        return max(du / (self._u0 + u), dc / (m.c0 + np.abs(y[n_u:]).max()))
+
+    @cached_property
+    def _u0(self) -> float:
+        m, nodes = self.system.problem.material, self.system.problem.mesh.nodes
+        return abs(m.chi) * m.RTc0 / m.oedometric * float(np.ptp(nodes, axis=0).max())
 
 
 def equilibrate(ops: NonlinearOperators, y: np.ndarray, t0: float) -> np.ndarray:

@@ -29,8 +29,18 @@ class Element:
     reverse : the local node permutation that reverses the cell's orientation.
     lumping : whether row-sum lumping of the mass matrix is admissible (all row sums > 0).
     rate : the theoretical L2 convergence rate of the fields, order + 1.
-    split : for triangles, (square element, local nodes of its two triangles): how a
-        structured mesh of squares is cut along the diagonal.
+    split : how a structured mesh of squares makes these cells: (the square's element, the
+        local nodes of each cell cut from one square), e.g. two triangles along the diagonal
+        (t3, t6), or the q9 square without its centre (q8); None for the squares themselves.
+    monomials : exponents (i, j) of the polynomial space ξ^i η^j the shape functions span
+        (the sympy derivation inverts its Vandermonde matrix at the nodes).
+    xdmf : XDMF's name of the topology (``hydrolab/io/xdmf.py`` writes it).
+    stencil : nonzeros per node and field pair of the global pattern on a structured mesh
+        (the nodes a node shares a cell with, averaged over its vertex, edge and interior
+        nodes; the memory estimate's footprint).
+    distortion : the largest amplitude (excluded) of ``hydrolab.mesh.distorted`` for which
+        no cell of a rectangle's mesh inverts: 1/(2π c), c a bound of |∂₁f_h + ∂₂f_h| over
+        max |∇f| for the element's interpolant f_h (0: not for this element).
     """
 
     name: str
@@ -47,6 +57,10 @@ class Element:
     lumping: bool = True
     rate: float = 0.0
     split: tuple | None = None
+    monomials: tuple = ()
+    xdmf: str = ""
+    stencil: float = 0.0
+    distortion: float = 0.0
 
     @property
     def nen(self) -> int:
@@ -73,6 +87,17 @@ class Element:
         if self.reference == "triangle":
             return (ref[..., 0] >= -tol) & (ref[..., 1] >= -tol) & (ref.sum(axis=-1) <= 1 + tol)
         return np.ones(ref.shape[:-1], dtype=bool)
+
+    @property
+    def corners(self) -> tuple:
+        """Local indices of the corner nodes, in order around the cell (they come first)."""
+        return tuple(range({"point": 1, "line": 2, "quad": 4, "triangle": 3}[self.reference]))
+
+    @property
+    def corner_triangles(self) -> tuple:
+        """The cell's corners cut into triangles (a quadrilateral along its diagonal 0–2), for
+        plotting with matplotlib's triangulations."""
+        return ((0, 1, 2), (0, 2, 3)) if self.reference == "quad" else ((0, 1, 2),)
 
     def centre(self) -> np.ndarray:
         """A point inside the reference element (its centroid), (dim,)."""

@@ -33,6 +33,44 @@ def q4_dshape(xi, eta):
     return out
 
 
+def q8_shape(xi, eta):
+    """Shape functions N(ξ, η), (nq, nen)."""
+    xi, eta = np.broadcast_arrays(np.asarray(xi, float), np.asarray(eta, float))
+    out = np.empty(xi.shape + (8,))
+    out[..., 0] = -1/4*eta**2*xi + (1/4)*eta**2 - 1/4*eta*xi**2 + (1/4)*eta*xi + (1/4)*xi**2 - 1/4 + 0 * xi
+    out[..., 1] = (1/4)*eta**2*xi + (1/4)*eta**2 - 1/4*eta*xi**2 - 1/4*eta*xi + (1/4)*xi**2 - 1/4 + 0 * xi
+    out[..., 2] = (1/4)*eta**2*xi + (1/4)*eta**2 + (1/4)*eta*xi**2 + (1/4)*eta*xi + (1/4)*xi**2 - 1/4 + 0 * xi
+    out[..., 3] = -1/4*eta**2*xi + (1/4)*eta**2 + (1/4)*eta*xi**2 - 1/4*eta*xi + (1/4)*xi**2 - 1/4 + 0 * xi
+    out[..., 4] = (1/2)*eta*xi**2 - 1/2*eta - 1/2*xi**2 + 1/2 + 0 * xi
+    out[..., 5] = -1/2*eta**2*xi - 1/2*eta**2 + (1/2)*xi + 1/2 + 0 * xi
+    out[..., 6] = -1/2*eta*xi**2 + (1/2)*eta - 1/2*xi**2 + 1/2 + 0 * xi
+    out[..., 7] = (1/2)*eta**2*xi - 1/2*eta**2 - 1/2*xi + 1/2 + 0 * xi
+    return out
+
+
+def q8_dshape(xi, eta):
+    """Derivatives (dN/dξ, dN/dη), (nq, nen, 2)."""
+    xi, eta = np.broadcast_arrays(np.asarray(xi, float), np.asarray(eta, float))
+    out = np.empty(xi.shape + (8, 2))
+    out[..., 0, 0] = -1/4*eta**2 - 1/2*eta*xi + (1/4)*eta + (1/2)*xi + 0 * xi
+    out[..., 0, 1] = -1/2*eta*xi + (1/2)*eta - 1/4*xi**2 + (1/4)*xi + 0 * xi
+    out[..., 1, 0] = (1/4)*eta**2 - 1/2*eta*xi - 1/4*eta + (1/2)*xi + 0 * xi
+    out[..., 1, 1] = (1/2)*eta*xi + (1/2)*eta - 1/4*xi**2 - 1/4*xi + 0 * xi
+    out[..., 2, 0] = (1/4)*eta**2 + (1/2)*eta*xi + (1/4)*eta + (1/2)*xi + 0 * xi
+    out[..., 2, 1] = (1/2)*eta*xi + (1/2)*eta + (1/4)*xi**2 + (1/4)*xi + 0 * xi
+    out[..., 3, 0] = -1/4*eta**2 + (1/2)*eta*xi - 1/4*eta + (1/2)*xi + 0 * xi
+    out[..., 3, 1] = -1/2*eta*xi + (1/2)*eta + (1/4)*xi**2 - 1/4*xi + 0 * xi
+    out[..., 4, 0] = eta*xi - xi + 0 * xi
+    out[..., 4, 1] = (1/2)*xi**2 - 1/2 + 0 * xi
+    out[..., 5, 0] = 1/2 - 1/2*eta**2 + 0 * xi
+    out[..., 5, 1] = -eta*xi - eta + 0 * xi
+    out[..., 6, 0] = -eta*xi - xi + 0 * xi
+    out[..., 6, 1] = 1/2 - 1/2*xi**2 + 0 * xi
+    out[..., 7, 0] = (1/2)*eta**2 - 1/2 + 0 * xi
+    out[..., 7, 1] = eta*xi - eta + 0 * xi
+    return out
+
+
 def q9_shape(xi, eta):
     """Shape functions N(ξ, η), (nq, nen)."""
     xi, eta = np.broadcast_arrays(np.asarray(xi, float), np.asarray(eta, float))

@@ -9,4 +9,4 @@ ELEMENT = Element(name="line2", dim=1, order=1, reference="line", nodes=NODES,
                   shape=lambda p: g.line2_shape(p[:, 0]),
                   dshape=lambda p: g.line2_dshape(p[:, 0])[..., None],
                   facets=((0,), (1,)), facet="point", meshio="line", reverse=(1, 0),
-                  lumping=True, rate=2.0)
+                  lumping=True, rate=2.0, xdmf="Polyline", stencil=3)

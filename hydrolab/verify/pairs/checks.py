@@ -58,12 +58,16 @@ def printed_error(config, problem, states) -> float:
 
 def divergence_error(states) -> float:
     """0 when the run blows up as the printed Eq. (38) does (its −X and −K_c make diffusion
-    run backwards): |c| grows at each of the last ten steps and ends past 100 × its largest
-    value in the first ten (round-off, if that is all there is), else inf."""
+    run backwards): |c| grows at each of the last ten steps, and either ends past 100 × its
+    largest value in the first ten (round-off, if that is all there is) or grows faster at
+    each step than at the one before (exponential growth, however slow: a run settling to a
+    stationary state grows more slowly at each step), else inf."""
     peaks = np.array([np.abs(s.c).max() for _, s in states])
     start = max(peaks[:10].max(), 1e-300)
-    growing = np.all(np.diff(peaks[-11:]) > 0)
-    return 0.0 if growing and peaks[-1] > 1e2 * start else np.inf
+    rises = np.diff(peaks[-12:])
+    growing = np.all(rises[1:] > 0)
+    accelerating = np.all(np.diff(rises) > 0)
+    return 0.0 if growing and (peaks[-1] > 1e2 * start or accelerating) else np.inf
 
 
 def flux_balance_error(problem, states) -> float:
