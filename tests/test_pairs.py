@@ -9,6 +9,7 @@ import dataclasses
 import re
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from hydrolab import post
@@ -75,6 +76,7 @@ def test_the_loads_are_the_condition_classes_and_the_outputs_the_public_function
     classes = {n for n, v in vars(conditions).items() if dataclasses.is_dataclass(v) and
                isinstance(v, type) and v.__module__ == conditions.__name__}
     load_classes = {"c": "Dirichlet", "u": "Dirichlet", "traction": "Traction", "pressure": "Pressure",
+                    "membrane": "Membrane",
                     "plate": "RigidPlate", "flux": "Flux"}
     assert set(load_classes) == set(axes_module.LOADS)
     assert classes == set(load_classes.values())
@@ -112,3 +114,17 @@ def test_the_quoted_time_is_the_measured_one():
     total = sum(SECONDS.values())
     print(f"{len(SECONDS)} configurations in {total:.1f} s (README: about {quoted:.0f} s)")
     assert quoted / 3 <= total <= 3 * quoted
+
+
+def test_the_divergence_judge_tells_a_blow_up_from_a_settling_run():
+    """The printed Eq. (38) is judged by its divergence: a slow exponential growth, plain or
+    alternating in sign, counts; a run settling to its state (monotone or oscillating) does
+    not."""
+    from types import SimpleNamespace
+    from hydrolab.verify.pairs.checks import divergence_error
+    states = lambda peaks: [(0.0, SimpleNamespace(c=np.array([p]))) for p in peaks]
+    k = np.arange(40)
+    assert divergence_error(states(1.0165 ** k)) == 0.0                      # 1.7 % a step
+    assert divergence_error(states(1.05 ** k * (1 + 0.5 * (-1) ** k))) == 0.0  # alternating
+    assert divergence_error(states(1 - np.exp(-k / 5))) == np.inf             # settling
+    assert divergence_error(states(1 + 0.9 ** k * (-1) ** k)) == np.inf      # damped swing

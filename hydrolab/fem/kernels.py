@@ -21,6 +21,13 @@ def mass(geo: Geometry) -> np.ndarray:
     return np.einsum("eq,qa,qb->eab", geo.wdet, geo.N, geo.N)
 
 
+def facet_mass(shape: np.ndarray, weights: np.ndarray) -> np.ndarray:
+    """∫_Γ N Nᵀ dS on each facet, (n_f, nfn, nfn) in m^(dim−1): ``shape`` (nq, nfn) at the
+    facet's points, ``weights`` (n_f, nq) the rule's weights times the facet measure (see
+    :func:`hydrolab.fem.geometry.facet_geometry`); a membrane's form h ∫ N Nᵀ."""
+    return np.einsum("fq,qa,qb->fab", weights, shape, shape)
+
+
 def strain_matrix(geo: Geometry) -> np.ndarray:
     """B_u, (n_el, nq, n_voigt, dim·nen) in 1/m: Voigt strains of interleaved displacements
     (the hoop row N_a / r of an axisymmetric geometry last; r > 0 at Gauss points)."""

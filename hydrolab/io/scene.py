@@ -25,7 +25,7 @@ from ..solve.stepping import DEFAULT_SCHEME
 from ..solve.integrate import JUMPS, check_scheme_for_model
 from . import memory, workload
 from .outputs import check_name
-from .scene_conditions import conditions, plates, pressures
+from .scene_conditions import conditions, membranes, plates, pressures
 from .tables import NUM, check_keys, choice, fail, integer, number
 from ..errors import InputError
 
@@ -45,7 +45,7 @@ class Scene:
 
     TOP = ({"name", "geometry", "material", "time"},
            {"description", "dirichlet", "traction", "flux", "initial", "probe", "output", "paper",
-            "model", "plate", "pressure"})
+            "model", "plate", "pressure", "membrane"})
 
     def __post_init__(self):
         check_keys(self.data, self.source, *self.TOP)
@@ -277,6 +277,7 @@ def _build_problem(data, where):
     try:
         return Problem(mesh, el, mat, dirichlet, tractions, fluxes, initial, plane, model=model,
                        plates=plates(data, where, mesh.dim),
-                       pressures=pressures(data, where, mesh.dim))
+                       pressures=pressures(data, where, mesh.dim),
+                       membranes=membranes(data, where))
     except InputError as err:
         fail(where, str(err))

@@ -2,7 +2,7 @@
 plates, read from its tables and validated (nothing in a scene is evaluated as code)."""
 from __future__ import annotations
 
-from ..problem import Dirichlet, Flux, Pressure, Traction, plate, traction
+from ..problem import Dirichlet, Flux, Membrane, Pressure, Traction, plate, traction
 from ..problem import timefunctions as tf
 from .tables import NUM, check_keys, choice, fail, integer, number
 
@@ -90,4 +90,17 @@ def pressures(data, where, dim) -> tuple:
             fail(w, "a normal pressure is out of range on a 1D mesh: allowed a [[traction]]")
         check_keys(d, w, {"boundary", "value"}, set())
         out.append(Pressure(str(d["boundary"]), time_function(d["value"], f"{w}.value")))
+    return tuple(out)
+
+
+def membranes(data, where) -> tuple:
+    """The ``[[membrane]]`` tables: ``boundary``, ``h`` (the skin's permeance, m/s, > 0) and
+    ``c_bath`` (the bath's concentration increment, mol/m³, a number or a time function
+    table; default 0): an outward flux h (c − c_bath) there."""
+    out = []
+    for k, d in enumerate(data.get("membrane", [])):
+        w = f"{where}: membrane[{k}]"
+        check_keys(d, w, {"boundary", "h"}, {"c_bath"})
+        h = number(d, "h", w, 0, strict_low=True)
+        out.append(Membrane(str(d["boundary"]), h, time_function(d.get("c_bath", 0.0), f"{w}.c_bath")))
     return tuple(out)

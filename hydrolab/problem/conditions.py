@@ -1,5 +1,5 @@
 """Boundary conditions on named boundaries: prescribed values (Dirichlet), tractions on the
-total stress and ion fluxes.
+total stress, ion fluxes and semi-permeable membranes (a flux h (c − c_bath)).
 
 Values are SI: displacement (m), concentration increment (mol/m³), traction σ·n (Pa),
 outward ion flux q̄ = J·n (mol/(m² s)); each a number, a time function or a :class:`Field`.
@@ -68,6 +68,30 @@ class Flux:
 
     def __post_init__(self):
         object.__setattr__(self, "value", as_time_function(self.value))
+
+
+@dataclass(frozen=True)
+class Membrane:
+    """A semi-permeable skin between the facets of ``boundary`` and a bath: the outward ion
+    flux J·n = h (c − c_bath), h the skin's permeance (m/s, finite, > 0) and ``c_bath`` the
+    bath's concentration increment (mol/m³: a number, a time function, a function of t or a
+    :class:`Field`).  In the weak form (20) it is one facet form, −∫ N J·n = −∫ h N Nᵀ c +
+    ∫ h N c_bath: the first joins K_c (``hydrolab.problem.system.membrane_matrix``), the
+    second F_c.  The Biot number h L / D compares the skin with the body: h → ∞ is a
+    prescribed c = c_bath, h → 0 an impermeable face."""
+
+    boundary: str
+    h: float
+    c_bath: object = 0.0
+
+    def __post_init__(self):
+        h = self.h
+        if not (isinstance(h, (int, float, np.floating)) and not isinstance(h, bool)
+                and np.isfinite(h) and h > 0):
+            raise InputError(f"membrane h = {h!r} is out of range: allowed a finite number > 0 "
+                             "(m/s; the Biot number h L / D sets how open the skin is)")
+        object.__setattr__(self, "h", float(h))
+        object.__setattr__(self, "c_bath", as_time_function(self.c_bath))
 
 
 @dataclass(frozen=True)

@@ -65,6 +65,8 @@ class Problem:
         displacement is one unknown carrying a given resultant force (Mandel's problem).
     pressures : tuple of :class:`~hydrolab.problem.conditions.Pressure`: normal pressures on
         named facet sets of a 2D mesh, along each facet's outward normal (Cryer's sphere).
+    membranes : tuple of :class:`~hydrolab.problem.conditions.Membrane`: semi-permeable skins
+        on named facet sets, an outward flux h (c − c_bath) (a gel behind a skin).
     model : "linear" (the paper's, default), "log-small-strain" (the logarithmic chemical
         potential kept, rung 1 of the model ladder) or, in 1D, "finite-strain" (rung 2); the
         nonlinear rungs are solved by Newton's method: see :mod:`hydrolab.problem.ladder`.
@@ -88,6 +90,7 @@ class Problem:
     model: str = "linear"
     plates: tuple = ()
     pressures: tuple = ()
+    membranes: tuple = ()
 
     def __post_init__(self):
         check_model(self.model, self.mesh.dim)
@@ -148,7 +151,8 @@ class Problem:
             if d.field not in fields:
                 raise InputError(f"field = {d.field!r} is out of range: allowed one of {fields}")
         checks = [(d, mesh.boundaries) for d in self.dirichlet]
-        checks += [(q, mesh.facets) for q in (*self.tractions, *self.fluxes, *self.pressures)]
+        checks += [(q, mesh.facets) for q in (*self.tractions, *self.fluxes, *self.pressures,
+                                              *self.membranes)]
         if self.pressures and dim != 2:
             raise InputError(f"pressures: given on a {dim}D mesh; allowed on 2D meshes (in 1D "
                              "a traction is the normal stress)")

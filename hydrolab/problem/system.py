@@ -81,7 +81,23 @@ def assemble_system(problem, capacity: str = "consistent") -> "System":
         raise InputError(f"capacity = 'lumped' is out of range for element {problem.element.name} "
                          "(its row sums vanish at the corners); allowed 'consistent'")
     b = problem.blocks
-    return System(problem, b.K_s, b.K_c, b.M, lump(b.X) if capacity == "lumped" else b.X, b.beta)
+    k_c = b.K_c + membrane_matrix(problem) if problem.membranes else b.K_c
+    return System(problem, b.K_s, k_c, b.M, lump(b.X) if capacity == "lumped" else b.X, b.beta)
+
+
+def membrane_matrix(problem) -> sp.csr_matrix:
+    """Σ over the problem's membranes of ∫_Γ h N Nᵀ dS (n × n): the facet form of the skin's
+    flux h c, added to the diffusion block K_c (its bath's part, ∫ h N c_bath, is a load).
+    The facet rule is exact to degree 2·order + 1: the facet mass on straight facets, with
+    the ring's 2πr on a body of revolution."""
+    mesh, n = problem.mesh, problem.mesh.n_nodes
+    out = sp.csr_matrix((n, n))
+    for m in problem.membranes:
+        facets = mesh.facets[m.boundary]
+        shape, w, _ = facet_geometry(problem.element.facet, mesh.nodes[facets],
+                                     axisymmetric=problem.case.axisymmetric)
+        out = out + assemble(facets, m.h * kernels.facet_mass(shape, w), n)
+    return out.tocsr()
 
 
 @dataclass(frozen=True)
@@ -141,7 +157,8 @@ class System:
 
     def _facet_terms(self):
         """(value, target "s" | "c", sign, boundary, component | "normal" | None) of each
-        facet load: traction components, fluxes (outward, so −), pressures (along −n)."""
+        facet load: traction components, fluxes (outward, so −), pressures (along −n), the
+        bath of each membrane (weighted by its h)."""
         for load in self.problem.tractions:
             for comp, value in enumerate(load.components()):
                 yield value, "s", 1.0, load.boundary, comp
@@ -149,6 +166,8 @@ class System:
             yield load.value, "c", -1.0, load.boundary, None
         for load in self.problem.pressures:
             yield load.value, "s", -1.0, load.boundary, "normal"
+        for load in self.problem.membranes:                 # the bath's part: +∫ h N c_bath
+            yield load.c_bath, "c", load.h, load.boundary, None
 
     def _add_facet_term(self, f_s, f_c, t, value, target, sign, boundary, comp) -> None:
         """Add sign·∫ N v dS of one facet term (v = ``value`` at t) into F_s or F_c."""

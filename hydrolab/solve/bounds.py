@@ -83,7 +83,8 @@ def jumps(value, initial: np.ndarray | None = None, points: np.ndarray | None = 
 def sudden_loads(problem) -> list[tuple[float, str, bool]]:
     """(time, which load, whether it is mechanical) of every sudden change of a load, of
     every kind: a prescribed concentration (also against the initial state at t = 0), a
-    traction, a pressure, a plate's force, a prescribed displacement, a flux.  A mechanical
+    traction, a pressure, a plate's force, a prescribed displacement, a flux, a membrane's
+    bath (its steps; at t = 0 the skin's flux is finite, no jump of c).  A mechanical
     jump changes c at once through the coupling (the undrained response), and a boundary
     held at its concentration then meets it in a thin layer; the adaptive stepper restarts
     at each (its error estimate cannot bridge one)."""
@@ -99,9 +100,10 @@ def sudden_loads(problem) -> list[tuple[float, str, bool]]:
             out += [(t, f"traction[{k}] (on {load.boundary!r})", True) for t in jumps(part)]
     for kind, loads, value in (("pressure", problem.pressures, lambda p: p.value),
                                ("plate", problem.plates, lambda p: as_time_function(p.force)),
-                               ("flux", problem.fluxes, lambda p: as_time_function(p.value))):
+                               ("flux", problem.fluxes, lambda p: as_time_function(p.value)),
+                               ("membrane", problem.membranes, lambda p: p.c_bath)):
         for k, load in enumerate(loads):
-            out += [(t, f"{kind}[{k}] (on {load.boundary!r})", kind != "flux")
+            out += [(t, f"{kind}[{k}] (on {load.boundary!r})", kind not in ("flux", "membrane"))
                     for t in jumps(value(load))]
     return sorted(out)
 
@@ -190,7 +192,7 @@ def warn_if_not_monotone(system, times, theta: float, capacity: str) -> None:
     if not np.isfinite(bound) or bound == 0:
         return
     times = np.asarray(times, dtype=float)
-    drained = any(d.field == "c" for d in problem.dirichlet)
+    drained = any(d.field == "c" for d in problem.dirichlet) or bool(problem.membranes)
     for when, load, mechanical in sudden_loads(problem):
         if mechanical and not drained:     # a closed body's undrained response is uniform:
             continue                       # no boundary held at c, no layer

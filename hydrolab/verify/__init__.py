@@ -4,9 +4,9 @@ from . import analytic
 from .cases import Case
 from .manufactured import line_case, nodal_errors, plane_case
 from .studies import (THEORY_TIME, errors, layer_spatial_study, layer_time_study,
-                      plane_spatial_study, plane_time_study, series_case, spatial_study,
+                      membrane_case, plane_spatial_study, plane_time_study, series_case, spatial_study,
                       theory_space, time_study)
 
 __all__ = ["Case", "THEORY_TIME", "analytic", "errors", "layer_spatial_study",
-           "layer_time_study", "line_case", "nodal_errors", "plane_case", "plane_spatial_study",
+           "layer_time_study", "line_case", "membrane_case", "nodal_errors", "plane_case", "plane_spatial_study",
            "plane_time_study", "series_case", "spatial_study", "theory_space", "time_study"]

@@ -116,3 +116,40 @@ def undrained_concentration(material: Material, traction: float) -> float:
     modulus = material.oedometric
     material.check_well_posed(modulus)
     return -material.c0 * traction / (modulus * material.storage(modulus))
+
+
+def robin_roots(biot: float, terms: int) -> np.ndarray:
+    """The first ``terms`` positive roots β_n of β tan β = Bi, β_n in (nπ, nπ + π/2)
+    (Carslaw & Jaeger, *Conduction of Heat in Solids*, §3.11; Crank, *The Mathematics of
+    Diffusion*, §4.3.4), found as the roots of β sin β − Bi cos β, which changes sign there."""
+    from scipy.optimize import brentq
+    g = lambda b: b * np.sin(b) - biot * np.cos(b)
+    return np.array([brentq(g, n * np.pi + 1e-300 * (n == 0), n * np.pi + np.pi / 2)
+                     for n in range(terms)])
+
+
+def membrane_load(x, t, material: Material, length: float, c_b: float, h: float,
+                  terms: int = 200):
+    """Layer at c = 0, σ = 0, behind a skin of permeance ``h`` (m/s) at x = L: the outward
+    flux −D ∂c/∂x = h (c − c_b) there from t = 0 on, the bath at c_b; traction-free at x = L.
+
+    With Bi = h L / D: c/c_b = 1 − Σ A_n cos(β_n x/L) exp(−β_n² D_eff t/L²), β_n tan β_n = Bi,
+    A_n = 2 sin β_n / (β_n + sin β_n cos β_n) (same references as :func:`robin_roots`), and
+    u = −χRT ∫0^x c /(λ+2μ) as for :func:`concentration_load`.  Bi → ∞ gives that function's
+    series (β_n → (n + ½)π).  ``terms`` = 200 is ample for τ = D_eff t/L² ≥ 0.01 (the first
+    omitted term is below exp(−200²π²·0.01) ≈ 1e-1700).
+
+    >>> m = Material()
+    >>> c, _ = membrane_load([0.0, 1e-3], [1e9], m, 1e-3, 10.0, h=1e-9)   # steady state
+    >>> [round(float(v), 9) for v in c[:, 0]]
+    [10.0, 10.0]
+    """
+    x = np.atleast_1d(np.asarray(x, dtype=float))
+    t = np.atleast_1d(np.asarray(t, dtype=float))
+    beta = robin_roots(h * length / material.D, terms)
+    a = 2 * np.sin(beta) / (beta + np.sin(beta) * np.cos(beta))
+    decay = a[:, None] * np.exp(-np.outer(beta**2, material.effective_diffusivity() * t) / length**2)
+    c = c_b * (1.0 - np.cos(np.outer(x, beta) / length) @ decay)
+    integral_c = c_b * (x[:, None] - (np.sin(np.outer(x, beta) / length) * length / beta) @ decay)
+    u = -material.chi * material.RT * integral_c / material.oedometric
+    return c, u

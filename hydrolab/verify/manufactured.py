@@ -12,7 +12,7 @@ from . import generated_mms_line as mms1
 from ..fem.elements import get
 from ..mesh import line, rectangle
 from ..model import Material
-from ..problem import Dirichlet, Field, Flux, Problem, Traction, traction
+from ..problem import Dirichlet, Field, Flux, Membrane, Problem, Traction, traction
 from ..solve import MonotonicityWarning, integrate
 from .cases import Case
 from ..errors import InputError
@@ -64,10 +64,12 @@ def line_case(element: str = "line3", n_el: int = 4, convention: str = "swelling
 
 
 def plane_case(element: str = "q4", n: int = 8, convention: str = "swelling",
-               plane: str = "strain", model: str = "linear") -> Case:
+               plane: str = "strain", model: str = "linear", biot: float | None = None) -> Case:
     """The 2D manufactured problem on an n × n mesh of ``element`` (square of side L), from
     its exact state at t = 0 to T = 0.05 L²/D; ``model`` is the problem's (its source
-    follows)."""
+    follows).  ``biot``: the right side's flux is a membrane instead, of permeance
+    h = Bi·D/L, its bath c_bath = c − J·n/h from the exact c and flux (so that
+    h (c − c_bath) is the exact J·n)."""
     if plane not in ("strain", "stress"):
         raise InputError(f"plane = {plane!r} is out of range: allowed 'strain' or 'stress'")
     m = Material(convention=convention)
@@ -77,9 +79,14 @@ def plane_case(element: str = "q4", n: int = 8, convention: str = "swelling",
     at = lambda name: (lambda p, t: fn(name)(p[:, 0], p[:, 1], t, **prm))
     dirichlet = tuple(Dirichlet(f, side, Field(at(f))) for side in ("left", "bottom")
                       for f in ("ux", "uy", "c"))
+    conditions = square_conditions(at, dirichlet, mms2.c, prm)
+    if biot is not None:
+        h = biot * m.D / L
+        bath = lambda q, t: at("c")(q, t) - at("right_flux")(q, t) / h
+        conditions.update(fluxes=(), membranes=(Membrane("right", h, Field(bath)),))
     p = Problem(rectangle(L, L, n, n, element), get(element, dim=2), m, plane=plane, model=model,
                 source=Field(lambda p, t: _source(mms2, f"source_{plane}", model, prm)((p[:, 0], p[:, 1]), t)),
-                **square_conditions(at, dirichlet, mms2.c, prm))
+                **conditions)
     return Case(p, 0.0, prm["T"], exact_fields(at), prm)
 
 

@@ -10,6 +10,7 @@ behind its initial layer (see ``04_fe_1d``).  The manufactured cases are in
 from __future__ import annotations
 
 import warnings
+from dataclasses import replace
 from typing import Callable
 
 import numpy as np
@@ -17,7 +18,7 @@ import numpy as np
 from ..fem.elements import ELEMENTS
 from ..model import Material
 from ..post import fit_rate, l2_error, l2_norm
-from ..problem import constant, layer
+from ..problem import Membrane, constant, layer
 from ..solve import MonotonicityWarning, integrate, make_scheme
 from . import analytic
 from .cases import Case
@@ -65,6 +66,26 @@ def series_case(name: str = "concentration", convention: str = "swelling", n_el:
             return (c if field == "c" else u).reshape(np.shape(x))
         return f
     return Case(p, t1, t2, exact, {"name": name})
+
+
+def membrane_case(biot: float = 1.0, n_el: int = 16, element: str = "line2") -> Case:
+    """The layer behind a skin of Biot number ``biot`` = h L / D at x = L (its bath at C_LOAD,
+    the body otherwise closed: ``analytic.membrane_load``), from its exact state at τ1 to τ2."""
+    m = Material()
+    h = biot * m.D / LENGTH
+    scale = LENGTH**2 / m.effective_diffusivity()
+    t1, t2 = TAU1 * scale, TAU2 * scale
+    start = lambda x: analytic.membrane_load(x, [t1], m, LENGTH, C_LOAD, h)[0][:, 0]
+    base = layer(m, LENGTH, n_el, element, c_b=0.0, initial_c=start)
+    p = replace(base, dirichlet=tuple(d for d in base.dirichlet if d.field != "c"),
+                membranes=(Membrane("right", h, C_LOAD),))
+
+    def exact(field, t):
+        def f(x):
+            c, u = analytic.membrane_load(np.ravel(x), [t], m, LENGTH, C_LOAD, h)
+            return (c if field == "c" else u).reshape(np.shape(x))
+        return f
+    return Case(p, t1, t2, exact, {"biot": biot})
 
 
 def errors(case: Case, n_steps: int, scheme: str = "bdf2", capacity: str = "consistent",
@@ -136,7 +157,7 @@ def format_table(rows) -> str:
 
 
 def plane_spatial_study(element: str, convention: str = "swelling", plane: str = "strain",
-                        sizes=None, n_steps: int | None = None) -> dict:
+                        sizes=None, n_steps: int | None = None, biot: float | None = None) -> dict:
     """The 2D manufactured solution over mesh refinement.  BDF2 with 200 steps (linear
     elements) or 800 (quadratic: their finest error, ~1.5e-5, would otherwise meet the time
     error, ~5e-6 at 200 steps) keeps the time error below a tenth of the spatial one."""
@@ -144,7 +165,8 @@ def plane_spatial_study(element: str, convention: str = "swelling", plane: str =
     quadratic = ELEMENTS[element].order == 2
     sizes = sizes or ((4, 8, 16) if quadratic else (8, 16, 32))
     n_steps = n_steps or (800 if quadratic else 200)
-    return spatial_study(lambda n: plane_case(element, n, convention, plane), sizes, SIDE, n_steps)
+    return spatial_study(lambda n: plane_case(element, n, convention, plane, biot=biot), sizes,
+                         SIDE, n_steps)
 
 
 def plane_time_study(scheme: str, convention: str = "swelling", plane: str = "strain",

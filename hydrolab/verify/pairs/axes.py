@@ -24,7 +24,7 @@ from ...solve.stepping import SCHEMES
 
 #: the start-up (two backward-Euler steps before Crank-Nicolson) and adaptive BDF2
 EXTRA_SCHEMES = ("startup", "adaptive")
-LOADS = ("c", "u", "traction", "pressure", "plate", "flux")
+LOADS = ("c", "u", "traction", "pressure", "plate", "flux", "membrane")
 #: each output and the public function that gives it
 OUTPUT_FUNCTIONS = {"probes": "post.interpolate", "strain": "post.strain", "stress": "post.stress",
                     "flux": "post.ion_flux", "content": "post.ion_content", "energy": "post.energy",

@@ -51,7 +51,7 @@ def printed_error(config, problem, states) -> float:
     the start leaves the body at its stationary state, where it may stay (nothing to amplify
     but round-off): either is what the printed signs give."""
     diverged = divergence_error(states)
-    if config["time"] == "constant" and config["load"] not in ("c", "flux"):
+    if config["time"] == "constant" and config["load"] not in ("c", "flux", "membrane"):
         return min(diverged, state_error(config, problem, *states[-1]))
     return diverged
 
@@ -61,13 +61,18 @@ def divergence_error(states) -> float:
     run backwards): |c| grows at each of the last ten steps, and either ends past 100 × its
     largest value in the first ten (round-off, if that is all there is) or grows faster at
     each step than at the one before (exponential growth, however slow: a run settling to a
-    stationary state grows more slowly at each step), else inf."""
+    stationary state grows more slowly at each step); or, growing in alternation, each of
+    its even and odd steps' sequences grows so; else inf."""
     peaks = np.array([np.abs(s.c).max() for _, s in states])
     start = max(peaks[:10].max(), 1e-300)
     rises = np.diff(peaks[-12:])
     growing = np.all(rises[1:] > 0)
-    accelerating = np.all(np.diff(rises) > 0)
-    return 0.0 if growing and (peaks[-1] > 1e2 * start or accelerating) else np.inf
+    if growing and (peaks[-1] > 1e2 * start or np.all(np.diff(rises) > 0)):
+        return 0.0
+    # a growth that alternates (the most unstable mode's factor negative): each of the two
+    # interleaved sequences grows faster at each step than at the one before
+    halves = (np.diff(peaks[-13::2]), np.diff(peaks[-12::2]))
+    return 0.0 if all(np.all(r > 0) and np.all(np.diff(r) > 0) for r in halves) else np.inf
 
 
 def flux_balance_error(problem, states) -> float:
@@ -135,6 +140,10 @@ def _plate(config, problem, t, st) -> float:
         return 0.0 if disp.size == force.size == 0 else np.inf
     ex, k = exact.stationary(config), 0 if problem.mesh.dim == 1 else 1
     side = area(_geometry(problem))
+    if config["scheme"] == "paper-printed":       # it diverges, no stationary end: the plate's
+        top = problem.mesh.boundaries[problem.plates[0].boundary]   # displacement is that of
+        nodal = _nodal_u(problem, st).reshape(problem.mesh.n_nodes, -1)[top, k]   # its nodes
+        return _rel(disp, nodal, max(np.abs(nodal).max(), 1e-30))
     return max(_rel(disp, ex.strain[k] * A, abs(ex.strain[k] * A)),
                _rel(force, FINAL["plate"] * side, FINAL["plate"] * side))
 

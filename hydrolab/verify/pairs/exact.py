@@ -1,8 +1,8 @@
 """The exact stationary state of :mod:`hydrolab.verify.pairs.scenario`, derived here from the
 3D law σ = λ tr(ε) I + 2μ ε + χ RT c I (Eqs. (14)-(15)) alone, not from the code's cases.
 
-With the loads constant and the body drained, c is uniform (c_b for the concentration load,
-0 otherwise) and so are the strains (principal: 1 along x or r, 2 along y or z, 3 out of the
+With the loads constant and the body drained, c is uniform (c_b for the concentration load
+and behind the membrane, 0 otherwise) and so are the strains (principal: 1 along x or r, 2 along y or z, 3 out of the
 plane or the hoop), found from three conditions:
 
 * the loaded direction (1 in 1D, 2 in 2D): σ = S (traction, plate), σ = −p (pressure),
@@ -54,9 +54,9 @@ def stationary(config: dict) -> Stationary:
     """The exact state at the end of the configuration's run (not for a flux load)."""
     g, load = config["geometry"], config["load"]
     one = g == "1d"
-    c = FINAL["c"] if load == "c" else 0.0
+    c = FINAL["c"] if load in ("c", "membrane") else 0.0
     s = {"traction": FINAL["traction"], "plate": FINAL["plate"],
-         "pressure": -FINAL["pressure"], "c": 0.0}.get(load)
+         "pressure": -FINAL["pressure"], "c": 0.0, "membrane": 0.0}.get(load)
     m, rows, rhs = MATERIAL, [], []
     stress_row = lambda i: np.array([m.lam + 2 * m.mu * (j == i) for j in range(3)])
     strain_row = lambda i: np.eye(3)[i]

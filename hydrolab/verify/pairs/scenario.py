@@ -7,7 +7,9 @@ history is of the ``time`` axis and which is constant from :data:`T_LOAD` on.
 * ``c``: the concentration c_b there, nothing mechanical; ``u``: a displacement δ of that
   side, drained there (c = 0); ``traction``, ``pressure``, ``plate`` (a rigid plate carrying
   a force): a total stress S on it, drained; ``flux``: an outward ion flux q there, the body
-  otherwise closed (no stationary state: its content falls at the rate q × area).
+  otherwise closed (no stationary state: its content falls at the rate q × area);
+  ``membrane``: a skin of Biot number 10 to a bath at c_b, the body otherwise closed (its
+  stationary state is the concentration load's: c = c_b everywhere).
 
 At :data:`T_END`, thirty diffusion times, every other load has reached a stationary state
 that is uniform (exact for every element): see :mod:`hydrolab.verify.pairs.exact`.
@@ -19,7 +21,8 @@ import numpy as np
 from ...fem.elements import get
 from ...mesh import line, rectangle
 from ...model import Material
-from ...problem import Dirichlet, Field, Flux, Pressure, Problem, RigidPlate, Traction
+from ...problem import (Dirichlet, Field, Flux, Membrane, Pressure, Problem, RigidPlate,
+                        Traction)
 from ...problem import timefunctions as tf
 
 MATERIAL = Material()                    # Table 1, the swelling convention
@@ -28,7 +31,11 @@ TAU = A**2 / MATERIAL.D                  # s: a diffusion time
 T_LOAD, T_END, N_STEPS = 2 * TAU, 30 * TAU, 300
 #: the loads' final values (SI): c_b (mol/m³), δ (m), S (Pa, tension > 0), q (mol/(m² s))
 #: (the flux takes 0.2 mol/m³ out of the bar by T_END, far from c0 + c < 0)
-FINAL = {"c": 10.0, "u": 1e-6, "traction": 1e4, "pressure": 1e4, "plate": 1e4, "flux": 1e-9}
+FINAL = {"c": 10.0, "u": 1e-6, "traction": 1e4, "pressure": 1e4, "plate": 1e4, "flux": 1e-9,
+         "membrane": 10.0}
+#: the membrane's permeance (m/s): Biot number h A / D = 10 (its slowest mode, β₁ = 1.43,
+#: decays like e^(−0.62 t/τ): below 1e-7 of the load by T_END)
+H_MEMBRANE = 10.0 * MATERIAL.D / A
 #: steps of the printed Eq. (38), which blows up: enough to see it, before it overflows
 PRINTED_STEPS = 40
 
@@ -71,13 +78,14 @@ def problem_of(config: dict) -> Problem:
     value = history(config["time"], FINAL[load] * scale)
     rollers = (Dirichlet("u", "left", 0.0),) if one else (
         Dirichlet("ux", "left", 0.0), Dirichlet("uy", "bottom", 0.0))
-    drained = () if load in ("c", "flux") else (Dirichlet("c", far, 0.0),)
+    drained = () if load in ("c", "flux", "membrane") else (Dirichlet("c", far, 0.0),)
     extra = {"c": lambda: {"dirichlet": (Dirichlet("c", far, value),)},
              "u": lambda: {"dirichlet": (Dirichlet(normal, far, value),)},
              "traction": lambda: {"tractions": (Traction(far, value if one else (0.0, value)),)},
              "pressure": lambda: {"pressures": (Pressure(far, value),)},
              "plate": lambda: {"plates": (RigidPlate(far, normal, value),)},
-             "flux": lambda: {"fluxes": (Flux(far, value),)}}[load]()
+             "flux": lambda: {"fluxes": (Flux(far, value),)},
+             "membrane": lambda: {"membranes": (Membrane(far, H_MEMBRANE, value),)}}[load]()
     dirichlet = rollers + drained + extra.pop("dirichlet", ())
     return Problem(mesh_of(config), get(config["element"]), MATERIAL, dirichlet=dirichlet,
                    plane=None if one else config["geometry"], model=config["model"], **extra)

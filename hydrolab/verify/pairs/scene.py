@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .scenario import A, FINAL, T_LOAD, area, steps, t_end
+from .scenario import A, FINAL, H_MEMBRANE, T_LOAD, area, steps, t_end
 
 SOURCE = "sweep.toml"
 
@@ -40,7 +40,7 @@ def scene_of(config: dict) -> dict:
             "material": {} if one else {"plane": config["geometry"]}, "model": config["model"]}
     rollers = [{"field": "u", "boundary": "left", "value": 0.0}] if one else \
         [{"field": "ux", "boundary": "left", "value": 0.0}, {"field": "uy", "boundary": "bottom", "value": 0.0}]
-    drained = [] if load in ("c", "flux") else [{"field": "c", "boundary": far, "value": 0.0}]
+    drained = [] if load in ("c", "flux", "membrane") else [{"field": "c", "boundary": far, "value": 0.0}]
     data["dirichlet"] = rollers + drained + (
         [{"field": "c" if load == "c" else normal, "boundary": far, "value": value}] if load in ("c", "u") else [])
     if load == "traction":
@@ -49,6 +49,8 @@ def scene_of(config: dict) -> dict:
         data[load] = [{"boundary": far, "value": value}]
     elif load == "plate":
         data["plate"] = [{"boundary": far, "field": normal, "force": value}]
+    elif load == "membrane":
+        data["membrane"] = [{"boundary": far, "h": H_MEMBRANE, "c_bath": value}]
     time = {"t_end": t_end(config["scheme"]), "n_steps": steps(config["scheme"]), "scheme": config["scheme"],
             "capacity": config["capacity"], "jump": config["start"]}
     if config["scheme"] == "theta":
