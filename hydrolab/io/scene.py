@@ -20,7 +20,7 @@ from ..model import Material
 from ..post.probes import locate
 from ..problem import CAPACITIES, Boxes, Problem, Projected
 from ..problem.ladder import MODELS
-from ..solve import SCHEMES, make_scheme
+from ..solve import SCHEMES, geometric_times, make_scheme
 from ..solve.stepping import DEFAULT_SCHEME
 from ..solve.integrate import JUMPS, check_scheme_for_model
 from . import memory, workload
@@ -108,9 +108,7 @@ class Scene:
         if hold >= n or hold * first >= t_end:
             fail(f"{where}.hold_steps", f"{hold} is out of range: allowed hold_steps < n_steps "
                   "and hold_steps * first_step < t_end")
-        head = first * np.arange(hold + 1)
-        tail = np.geomspace(max(hold, 1) * first, t_end, n - hold + (hold > 0))[(hold > 0):]
-        return np.concatenate([head, tail]) if hold else np.concatenate([[0.0], tail])
+        return geometric_times(t_end, n, first, hold)
 
     def integrator_options(self) -> dict:
         t = self.data["time"]

@@ -2,7 +2,7 @@
 system and its well-posedness."""
 from .builders import layer
 from .conditions import (Dirichlet, DirichletDofs, Flux, Membrane, Pressure, RigidPlate,
-                         Traction, flux, plate, rollers, traction)
+                         Traction, drained, flux, plate, rollers, traction)
 from .initial import Boxes, Projected, project
 from .problem import Problem
 from .system import CAPACITIES, System, assemble_system
@@ -11,5 +11,5 @@ from .timefunctions import (Field, Piecewise, TimeFunction, constant, ramp, stai
 
 __all__ = ["Boxes", "CAPACITIES", "Dirichlet", "DirichletDofs", "Field", "Flux", "Membrane", "Piecewise",
            "Pressure", "Problem", "Projected", "RigidPlate", "System", "TimeFunction", "Traction", "assemble_system",
-           "constant", "flux", "layer", "plate", "project", "ramp", "rollers", "staircase", "step",
+           "constant", "drained", "flux", "layer", "plate", "project", "ramp", "rollers", "staircase", "step",
            "table", "traction"]

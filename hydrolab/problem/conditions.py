@@ -158,6 +158,12 @@ def rollers(*boundaries: str) -> tuple:
     return tuple(Dirichlet(normal[b], b, 0.0) for b in boundaries)
 
 
+def drained(*boundaries: str, value=0.0) -> tuple:
+    """Drained faces: the concentration increment held at ``value`` (mol/m³, default 0: the
+    bath at the reference concentration) on each named boundary."""
+    return tuple(Dirichlet("c", b, value) for b in boundaries)
+
+
 def dof_map(dim: int, n_nodes: int):
     """``dof(field, nodes)`` -> indices into y = [u (dim·n_nodes, interleaved), c (n_nodes)]."""
     def dof(field: str, nodes: np.ndarray) -> np.ndarray:

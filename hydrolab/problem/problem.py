@@ -9,6 +9,7 @@ from typing import Callable, Union
 import numpy as np
 
 from ..fem.elements import Element
+from ..fem.elements import get as get_element
 from ..fem.geometry import geometry
 from ..mesh import Mesh
 from ..mesh.checks import check_cells
@@ -42,8 +43,10 @@ class Problem:
 
     Attributes
     ----------
-    mesh, element : the mesh and the :class:`~hydrolab.fem.elements.Element` of its cells.
-    material : the :class:`~hydrolab.model.Material` (its convention sets the coupling sign).
+    mesh, element : the mesh and the :class:`~hydrolab.fem.elements.Element` of its cells
+        (default: the one the mesh names).
+    material : the :class:`~hydrolab.model.Material` (its convention sets the coupling sign;
+        default ``Material()``, Table 1).
     dirichlet : tuple of :class:`Dirichlet` ("u" in 1D; "ux", "uy" in 2D; "c").
     tractions, fluxes : tuples of :class:`Traction` and :class:`Flux` on named facet sets.
     initial_c : mol/m³: a number; a callable of node coordinates (x (n,) in 1D, (n, 2) in
@@ -77,8 +80,8 @@ class Problem:
     """
 
     mesh: Mesh
-    element: Element
-    material: Material
+    element: Element | None = None
+    material: Material | None = None
     dirichlet: tuple = ()
     tractions: tuple = ()
     fluxes: tuple = ()
@@ -93,6 +96,10 @@ class Problem:
     membranes: tuple = ()
 
     def __post_init__(self):
+        if self.element is None:                      # the mesh names its cells' element
+            object.__setattr__(self, "element", get_element(self.mesh.element, self.mesh.dim))
+        if self.material is None:
+            object.__setattr__(self, "material", Material())
         check_model(self.model, self.mesh.dim)
         if self.mesh.dim == 1 and self.plane is not None:
             raise InputError(f"plane = {self.plane!r} is out of range for a 1D mesh (a line "

@@ -19,7 +19,7 @@ import numpy as np
 from ..problem.system import assemble_system
 from .bounds import sudden_loads
 from .integrate import (JUMPS, State, check_finite, initial_state, mechanical_jump,
-                        operators_for, undrained_jump)
+                        operators_for, state_of, undrained_jump)
 from .newton import NonlinearOperators, as_newton, equilibrate
 from .stepping import BACKWARD_EULER, BDF2
 from ..errors import InputError
@@ -90,8 +90,8 @@ def integrate_adaptive(problem, t_end: float, tol: float = 1e-4, dt0: float | No
         ops.step_index = 0
         y = undrained_jump(ops, state.y, 0.0)
         check_finite(y, n_u, 0, 0.0)
-        state = State(y[:n_u].reshape(system.u_shape).copy(), y[n_u:].copy())
-    yield 0.0, state
+        state = state_of(system, y)
+    yield 0.0, state_of(system, state.y)
     hist = [(0.0, state.y)]
     floor_u, floor_c = floors(problem)
     scale = [max(np.abs(state.u).max(), floor_u), max(np.abs(state.c).max(), floor_c)]
@@ -126,10 +126,10 @@ def integrate_adaptive(problem, t_end: float, tol: float = 1e-4, dt0: float | No
         hist = (hist + [(t, y_new)])[-3:]
         if t in restarts:                # a load jumps just after t: start again from t,
             hist, dt = [(t, y_new)], dt0  # backward Euler twice, then BDF2 (as at t = 0)
-        u, c = y_new[:n_u].reshape(system.u_shape), y_new[n_u:]
-        scale = [max(scale[0], np.abs(u).max()), max(scale[1], np.abs(c).max())]
+        new = state_of(system, y_new)
+        scale = [max(scale[0], np.abs(new.u).max()), max(scale[1], np.abs(new.c).max())]
         counts["accepted"] += 1
-        yield t, State(u.copy(), c.copy())
+        yield t, new
     if stats is not None:
         stats.update(counts, factorizations=ops.linear.n_factorizations)
 

@@ -8,7 +8,7 @@ dimension and constitutive case; the schemes are in :mod:`hydrolab.solve.steppin
 from __future__ import annotations
 
 from collections import Counter
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Iterator
 
 import numpy as np
@@ -24,11 +24,13 @@ from ..errors import InputError
 
 @dataclass(frozen=True)
 class State:
-    """Nodal displacement u (m), (n_nodes,) in 1D or (n_nodes, dim), and concentration
-    increment c (mol/m³), (n_nodes,)."""
+    """Nodal displacement u (m), (n_nodes,) in 1D or (n_nodes, dim), concentration
+    increment c (mol/m³), (n_nodes,), and each rigid plate's displacement along its axis
+    (m), (n_plates,) (empty without plates)."""
 
     u: np.ndarray
     c: np.ndarray
+    plate: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
     @property
     def y(self) -> np.ndarray:
@@ -53,6 +55,13 @@ def initial_state(system, t0: float = 0.0) -> State:
     solver = DirichletSolver(n, fixed[fixed < n], ties=system.ties())
     u = solver.solve("u", lambda: system.K_s, rhs, g_u)
     return State(u.reshape(system.u_shape), c)
+
+
+def state_of(system, y: np.ndarray) -> State:
+    """The :class:`State` of y = [u, c] (copies), its plates' displacements read off the
+    shared unknown of each."""
+    u = y[:system.n_u].reshape(system.u_shape).copy()
+    return State(u, y[system.n_u:].copy(), np.array([y[g[0]] for g in system.ties()]))
 
 
 def check_finite(y: np.ndarray, n_u: int, step: int, t: float) -> None:
@@ -171,8 +180,8 @@ def integrate(problem, times, scheme=DEFAULT_SCHEME, theta: float | None = None,
         with np.errstate(over="ignore", invalid="ignore"):      # check_finite reports it
             y = undrained_jump(ops, state.y, t[0])
         check_finite(y, system.n_u, 0, t[0])
-        state = State(y[:system.n_u].reshape(system.u_shape).copy(), y[system.n_u:].copy())
-    yield t[0], state
+        state = state_of(system, y)
+    yield t[0], state_of(system, state.y)
     past = [(t[0], state.y)]
     sizes = [ops.canonical(dt) for dt in np.diff(t)]       # the step sizes, as the schemes see them
     left = Counter(sizes)
@@ -185,4 +194,4 @@ def integrate(problem, times, scheme=DEFAULT_SCHEME, theta: float | None = None,
         if not left[sizes[k - 1]]:                # this size does not come again: its factor
             ops.release_size(sizes[k - 1])        # goes (a geometric grid keeps one at a time)
         past = (past + [(t[k], y)])[-max(method.history, 1):]
-        yield t[k], State(y[:system.n_u].reshape(system.u_shape).copy(), y[system.n_u:].copy())
+        yield t[k], state_of(system, y)
