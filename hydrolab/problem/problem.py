@@ -115,8 +115,7 @@ class Problem:
         check_axis(self)
         check_plates(self.plates, self.dirichlet, self.tractions, self.mesh.boundaries,
                      self.mesh.dim)
-        DirichletDofs(self.all_dirichlet, self.mesh.boundaries, self.mesh.nodes,   # two values
-                      dof_map(self.mesh.dim, self.mesh.n_nodes))                   # on one dof
+        self.dirichlet_dofs                 # built once here: two values on one dof are refused
         self._check_rigid_motion()
         self._check_physical()
         check_well_posed(self)
@@ -130,6 +129,13 @@ class Problem:
     def case(self):
         """The constitutive case (:class:`~hydrolab.model.Case`)."""
         return case_for(self.mesh.dim, self.plane)
+
+    @cached_property
+    def dirichlet_dofs(self) -> DirichletDofs:
+        """The prescribed dofs of every Dirichlet condition (plates' bonds included), each
+        once, and their values at any time (the one record the system and the solvers use)."""
+        return DirichletDofs(self.all_dirichlet, self.mesh.boundaries, self.mesh.nodes,
+                             dof_map(self.mesh.dim, self.mesh.n_nodes))
 
     @cached_property
     def blocks(self):

@@ -20,7 +20,6 @@ from ..fem import kernels
 from ..fem.assembly import assemble, assemble_rect, lump
 from ..fem.geometry import assembly_degree, congruent_cells, facet_geometry, geometry
 from ..fem.normals import outward_normals
-from .conditions import DirichletDofs, dof_map
 from .plates import plate_dofs
 from .timefunctions import Field, evaluate
 from ..errors import InputError
@@ -260,19 +259,13 @@ class System:
         if p.source is not None:
             np.add.at(f_c, cells, kernels.load(geo, p.source.at(points, t).reshape(geo.wdet.shape)))
 
-    @cached_property
-    def _dirichlet(self) -> DirichletDofs:
-        mesh = self.problem.mesh
-        return DirichletDofs(self.problem.all_dirichlet, mesh.boundaries, mesh.nodes,
-                             dof_map(mesh.dim, mesh.n_nodes))
-
     def fixed(self) -> np.ndarray:
         """Indices into y of the Dirichlet dofs (sorted, each once), (n_fixed,)."""
-        return self._dirichlet.ids
+        return self.problem.dirichlet_dofs.ids
 
     def fixed_values(self, t: float) -> np.ndarray:
         """Dirichlet values at time t, (n_fixed,), in the order of :meth:`fixed`."""
-        return self._dirichlet.values(t)
+        return self.problem.dirichlet_dofs.values(t)
 
 
 __all__ = ["Blocks", "CAPACITIES", "System", "assemble_blocks", "assemble_system"]
