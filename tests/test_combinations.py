@@ -91,7 +91,7 @@ def test_the_ion_content_of_a_body_of_revolution_uses_the_assemblys_rule(monkeyp
     rng = np.random.default_rng(0)
     u, c = rng.standard_normal(system.n_u) * 1e-6, rng.standard_normal(system.n_c)
     content = conserved.ion_content(problem, u.reshape(system.u_shape), c)
-    assert degrees["content"] == degrees["assembly"] == fem_geometry.assembly_degree(get(name), True)
+    assert degrees["content"] == degrees["assembly"] == fem_geometry.rule_degree(get(name), "matrices", True)
     row = Operators(system).capacity @ np.concatenate([u, c])
     assert abs(content - row.sum()) <= 1e-12 * np.abs(row).sum()
 

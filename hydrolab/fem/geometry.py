@@ -56,12 +56,27 @@ def geometry(element: Element, coords: np.ndarray, degree: int | None = None,
     return Geometry(n, grad, wdet, points, axisymmetric)
 
 
-def assembly_degree(el, axisymmetric: bool) -> int | None:
-    """The polynomial degree the cell integrals are exact to: 2·order + 1 for a body of
-    revolution (the weight r raises the degree: exact for all but the hoop-hoop term), else
-    None (the element's default rule).  The assembly and every integral that must match it
-    (the ion content) use this one rule."""
-    return 2 * el.order + 1 if axisymmetric else None
+#: what each kind of integral is exact to, in the element's order p (the one table of rules):
+#: "matrices" the cell matrices of (33)-(34) and every integral that must match them (the
+#: ion content): 2p, the mass matrix on affine cells (the element's default), 2p + 1 on a
+#: body of revolution (the weight r: exact for all but the hoop-hoop term); "reduced" the
+#: volumetric part under selective integration, 2p − 2; "loads" the volume loads and "errors"
+#: the L2 norms of smooth data, 2p + 2; "content" rung 1's excess content (a product of
+#: three fields), 3p; "excess" finite strain's integrands (not polynomials), 3p + 2;
+#: "facets" tractions, fluxes, membranes and normals, 2p + 1
+PURPOSES = ("matrices", "reduced", "loads", "errors", "content", "excess", "facets")
+
+
+def rule_degree(el, purpose: str, axisymmetric: bool = False) -> int:
+    """The polynomial degree the rule for ``purpose`` (:data:`PURPOSES`) integrates exactly
+    on ``el``'s cells (on its facets for "facets": there ``el`` is the facet element)."""
+    p = el.order
+    table = {"matrices": 2 * p + (1 if axisymmetric else 0), "reduced": 2 * p - 2,
+             "loads": 2 * p + 2, "errors": 2 * p + 2, "content": 3 * p, "excess": 3 * p + 2,
+             "facets": 2 * p + 1}
+    if purpose not in table:
+        raise InputError(f"purpose = {purpose!r} is out of range: allowed one of {PURPOSES}")
+    return table[purpose]
 
 
 def facet_geometry(facet: str, coords: np.ndarray, degree: int | None = None,
@@ -73,7 +88,7 @@ def facet_geometry(facet: str, coords: np.ndarray, degree: int | None = None,
     el = ELEMENTS[facet]
     if el.reference == "point":
         return np.ones((1, 1)), np.ones((coords.shape[0], 1)), coords.copy()
-    pts, w = el.quadrature(2 * el.order + 1 if degree is None else degree)
+    pts, w = el.quadrature(rule_degree(el, "facets") if degree is None else degree)
     n, dn = el.shape(pts), el.dshape(pts)[..., 0]
     tangent = np.einsum("fai,qa->fqi", coords, dn)
     points = np.einsum("qa,fai->fqi", n, coords)

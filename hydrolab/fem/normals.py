@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from .elements import ELEMENTS
+from .geometry import rule_degree
 from ..errors import InputError
 
 
@@ -31,7 +32,7 @@ def outward_normals(nodes: np.ndarray, cells: np.ndarray, element_name: str,
     cell (towards its centroid)."""
     el = ELEMENTS[element_name]
     facet_el = ELEMENTS[el.facet]
-    pts, _ = facet_el.quadrature(2 * facet_el.order + 1)
+    pts, _ = facet_el.quadrature(rule_degree(facet_el, "facets"))
     tangent = np.einsum("fai,qa->fqi", nodes[facets], facet_el.dshape(pts)[..., 0])
     normal = np.stack([tangent[..., 1], -tangent[..., 0]], axis=-1)
     normal /= np.linalg.norm(normal, axis=-1, keepdims=True)

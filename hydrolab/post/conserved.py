@@ -5,7 +5,7 @@ import numpy as np
 
 from ..fem import kernels
 from ..errors import InputError
-from ..fem.geometry import assembly_degree, congruent_cells, geometry
+from ..fem.geometry import congruent_cells, geometry, rule_degree
 from ..problem.ladder import excess_for
 
 
@@ -21,7 +21,7 @@ def ion_content(problem, u: np.ndarray, c: np.ndarray) -> float:
     _, beta, capacity = problem.case.factors(problem.material)
     coords = mesh.nodes[mesh.cells]
     geo = geometry(problem.element, coords if axi else congruent_cells(coords),
-                   assembly_degree(problem.element, axi), axisymmetric=axi)
+                   rule_degree(problem.element, "matrices", axi), axisymmetric=axi)
     b_v = np.einsum("i,eqia->eqa", np.asarray(problem.case.trace), kernels.strain_matrix(geo))
     b_v = np.broadcast_to(b_v, (mesh.n_el,) + b_v.shape[1:])
     w = np.broadcast_to(geo.wdet, (mesh.n_el, geo.wdet.shape[1]))

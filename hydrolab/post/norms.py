@@ -5,7 +5,7 @@ from typing import Callable
 
 import numpy as np
 
-from ..fem.geometry import geometry
+from ..fem.geometry import geometry, rule_degree
 
 
 def _coordinates(points: np.ndarray) -> np.ndarray:
@@ -19,7 +19,7 @@ def l2_error(problem, values: np.ndarray, exact: Callable) -> float:
     Gauss quadrature exact to degree 2p + 2 (units of v times m^(dim/2); in axisymmetry
     over the body of revolution, m^(3/2))."""
     mesh, el = problem.mesh, problem.element
-    geo = geometry(el, mesh.nodes[mesh.cells], 2 * el.order + 2,
+    geo = geometry(el, mesh.nodes[mesh.cells], rule_degree(el, "errors"),
                    axisymmetric=problem.case.axisymmetric)
     vh = np.einsum("qa,ea...->eq...", geo.N, np.asarray(values)[mesh.cells])
     v = np.asarray(exact(_coordinates(geo.points.reshape(-1, mesh.dim)))).reshape(vh.shape)

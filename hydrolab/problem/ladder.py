@@ -25,7 +25,7 @@ import scipy.sparse as sp
 
 from ..fem import kernels
 from ..fem.assembly import assemble_rect
-from ..fem.geometry import geometry
+from ..fem.geometry import geometry, rule_degree
 from ..model import generated_content as law
 from ..errors import InputError
 
@@ -65,7 +65,7 @@ class ExcessContent:
         _, self.beta, cap = problem.case.factors(mat)
         self.c_factor = (cap - 1.0) / mat.c0            # ∂ε_v/∂c: plane stress's ε_zz
         self.scale = float(scale)
-        self.geo = geometry(el, mesh.nodes[mesh.cells], 3 * el.order if degree is None else degree,
+        self.geo = geometry(el, mesh.nodes[mesh.cells], rule_degree(el, "content") if degree is None else degree,
                             axisymmetric=problem.case.axisymmetric)   # the hoop strain in ε_v
         self.b_v = np.einsum("i,eqia->eqa", np.asarray(problem.case.trace, dtype=float),
                              kernels.strain_matrix(self.geo))                # (n_el, nq, dim·nen)
@@ -117,7 +117,7 @@ class FiniteStrain1D(ExcessContent):
         if problem.mesh.dim != 1:
             raise InputError(f"model = 'finite-strain' is out of range for a {problem.mesh.dim}D "
                              "mesh: allowed on 1D layers")
-        super().__init__(problem, scale, 3 * problem.element.order + 2)
+        super().__init__(problem, scale, rule_degree(problem.element, "excess"))
         self.lame, self.D = (problem.material.lam, problem.material.mu), problem.material.D
 
     def _strain(self, y):

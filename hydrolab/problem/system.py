@@ -18,7 +18,7 @@ import scipy.sparse as sp
 
 from ..fem import kernels
 from ..fem.assembly import assemble, assemble_rect, lump
-from ..fem.geometry import assembly_degree, congruent_cells, facet_geometry, geometry
+from ..fem.geometry import congruent_cells, facet_geometry, geometry, rule_degree
 from ..fem.normals import outward_normals
 from .plates import plate_dofs
 from .timefunctions import Field, evaluate
@@ -47,7 +47,7 @@ def assemble_blocks(problem) -> Blocks:
     n, n_el, dim = mesh.n_nodes, mesh.n_el, mesh.dim
     axi = problem.case.axisymmetric                  # rings at other radii differ: no sharing
     coords = mesh.nodes[mesh.cells]
-    geo = geometry(el, coords if axi else congruent_cells(coords), assembly_degree(el, axi),
+    geo = geometry(el, coords if axi else congruent_cells(coords), rule_degree(el, "matrices", axi),
                    axisymmetric=axi)
     stack = lambda a: np.broadcast_to(a, (n_el,) + a.shape[1:])      # one cell stands for all
     udofs = (dim * mesh.cells[..., None] + np.arange(dim)).reshape(n_el, -1)
@@ -66,7 +66,7 @@ def _elastic(problem, geo, c_voigt: np.ndarray) -> np.ndarray:
     lam = c_voigt[0, 1]
     m = np.asarray(problem.case.trace)
     coords = problem.mesh.nodes[problem.mesh.cells][: geo.G.shape[0]]
-    reduced = geometry(problem.element, coords, 2 * problem.element.order - 2,
+    reduced = geometry(problem.element, coords, rule_degree(problem.element, "reduced"),
                        axisymmetric=problem.case.axisymmetric)
     return (kernels.elastic(geo, c_voigt - lam * np.outer(m, m))
             + kernels.elastic(reduced, lam * np.outer(m, m)))
@@ -241,7 +241,7 @@ class System:
     @cached_property
     def _volume(self):
         p = self.problem
-        return geometry(p.element, p.mesh.nodes[p.mesh.cells], 2 * p.element.order + 2,
+        return geometry(p.element, p.mesh.nodes[p.mesh.cells], rule_degree(p.element, "loads"),
                         axisymmetric=p.case.axisymmetric)
 
     def _add_volume_loads(self, t: float, f_s: np.ndarray, f_c: np.ndarray) -> None:
