@@ -1,5 +1,6 @@
 """The atlas of hard cases: each test asserts the measured failure of the naive choice and the
 bound met by the remedy (numbers from hydrolab.verify.stability)."""
+import dataclasses
 import inspect
 import warnings
 from pathlib import Path
@@ -381,3 +382,23 @@ def test_a_sudden_traction_on_a_plate_is_seen_in_each_component():
     with warnings.catch_warnings():
         warnings.simplefilter("error", MonotonicityWarning)       # applied at t = 0: no jump
         list(integrate(steady, [0.0, 1.0]))
+
+
+def test_one_rule_finds_a_sudden_load_of_every_form():
+    """The undrained start, the warning and the adaptive restarts share bounds.sudden_loads:
+    a step time function (at the run's first time too), a plain function of t and a Field
+    that jump just after the first time, and a body force, are all mechanical jumps there;
+    a continuous ramp is none."""
+    from hydrolab.problem import Field, Traction, ramp, step
+    from hydrolab.solve.integrate import mechanical_jump
+    base = layer(c_b=0.0, n_el=4)
+    cases = {"step": (step(-1e3, start=5.0), 5.0), "function": (lambda t: -1e3 * (t > 0), 0.0),
+             "field": (Field(lambda p, t: np.full(len(p), -1e3 * (t > 2.0))), 2.0),
+             "ramp": (ramp(-1e3, duration=10.0), 0.0)}
+    for name, (value, t0) in cases.items():
+        p = dataclasses.replace(base, tractions=(Traction("right", value),))
+        found = [t for t, label, mech in bounds.sudden_loads(p, t0) if mech]
+        assert found == ([] if name == "ramp" else [t0]), name
+        assert mechanical_jump(assemble_system(p), t0) == (name != "ramp"), name
+    pushed = dataclasses.replace(base, body_force=Field(lambda p, t: np.full(len(p), 1e6 * (t > 0))))
+    assert bounds.sudden_loads(pushed) == [(0.0, "the body force", True)]

@@ -22,6 +22,7 @@ import warnings
 import numpy as np
 import scipy.sparse as sp
 
+from ..fem.geometry import facet_geometry
 from ..problem.timefunctions import TimeFunction, as_time_function, evaluate
 
 
@@ -63,48 +64,67 @@ def monotone_step_bound(X: sp.spmatrix, K_c: sp.spmatrix, s: float, theta: float
     return float(np.max(s * xv[pos] / (theta * (-k))))
 
 
-def jumps(value, initial: np.ndarray | None = None, points: np.ndarray | None = None) -> list:
-    """Times (s) at which a boundary value changes suddenly: each jump of a stepped time
-    function, and t = 0 when a prescribed concentration differs there from the ``initial``
-    nodal values at its ``points`` (a load applied at once).  Ramps and tables are
-    continuous; a :class:`Field` or plain function of t is compared at t = 0 only."""
+def jumps(value, initial: np.ndarray | None = None, points: np.ndarray | None = None,
+          t0: float = 0.0) -> list:
+    """Times (s) at which a load's value changes suddenly: each jump of a stepped time
+    function; for a :class:`Field` or a plain function of t (whose jumps cannot be listed),
+    t0 when its value at t0+ (the next float) differs from that at t0 (by more than 1e-9 of
+    either, at ``points``); and t0 when a prescribed concentration differs there from the
+    ``initial`` nodal values at its ``points`` (a load applied at once).  Ramps and tables
+    are continuous."""
     out = []
-    if isinstance(value, TimeFunction) and value.kind == "steps":
-        v = np.asarray(value.values)
-        out += [float(t) for t, a, b in zip(value.times, v[:-1], v[1:]) if a != b]
-    if initial is not None and initial.size:
-        at0 = evaluate(value, points, 0.0)
-        scale = max(np.abs(at0).max(), np.abs(initial).max(), 1e-300)
-        if np.abs(at0 - initial).max() > 1e-12 * scale:
-            out.append(0.0)
+    if isinstance(value, TimeFunction):
+        if value.kind == "steps":
+            v = np.asarray(value.values)
+            out += [float(t) for t, a, b in zip(value.times, v[:-1], v[1:]) if a != b]
+    elif points is not None and _differ(evaluate(value, points, t0),
+                                        evaluate(value, points, np.nextafter(t0, np.inf)), 1e-9):
+        out.append(float(t0))
+    if initial is not None and initial.size and _differ(evaluate(value, points, t0), initial, 1e-12):
+        out.append(float(t0))
     return sorted(set(out))
 
 
-def sudden_loads(problem) -> list[tuple[float, str, bool]]:
+def _differ(a: np.ndarray, b: np.ndarray, rel: float) -> bool:
+    scale = max(np.abs(a).max(initial=0.0), np.abs(b).max(initial=0.0), 1e-300)
+    return bool(np.abs(np.asarray(a) - np.asarray(b)).max(initial=0.0) > rel * scale)
+
+
+def sudden_loads(problem, t0: float = 0.0) -> list[tuple[float, str, bool]]:
     """(time, which load, whether it is mechanical) of every sudden change of a load, of
     every kind: a prescribed concentration (also against the initial state at t = 0), a
     traction, a pressure, a plate's force, a prescribed displacement, a flux, a membrane's
     bath (its steps; at t = 0 the skin's flux is finite, no jump of c).  A mechanical
     jump changes c at once through the coupling (the undrained response), and a boundary
     held at its concentration then meets it in a thin layer; the adaptive stepper restarts
-    at each (its error estimate cannot bridge one)."""
+    at each (its error estimate cannot bridge one), and a mechanical one at the first time
+    starts a run with the undrained response.  ``t0``: the first time, where loads given as
+    fields or functions of t are compared with their value just after it (and prescribed
+    concentrations with the initial state)."""
     mesh, c_init = problem.mesh, problem.initial_concentration()
+    facet = problem.element.facet        # facet loads are compared where they are integrated
+    on = lambda b: facet_geometry(facet, mesh.nodes[mesh.facets[b]])[2].reshape(-1, mesh.dim)
     out = []
     for k, d in enumerate(problem.dirichlet):
         ids = mesh.boundaries[d.boundary]
-        initial = (c_init[ids], mesh.nodes[ids]) if d.field == "c" else (None, None)
+        initial = c_init[ids] if d.field == "c" else None
         out += [(t, f"dirichlet[{k}] ({d.field} on {d.boundary!r})", d.field != "c")
-                for t in jumps(d.value, *initial)]
+                for t in jumps(d.value, initial, mesh.nodes[ids], t0)]
     for k, load in enumerate(problem.tractions):
         for part in load.components():
-            out += [(t, f"traction[{k}] (on {load.boundary!r})", True) for t in jumps(part)]
+            out += [(t, f"traction[{k}] (on {load.boundary!r})", True)
+                    for t in jumps(part, None, on(load.boundary), t0)]
     for kind, loads, value in (("pressure", problem.pressures, lambda p: p.value),
                                ("plate", problem.plates, lambda p: as_time_function(p.force)),
                                ("flux", problem.fluxes, lambda p: as_time_function(p.value)),
                                ("membrane", problem.membranes, lambda p: p.c_bath)):
         for k, load in enumerate(loads):
             out += [(t, f"{kind}[{k}] (on {load.boundary!r})", kind not in ("flux", "membrane"))
-                    for t in jumps(value(load))]
+                    for t in jumps(value(load), None, on(load.boundary), t0)]
+    f, inside = problem.body_force, mesh.nodes[mesh.cells].mean(axis=1)   # cell centres
+    if f is not None and _differ(np.asarray(f.fn(inside, t0), dtype=float),     # (n, dim)
+                                 np.asarray(f.fn(inside, np.nextafter(t0, np.inf)), dtype=float), 1e-9):
+        out.append((float(t0), "the body force", True))
     return sorted(out)
 
 
@@ -193,7 +213,7 @@ def warn_if_not_monotone(system, times, theta: float, capacity: str) -> None:
         return
     times = np.asarray(times, dtype=float)
     drained = any(d.field == "c" for d in problem.dirichlet) or bool(problem.membranes)
-    for when, load, mechanical in sudden_loads(problem):
+    for when, load, mechanical in sudden_loads(problem, float(times[0])):
         if mechanical and not drained:     # a closed body's undrained response is uniform:
             continue                       # no boundary held at c, no layer
         steps = steps_after(times, when, bound)

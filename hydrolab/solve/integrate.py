@@ -15,7 +15,7 @@ import numpy as np
 
 from ..problem.ladder import excess_for
 from ..problem.system import assemble_system
-from .bounds import warn_if_not_monotone
+from .bounds import sudden_loads, warn_if_not_monotone
 from .dirichlet import DirichletSolver
 from .newton import Newton, NonlinearOperators, as_newton, equilibrate
 from .stepping import DEFAULT_SCHEME, Operators, make_scheme
@@ -104,15 +104,10 @@ JUMPS = ("undrained", "smeared")
 
 
 def mechanical_jump(system, t0: float) -> bool:
-    """Whether a mechanical load (traction, body force, plate force, prescribed displacement)
-    changes between t0 and t0+ (the next float): a load applied suddenly just after t0."""
-    t_plus = np.nextafter(t0, np.inf)
-    f0, f1 = system.loads(t0)[0], system.loads(t_plus)[0]
-    fixed = system.fixed() < system.n_u
-    g0, g1 = system.fixed_values(t0)[fixed], system.fixed_values(t_plus)[fixed]
-    changed = lambda a, b: np.any(np.abs(a - b) > 1e-9 * max(np.abs(a).max(initial=0.0),
-                                                             np.abs(b).max(initial=0.0), 1e-300))
-    return bool(changed(f0, f1) or changed(g0, g1))
+    """Whether a mechanical load (traction, pressure, body force, plate force, prescribed
+    displacement) jumps just after t0: :func:`~hydrolab.solve.bounds.sudden_loads`' rule,
+    the one the warning and the adaptive restarts use."""
+    return any(mech and t == t0 for t, _, mech in sudden_loads(system.problem, t0))
 
 
 def undrained_jump(ops: Operators, y0: np.ndarray, t0: float) -> np.ndarray:
