@@ -30,7 +30,8 @@ CAPACITIES = ("consistent", "lumped")
 @dataclass(frozen=True)
 class Blocks:
     """K_s (n_u × n_u), K_c and X (n × n, X consistent and scaled by the capacity factor),
-    M (n_u × n), CSR; β the coupling factor of the constitutive case."""
+    M (n_u × n), CSR; β the coupling factor of the constitutive case.  K_c holds the
+    membranes' facet form with the diffusion (assembled once per problem)."""
 
     K_s: sp.csr_matrix
     K_c: sp.csr_matrix
@@ -52,7 +53,7 @@ def assemble_blocks(problem) -> Blocks:
     stack = lambda a: np.broadcast_to(a, (n_el,) + a.shape[1:])      # one cell stands for all
     udofs = (dim * mesh.cells[..., None] + np.arange(dim)).reshape(n_el, -1)
     return Blocks(K_s=assemble(udofs, stack(_elastic(problem, geo, c_voigt)), dim * n),
-                  K_c=assemble(mesh.cells, stack(mat.D * kernels.diffusion(geo)), n),
+                  K_c=_with_membranes(problem, assemble(mesh.cells, stack(mat.D * kernels.diffusion(geo)), n)),
                   M=assemble_rect(udofs, mesh.cells, stack(kernels.coupling(geo, problem.case.trace)),
                                   (dim * n, n)),
                   X=cap * assemble(mesh.cells, stack(kernels.mass(geo)), n), beta=beta)
@@ -80,8 +81,12 @@ def assemble_system(problem, capacity: str = "consistent") -> "System":
         raise InputError(f"capacity = 'lumped' is out of range for element {problem.element.name} "
                          "(its row sums vanish at the corners); allowed 'consistent'")
     b = problem.blocks
-    k_c = b.K_c + membrane_matrix(problem) if problem.membranes else b.K_c
-    return System(problem, b.K_s, k_c, b.M, lump(b.X) if capacity == "lumped" else b.X, b.beta)
+    return System(problem, b.K_s, b.K_c, b.M, lump(b.X) if capacity == "lumped" else b.X, b.beta)
+
+
+def _with_membranes(problem, k_c: sp.csr_matrix) -> sp.csr_matrix:
+    """K_c, with the membranes' facet form added when there are any (no sparse sum if not)."""
+    return (k_c + membrane_matrix(problem)).tocsr() if problem.membranes else k_c
 
 
 def membrane_matrix(problem) -> sp.csr_matrix:

@@ -86,12 +86,13 @@ def integrate_adaptive(problem, t_end: float, tol: float = 1e-4, dt0: float | No
     state = initial_state(system, 0.0)
     if isinstance(ops, NonlinearOperators):               # a nonlinear equilibrium row
         state = State(equilibrate(ops, state.y, 0.0).reshape(system.u_shape), state.c)
+    y = state.y
     if jump == "undrained" and mechanical_jump(system, 0.0):
         ops.step_index = 0
-        y = undrained_jump(ops, state.y, 0.0)
+        y = undrained_jump(ops, y, 0.0)
         check_finite(y, n_u, 0, 0.0)
-        state = state_of(system, y)
-    yield 0.0, state_of(system, state.y)
+    state = state_of(system, y)
+    yield 0.0, state
     hist = [(0.0, state.y)]
     floor_u, floor_c = floors(problem)
     scale = [max(np.abs(state.u).max(), floor_u), max(np.abs(state.c).max(), floor_c)]

@@ -170,13 +170,14 @@ def integrate(problem, times, scheme=DEFAULT_SCHEME, theta: float | None = None,
     if isinstance(ops, NonlinearOperators):               # a nonlinear equilibrium row
         u = equilibrate(ops, state.y, t[0])
         state = State(u.reshape(system.u_shape), state.c)
+    y = state.y
     if jump == "undrained" and mechanical_jump(system, t[0]):
         ops.step_index = 0
         with np.errstate(over="ignore", invalid="ignore"):      # check_finite reports it
-            y = undrained_jump(ops, state.y, t[0])
+            y = undrained_jump(ops, y, t[0])
         check_finite(y, system.n_u, 0, t[0])
-        state = state_of(system, y)
-    yield t[0], state_of(system, state.y)
+    state = state_of(system, y)
+    yield t[0], state
     past = [(t[0], state.y)]
     sizes = [ops.canonical(dt) for dt in np.diff(t)]       # the step sizes, as the schemes see them
     left = Counter(sizes)
