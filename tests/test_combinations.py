@@ -71,7 +71,7 @@ def test_the_ion_content_of_a_body_of_revolution_uses_the_assemblys_rule(monkeyp
     the assembled content row's, Σ [c0β Mᵀ, X] y, to round-off."""
     import hydrolab.fem.geometry as fem_geometry
     import hydrolab.post.conserved as conserved
-    import hydrolab.problem.system as system_module
+    import hydrolab.problem.forms as system_module
     from hydrolab.mesh import rectangle
     from hydrolab.problem import Dirichlet
     from hydrolab.problem.system import assemble_system
@@ -91,8 +91,8 @@ def test_the_ion_content_of_a_body_of_revolution_uses_the_assemblys_rule(monkeyp
     rng = np.random.default_rng(0)
     u, c = rng.standard_normal(system.n_u) * 1e-6, rng.standard_normal(system.n_c)
     content = conserved.ion_content(problem, u.reshape(system.u_shape), c)
+    row = Operators(system).capacity @ np.concatenate([u, c])      # (assembles the terms)
     assert degrees["content"] == degrees["assembly"] == fem_geometry.rule_degree(get(name), "matrices", True)
-    row = Operators(system).capacity @ np.concatenate([u, c])
     assert abs(content - row.sum()) <= 1e-12 * np.abs(row).sum()
 
 

@@ -76,7 +76,7 @@ class Membrane:
     flux J·n = h (c − c_bath), h the skin's permeance (m/s, finite, > 0) and ``c_bath`` the
     bath's concentration increment (mol/m³: a number, a time function, a function of t or a
     :class:`Field`).  In the weak form (20) it is one facet form, −∫ N J·n = −∫ h N Nᵀ c +
-    ∫ h N c_bath: the first joins K_c (``hydrolab.problem.system.membrane_matrix``), the
+    ∫ h N c_bath: the first joins K_c (the facet form "membrane" of ``hydrolab.problem.forms``), the
     second F_c.  The Biot number h L / D compares the skin with the body: h → ∞ is a
     prescribed c = c_bath, h → 0 an impermeable face."""
 

@@ -19,7 +19,8 @@ from .initial import Boxes, Projected, project
 from .ladder import check_model
 from .axis import check_axis
 from .plates import check_plates
-from .system import assemble_blocks
+from .forms import assemble_terms
+from .system import System
 from .timefunctions import Field, bounds
 from .wellposed import check_well_posed
 from ..errors import InputError
@@ -138,9 +139,16 @@ class Problem:
                              dof_map(self.mesh.dim, self.mesh.n_nodes))
 
     @cached_property
+    def terms(self):
+        """The named terms of the model on the problem's sparsity plan, assembled once
+        (:func:`~hydrolab.problem.forms.assemble_terms`)."""
+        return assemble_terms(self)
+
+    @cached_property
     def blocks(self):
-        """K_s, K_c, M and the consistent X, assembled once (:func:`assemble_blocks`)."""
-        return assemble_blocks(self)
+        """K_s, K_c, M, the consistent X and β: the consistent :class:`System`, its blocks
+        sliced from :attr:`terms` when first asked for."""
+        return System(self)
 
     def _check_integration(self) -> None:
         if self.integration not in INTEGRATIONS:

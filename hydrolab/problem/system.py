@@ -17,9 +17,9 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..fem import kernels
-from ..fem.assembly import assemble, assemble_rect, lump
-from ..fem.geometry import congruent_cells, facet_geometry, geometry, rule_degree
+from ..fem.geometry import facet_geometry, geometry, rule_degree
 from ..fem.normals import outward_normals
+from .forms import Terms
 from .plates import plate_dofs
 from .timefunctions import Field, evaluate
 from ..errors import InputError
@@ -27,50 +27,10 @@ from ..errors import InputError
 CAPACITIES = ("consistent", "lumped")
 
 
-@dataclass(frozen=True)
-class Blocks:
-    """K_s (n_u × n_u), K_c and X (n × n, X consistent and scaled by the capacity factor),
-    M (n_u × n), CSR; β the coupling factor of the constitutive case.  K_c holds the
-    membranes' facet form with the diffusion (assembled once per problem)."""
-
-    K_s: sp.csr_matrix
-    K_c: sp.csr_matrix
-    M: sp.csr_matrix
-    X: sp.csr_matrix
-    beta: float
-
-
-def assemble_blocks(problem) -> Blocks:
-    """The four blocks of Eqs. (33)-(34) for ``problem`` (one element matrix for all cells
-    when the mesh is uniform)."""
-    mesh, el, mat = problem.mesh, problem.element, problem.material
-    c_voigt, beta, cap = problem.case.factors(mat)
-    n, n_el, dim = mesh.n_nodes, mesh.n_el, mesh.dim
-    axi = problem.case.axisymmetric                  # rings at other radii differ: no sharing
-    coords = mesh.nodes[mesh.cells]
-    geo = geometry(el, coords if axi else congruent_cells(coords), rule_degree(el, "matrices", axi),
-                   axisymmetric=axi)
-    stack = lambda a: np.broadcast_to(a, (n_el,) + a.shape[1:])      # one cell stands for all
-    udofs = (dim * mesh.cells[..., None] + np.arange(dim)).reshape(n_el, -1)
-    return Blocks(K_s=assemble(udofs, stack(_elastic(problem, geo, c_voigt)), dim * n),
-                  K_c=_with_membranes(problem, assemble(mesh.cells, stack(mat.D * kernels.diffusion(geo)), n)),
-                  M=assemble_rect(udofs, mesh.cells, stack(kernels.coupling(geo, problem.case.trace)),
-                                  (dim * n, n)),
-                  X=cap * assemble(mesh.cells, stack(kernels.mass(geo)), n), beta=beta)
-
-
-def _elastic(problem, geo, c_voigt: np.ndarray) -> np.ndarray:
-    """K_s element matrices; with selective integration the λ (tr ε)² part uses the reduced
-    rule (degree 2·order − 2 instead of 2·order; Hughes, *The Finite Element Method*, §4.4)."""
-    if problem.integration == "full":
-        return kernels.elastic(geo, c_voigt)
-    lam = c_voigt[0, 1]
-    m = np.asarray(problem.case.trace)
-    coords = problem.mesh.nodes[problem.mesh.cells][: geo.G.shape[0]]
-    reduced = geometry(problem.element, coords, rule_degree(problem.element, "reduced"),
-                       axisymmetric=problem.case.axisymmetric)
-    return (kernels.elastic(geo, c_voigt - lam * np.outer(m, m))
-            + kernels.elastic(reduced, lam * np.outer(m, m)))
+def capacity_values(terms: Terms, capacity: str) -> np.ndarray:
+    """X on the plan (nnz,): the capacity factor times "mass", row-sum lumped if chosen."""
+    x = terms.capacity * terms["mass"]
+    return terms.plan.lumped(x) if capacity == "lumped" else x
 
 
 def assemble_system(problem, capacity: str = "consistent") -> "System":
@@ -80,40 +40,60 @@ def assemble_system(problem, capacity: str = "consistent") -> "System":
     if capacity == "lumped" and not problem.element.lumping:
         raise InputError(f"capacity = 'lumped' is out of range for element {problem.element.name} "
                          "(its row sums vanish at the corners); allowed 'consistent'")
-    b = problem.blocks
-    return System(problem, b.K_s, b.K_c, b.M, lump(b.X) if capacity == "lumped" else b.X, b.beta)
-
-
-def _with_membranes(problem, k_c: sp.csr_matrix) -> sp.csr_matrix:
-    """K_c, with the membranes' facet form added when there are any (no sparse sum if not)."""
-    return (k_c + membrane_matrix(problem)).tocsr() if problem.membranes else k_c
-
-
-def membrane_matrix(problem) -> sp.csr_matrix:
-    """Σ over the problem's membranes of ∫_Γ h N Nᵀ dS (n × n): the facet form of the skin's
-    flux h c, added to the diffusion block K_c (its bath's part, ∫ h N c_bath, is a load).
-    The facet rule is exact to degree 2·order + 1: the facet mass on straight facets, with
-    the ring's 2πr on a body of revolution."""
-    mesh, n = problem.mesh, problem.mesh.n_nodes
-    out = sp.csr_matrix((n, n))
-    for m in problem.membranes:
-        facets = mesh.facets[m.boundary]
-        shape, w, _ = facet_geometry(problem.element.facet, mesh.nodes[facets],
-                                     axisymmetric=problem.case.axisymmetric)
-        out = out + assemble(facets, m.h * kernels.facet_mass(shape, w), n)
-    return out.tocsr()
+    return System(problem, capacity)
 
 
 @dataclass(frozen=True)
 class System:
-    """Assembled blocks (see :class:`Blocks`, X as chosen) and what loads the system."""
+    """A problem's terms with its capacity ("consistent" or "lumped"), the blocks of
+    Eqs. (33)-(34) sliced from them when first asked for (K_s (n_u × n_u), M (n_u × n_c),
+    K_c and X (n_c × n_c), CSR; β the coupling factor of the constitutive case), and what
+    loads the system."""
 
     problem: object
-    K_s: sp.csr_matrix
-    K_c: sp.csr_matrix
-    M: sp.csr_matrix
-    X: sp.csr_matrix
-    beta: float
+    capacity: str = "consistent"
+
+    @property
+    def terms(self) -> Terms:
+        return self.problem.terms
+
+    @cached_property
+    def K_s(self) -> sp.csr_matrix:
+        """K_s (n_u × n_u), CSR, the term "elastic"."""
+        return self.terms.block("elastic")
+
+    @cached_property
+    def K_c(self) -> sp.csr_matrix:
+        """K_c (n_c × n_c), CSR, the terms "diffusion" and "membrane"."""
+        return self.terms.block("diffusion", "membrane")
+
+    @cached_property
+    def M(self) -> sp.csr_matrix:
+        """M (n_u × n_c), CSR, the term "coupling"."""
+        return self.terms.block("coupling")
+
+    @cached_property
+    def X(self) -> sp.csr_matrix:
+        """X (n_c × n_c), CSR, as the capacity chose (:func:`capacity_values`)."""
+        return self.terms.plan.block(self.x_values(), "c", "c")
+
+    @property
+    def beta(self) -> float:
+        return self.terms.beta
+
+    def row_values(self) -> dict:
+        """The values of the three row blocks every scheme combines, on the rows of the plan
+        they live on: "equilibrium" K_s + χRTβ M (the u rows, ``plan.nnz_u`` entries),
+        "capacity" c0β Mᵀ + X and "diffusion" K_c, membranes included (the c rows)."""
+        t, n_u = self.terms, self.terms.plan.nnz_u
+        capacity = {("c", "u"): self.storage_coupling * t["storage"], ("c", "c"): self.x_values()}
+        return {"equilibrium": t.placed({"elastic": 1.0, "coupling": self.coupling})[:n_u],
+                "capacity": t.plan.place(capacity)[n_u:],
+                "diffusion": t.placed({"diffusion": 1.0, "membrane": 1.0})[n_u:]}
+
+    def x_values(self) -> np.ndarray:
+        """X on the plan (nnz,) (:func:`capacity_values`)."""
+        return capacity_values(self.terms, self.capacity)
 
     @property
     def n_c(self) -> int:
@@ -273,4 +253,4 @@ class System:
         return self.problem.dirichlet_dofs.values(t)
 
 
-__all__ = ["Blocks", "CAPACITIES", "System", "assemble_blocks", "assemble_system"]
+__all__ = ["CAPACITIES", "System", "assemble_system", "capacity_values"]

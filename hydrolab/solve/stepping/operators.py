@@ -25,48 +25,27 @@ class Operators:
         s = system
         self.system = s
         self.n_u = s.n_u
-        self.equilibrium = sp.hstack([s.K_s, s.coupling * s.M]).tocsr()
-        self.capacity = sp.hstack([s.storage_coupling * s.M.T, s.X]).tocsr()
-        self.diffusion = sp.hstack([sp.csr_matrix((s.n_c, s.n_u)), s.K_c]).tocsr()
+        self.plan = s.terms.plan
+        self.values = s.row_values()
+        self.equilibrium = self.plan.row_block(self.values["equilibrium"], "u")
+        self.capacity = self.plan.row_block(self.values["capacity"], "c")
+        self.diffusion = self.plan.row_block(self.values["diffusion"], "c")
         self.linear = DirichletSolver(s.n_u + s.n_c, s.fixed(), solver, s.n_u, s.ties())
 
     def step_matrix(self, w_eq: float, w_cap: float, w_diff: float) -> sp.csr_matrix:
-        """[w_eq · equilibrium; w_cap · capacity + w_diff · diffusion], (n, n), on one sparsity
-        pattern whatever the weights (that of the lower rows being the union of the two), so
-        that every step matrix of a run shares one plan (see :mod:`hydrolab.solve.pattern`)."""
-        indptr, indices, eq, cap, diff = self._step_pattern
-        data = np.concatenate([w_eq * eq, w_cap * cap + w_diff * diff])
-        out = sp.csr_matrix((data, indices, indptr), shape=(indptr.size - 1, self.equilibrium.shape[1]))
-        out.has_canonical_format = True
-        return out
-
-    @cached_property
-    def _step_pattern(self):
-        """The stacked pattern (indptr, indices) of :meth:`step_matrix` and the data of its
-        three blocks placed on it: equilibrium's, and capacity's and diffusion's on their union."""
-        eq, cap, diff = (m.tocsr() for m in (self.equilibrium, self.capacity, self.diffusion))
-        for m in (eq, cap, diff):
-            m.sum_duplicates()
-        for m in (cap, diff):                     # a stored zero would be missing from the union
-            m.eliminate_zeros()
-        union = (abs(cap) + abs(diff)).tocsr()
-        union.sum_duplicates()
-        n = cap.shape[1]
-        keys = lambda m: np.repeat(np.arange(m.shape[0]), np.diff(m.indptr)) * n + m.indices
-        on_union = []
-        for m in (cap, diff):
-            placed = np.zeros(union.nnz)
-            placed[np.searchsorted(keys(union), keys(m))] = m.data
-            on_union.append(placed)
-        indptr = np.concatenate([eq.indptr, eq.nnz + union.indptr[1:]])
-        indices = np.concatenate([eq.indices, union.indices])
-        return indptr, indices, eq.data, on_union[0], on_union[1]
+        """[w_eq · equilibrium; w_cap · capacity + w_diff · diffusion], (n, n): a weighted sum
+        of the rows' values on the problem's one sparsity plan (:mod:`hydrolab.fem.plan`), so
+        that every step matrix of a run shares one pattern (see :mod:`hydrolab.solve.pattern`)."""
+        v = self.values
+        return self.plan.csr(np.concatenate([w_eq * v["equilibrium"],
+                                             w_cap * v["capacity"] + w_diff * v["diffusion"]]))
 
     @cached_property
     def capacity_printed(self) -> sp.csr_matrix:
         """[c0β Mᵀ, −X]: the right-hand side of the printed (38), built when first asked for."""
         s = self.system
-        return sp.hstack([s.storage_coupling * s.M.T, -s.X]).tocsr()
+        printed = {("c", "u"): s.storage_coupling * s.terms["storage"], ("c", "c"): -s.x_values()}
+        return self.plan.row_block(self.plan.place(printed)[self.plan.nnz_u:], "c")
 
     def content(self, *terms: tuple[float, np.ndarray]) -> np.ndarray:
         """Σ_k w_k m(y_k) for ``terms`` (w_k, y_k), m(y) = [c0β Mᵀ, X] y the discrete ion

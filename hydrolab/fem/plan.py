@@ -1,0 +1,193 @@
+"""One sparsity plan per problem for the unknowns y = [u (dim per node, interleaved), c].
+
+Every bilinear form of the model couples the unknowns of two nodes of one cell, so every
+matrix of a run (a step matrix, a Newton tangent, a block) lives on one pattern: the mesh's
+node graph with a full (dim + 1) × (dim + 1) block at each pair of neighbouring nodes.  Row
+``dim·i + r`` (u) and row ``n_u + i`` (c) both hold, in increasing column order, the u columns
+``dim·j + s`` of i's neighbours j, then their c columns ``n_u + j``.
+
+A block (test field × trial field: K_s is u × u, M is u × c) has the same layout on its own
+rows and columns.  Element matrices are mapped once to slots of their block by arithmetic on
+the node graph (no sort of the element entries); a term's values are one ``bincount`` there,
+a block is its values with the block's pattern, and a step matrix a weighted sum of blocks
+placed on the whole pattern by index arrays made once.
+
+>>> plan = Plan(np.array([[0, 1], [1, 2]]), 3, 1)       # two line cells, 1D: 6 unknowns
+>>> plan.nnz, plan.n_u
+(28, 3)
+>>> k = np.array([[[1.0, -1.0], [-1.0, 1.0]]] * 2)
+>>> plan.block(plan.values("c", "c", k), "c", "c").toarray().tolist()
+[[1.0, -1.0, 0.0], [-1.0, 2.0, -1.0], [0.0, -1.0, 1.0]]
+"""
+from __future__ import annotations
+
+from functools import cached_property
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..errors import InputError
+
+FIELDS = ("u", "c")
+
+
+class Plan:
+    """The node graph of ``cells`` (n_el, nen) of a mesh with ``n_nodes`` nodes in ``dim``
+    dimensions, the whole pattern (``indptr``, ``indices``: CSR of (n, n), n = (dim + 1) ·
+    n_nodes, ``nnz`` entries) and the layout of every block on it."""
+
+    def __init__(self, cells: np.ndarray, n_nodes: int, dim: int):
+        cells = np.asarray(cells)
+        self.n_nodes, self.dim = int(n_nodes), int(dim)
+        self.n_u = self.dim * self.n_nodes
+        self.n = self.n_u + self.n_nodes
+        keys = (cells[:, :, None] * self.n_nodes + cells[:, None, :]).ravel()
+        self._pairs, pair_of = np.unique(keys, return_inverse=True)      # node pairs (i, j)
+        self._pair_of = pair_of.reshape(cells.shape + cells.shape[1:])  # (n_el, nen, nen)
+        self._i, self._j = np.divmod(self._pairs, self.n_nodes)
+        self._deg = np.bincount(self._i, minlength=self.n_nodes)
+        first = np.concatenate([[0], np.cumsum(self._deg)])[:-1]
+        self._k = np.arange(self._pairs.size) - first[self._i]          # j's place among i's
+        width = (self.dim + 1) * self._deg
+        indptr = np.concatenate([[0], np.cumsum(np.concatenate([np.repeat(width, self.dim), width]))])
+        self.nnz = int(indptr[-1])
+        self.index = np.int32 if self.nnz < 2**31 - 1 else np.int64    # as scipy would store
+        self.indptr = indptr.astype(self.index)
+        self.nnz_u = int(self.indptr[self.n_u])          # the entries of the u rows
+        self.indices = np.empty(self.nnz, dtype=self.index)
+        for test in FIELDS:
+            for trial in FIELDS:
+                self.indices[self.to_full(test, trial)] = self._block_layout(test, trial)[1] + (
+                    self.n_u if trial == "c" else 0)
+
+    def _width(self, field: str) -> int:
+        if field not in FIELDS:
+            raise InputError(f"field = {field!r} is out of range: allowed one of {FIELDS}")
+        return self.dim if field == "u" else 1
+
+    # -- blocks -----------------------------------------------------------------------------
+    def _slot(self, pair, test: str, trial: str, r: int, s: int) -> np.ndarray:
+        """The block slot of (component r of node i, component s of node j), node pairs
+        ``pair`` (i, j): row ``n_r·i + r`` of the block, offset ``n_s·k + s`` in it."""
+        n_r, n_s = self._width(test), self._width(trial)
+        indptr = self._block_layout(test, trial)[0]
+        return indptr[n_r * self._i[pair] + r] + n_s * self._k[pair] + s
+
+    def _block_layout(self, test: str, trial: str):
+        """(indptr, indices) of the (test × trial) block."""
+        if (test, trial) not in self._layouts:
+            n_r, n_s = self._width(test), self._width(trial)
+            indptr = np.concatenate([[0], np.cumsum(np.repeat(n_s * self._deg, n_r))]).astype(self.index)
+            self._layouts[test, trial] = (indptr, None)
+            indices = np.empty(int(indptr[-1]), dtype=self.index)
+            every = np.arange(self._pairs.size)
+            for r in range(n_r):
+                for s in range(n_s):
+                    indices[self._slot(every, test, trial, r, s)] = n_s * self._j + s
+            self._layouts[test, trial] = (indptr, indices)
+        return self._layouts[test, trial]
+
+    @cached_property
+    def _layouts(self) -> dict:
+        return {}
+
+    def to_full(self, test: str, trial: str) -> np.ndarray:
+        """The slot in the whole pattern of every entry of the block, (block nnz,)."""
+        if (test, trial) not in self._full:
+            n_r, n_s = self._width(test), self._width(trial)
+            every = np.arange(self._pairs.size)
+            out = np.empty(self.block_nnz(test, trial), dtype=self.index)
+            start = 0 if trial == "u" else self.dim * self._deg[self._i]
+            for r in range(n_r):
+                row = (self.dim * self._i + r) if test == "u" else self.n_u + self._i
+                for s in range(n_s):
+                    out[self._slot(every, test, trial, r, s)] = (self.indptr[row] + start
+                                                                 + n_s * self._k + s)
+            self._full[test, trial] = out
+        return self._full[test, trial]
+
+    @cached_property
+    def _full(self) -> dict:
+        return {}
+
+    def slots(self, test: str, trial: str, pair_of: np.ndarray | None = None) -> np.ndarray:
+        """The block slot of every entry of element matrices (n, m·n_test, m·n_trial) of a form
+        whose rows are the ``test`` field ("u": dim interleaved dofs per node, "c": one) and
+        columns the ``trial`` field; ``pair_of`` (n, m, m): the node pairs of other local node
+        sets (facets, :meth:`facet_pairs`), the cells' by default."""
+        pair = self._pair_of if pair_of is None else pair_of
+        n_r, n_s = self._width(test), self._width(trial)
+        n, m = pair.shape[0], pair.shape[1]
+        out = np.empty((n, m, n_r, m, n_s), dtype=self.index)
+        for r in range(n_r):
+            for s in range(n_s):
+                out[:, :, r, :, s] = self._slot(pair, test, trial, r, s)
+        return out.reshape(n, m * n_r, m * n_s)
+
+    def facet_pairs(self, facets: np.ndarray) -> np.ndarray:
+        """The node pairs (n_f, nfn, nfn) of facets (n_f, nfn) whose nodes share a cell."""
+        keys = facets[:, :, None] * self.n_nodes + facets[:, None, :]
+        at = np.minimum(np.searchsorted(self._pairs, keys), self._pairs.size - 1)
+        if not np.array_equal(self._pairs[at], keys):
+            raise InputError("facets: a facet's nodes do not share a cell of the plan's mesh")
+        return at
+
+    # -- values -----------------------------------------------------------------------------
+    def block_nnz(self, test: str, trial: str) -> int:
+        """The entries of the (test × trial) block."""
+        return int(self._block_layout(test, trial)[0][-1])
+
+    def values(self, test: str, trial: str, matrices: np.ndarray, pair_of=None) -> np.ndarray:
+        """Σ of element matrices (see :meth:`slots`) on the (test × trial) block, (block nnz,)."""
+        return np.bincount(self.slots(test, trial, pair_of).ravel(), matrices.ravel(),
+                           minlength=self.block_nnz(test, trial))
+
+    def block(self, values: np.ndarray, test: str, trial: str) -> sp.csr_matrix:
+        """The (test × trial) block of ``values`` (block nnz,) as CSR: K_s is ("u", "u")."""
+        indptr, indices = self._block_layout(test, trial)
+        shape = (self._width(test) * self.n_nodes, self._width(trial) * self.n_nodes)
+        out = sp.csr_matrix((values, indices.copy(), indptr.copy()), shape=shape)
+        out.has_canonical_format = True
+        return out
+
+    def place(self, blocks: dict) -> np.ndarray:
+        """Σ over ``blocks`` {(test, trial): values} on the whole pattern, (nnz,)."""
+        out = np.zeros(self.nnz)
+        for (test, trial), values in blocks.items():
+            out[self.to_full(test, trial)] += values
+        return out
+
+    def lumped(self, values: np.ndarray) -> np.ndarray:
+        """Row-sum lumping of a (c × c) block's values: each row's sum on its diagonal."""
+        nodes = np.arange(self.n_nodes)
+        pair = np.searchsorted(self._pairs, nodes * self.n_nodes + nodes)
+        indptr = self._block_layout("c", "c")[0]
+        out = np.zeros(values.size)
+        out[self._slot(pair, "c", "c", 0, 0)] = np.add.reduceat(values, indptr[:-1])
+        return out
+
+    # -- the whole pattern ------------------------------------------------------------------
+    def csr(self, values: np.ndarray) -> sp.csr_matrix:
+        """The (n, n) CSR matrix of ``values`` (nnz,) (its own copy of the pattern)."""
+        out = sp.csr_matrix((values, self.indices.copy(), self.indptr.copy()), shape=(self.n, self.n))
+        out.has_canonical_format = True
+        return out
+
+    def dense(self, values: np.ndarray) -> np.ndarray:
+        """The (n, n) array of ``values`` (nnz,): small systems need no sparse object."""
+        out = np.zeros((self.n, self.n))
+        out[np.repeat(np.arange(self.n), np.diff(self.indptr)), self.indices] = values
+        return out
+
+    def row_block(self, values: np.ndarray, field: str) -> sp.csr_matrix:
+        """The rows of ``field`` as CSR ((n_u, n) for "u", (n_c, n) for "c") from the values
+        of those rows alone (``nnz_u`` entries for "u", the rest for "c")."""
+        lo, hi = (0, self.n_u) if field == "u" else (self.n_u, self.n)
+        a, b = self.indptr[lo], self.indptr[hi]
+        out = sp.csr_matrix((values, self.indices[a:b].copy(), self.indptr[lo:hi + 1] - a),
+                            shape=(hi - lo, self.n))
+        out.has_canonical_format = True
+        return out
+
+
+__all__ = ["FIELDS", "Plan"]
