@@ -137,10 +137,21 @@ class Plan:
         """The entries of the (test × trial) block."""
         return int(self._block_layout(test, trial)[0][-1])
 
-    def values(self, test: str, trial: str, matrices: np.ndarray, pair_of=None) -> np.ndarray:
-        """Σ of element matrices (see :meth:`slots`) on the (test × trial) block, (block nnz,)."""
-        return np.bincount(self.slots(test, trial, pair_of).ravel(), matrices.ravel(),
-                           minlength=self.block_nnz(test, trial))
+    def values(self, test: str, trial: str, matrices: np.ndarray, pair_of=None,
+               keep: bool = False) -> np.ndarray:
+        """Σ of element matrices (see :meth:`slots`) on the (test × trial) block, (block nnz,);
+        ``keep`` keeps the cells' slots for the next call (a Newton tangent, every iteration)."""
+        if pair_of is None and (test, trial) in self._kept:
+            slots = self._kept[test, trial]
+        else:
+            slots = self.slots(test, trial, pair_of).ravel()
+            if keep and pair_of is None:
+                self._kept[test, trial] = slots
+        return np.bincount(slots, matrices.ravel(), minlength=self.block_nnz(test, trial))
+
+    @cached_property
+    def _kept(self) -> dict:
+        return {}
 
     def block(self, values: np.ndarray, test: str, trial: str) -> sp.csr_matrix:
         """The (test × trial) block of ``values`` (block nnz,) as CSR: K_s is ("u", "u")."""
@@ -167,6 +178,16 @@ class Plan:
         return out
 
     # -- the whole pattern ------------------------------------------------------------------
+    @cached_property
+    def row_of(self) -> np.ndarray:
+        """The row of every slot, (nnz,)."""
+        return np.repeat(np.arange(self.n, dtype=self.index), np.diff(self.indptr))
+
+    def is_pattern_of(self, a: sp.csr_matrix) -> bool:
+        """Whether CSR ``a`` stores exactly this pattern."""
+        return (a.shape == (self.n, self.n) and a.nnz == self.nnz
+                and np.array_equal(a.indptr, self.indptr) and np.array_equal(a.indices, self.indices))
+
     def csr(self, values: np.ndarray) -> sp.csr_matrix:
         """The (n, n) CSR matrix of ``values`` (nnz,) (its own copy of the pattern)."""
         out = sp.csr_matrix((values, self.indices.copy(), self.indptr.copy()), shape=(self.n, self.n))
@@ -176,7 +197,7 @@ class Plan:
     def dense(self, values: np.ndarray) -> np.ndarray:
         """The (n, n) array of ``values`` (nnz,): small systems need no sparse object."""
         out = np.zeros((self.n, self.n))
-        out[np.repeat(np.arange(self.n), np.diff(self.indptr)), self.indices] = values
+        out[self.row_of, self.indices] = values
         return out
 
     def row_block(self, values: np.ndarray, field: str) -> sp.csr_matrix:

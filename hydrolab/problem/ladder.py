@@ -24,7 +24,6 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..fem import kernels
-from ..fem.assembly import assemble_rect
 from ..fem.geometry import geometry, rule_degree
 from ..model import generated_content as law
 from ..errors import InputError
@@ -73,6 +72,7 @@ class ExcessContent:
         self.cells = mesh.cells
         self.udofs = (dim * mesh.cells[..., None] + np.arange(dim)).reshape(mesh.n_el, -1)
         self.n_u, self.n_c = dim * n, n
+        self.plan = problem.terms.plan                   # the tangents' pattern: the steps'
 
     def at_points(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """c and ε_v at the quadrature points, each (n_el, nq)."""
@@ -88,7 +88,11 @@ class ExcessContent:
         return np.bincount(self.cells.ravel(), per_cell.ravel(), minlength=self.n_c)
 
     def jacobian(self, y: np.ndarray) -> sp.csr_matrix:
-        """∂n/∂y, (n_c, n_u + n_c), CSR."""
+        """∂n/∂y, (n_c, n_u + n_c), CSR on the plan's c rows."""
+        return self._rows(self.content_blocks(y), "c")
+
+    def content_blocks(self, y: np.ndarray) -> dict:
+        """∂n/∂y as block values on the problem's plan, {("c", "u"): …, ("c", "c"): …}."""
         c_q, ev_q = self.at_points(y)
         w = self.geo.wdet * self.scale
         d_ev = law.excess_ev(c_q, ev_q)
@@ -96,13 +100,13 @@ class ExcessContent:
         n_q = self.geo.N
         block_c = np.einsum("eq,qa,qb->eab", w * d_c, n_q, n_q)
         block_u = self.beta * np.einsum("eq,qa,eqb->eab", w * d_ev, n_q, self.b_v)
-        return self._rows_by_field(block_u, block_c)
+        return {("c", "u"): self.plan.values("c", "u", block_u, keep=True),
+                ("c", "c"): self.plan.values("c", "c", block_c, keep=True)}
 
-    def _rows_by_field(self, block_u: np.ndarray, block_c: np.ndarray) -> sp.csr_matrix:
-        """The (n_c, n_u + n_c) matrix of conservation-row element blocks against u and c."""
-        shape = (self.n_c, self.n_u + self.n_c)
-        return (assemble_rect(self.cells, self.udofs, block_u, shape)
-                + assemble_rect(self.cells, self.n_u + self.cells, block_c, shape))
+    def _rows(self, blocks: dict, field: str) -> sp.csr_matrix:
+        """The rows of ``field`` of the blocks' sum as CSR on the plan's pattern."""
+        placed, n_u = self.plan.place(blocks), self.plan.nnz_u
+        return self.plan.row_block(placed[:n_u] if field == "u" else placed[n_u:], field)
 
 
 class FiniteStrain1D(ExcessContent):
@@ -125,31 +129,40 @@ class FiniteStrain1D(ExcessContent):
         u_e, c_e = y[: self.n_u][self.udofs], y[self.n_u:][self.cells]
         return (np.einsum("eqa,ea->eq", self.b_v, u_e), np.einsum("eqa,ea->eq", self.b_v, c_e))
 
-    def _rows(self, values: np.ndarray) -> np.ndarray:
+    def _nodal(self, values: np.ndarray) -> np.ndarray:
         """∫ φ_a' v dX for v at the quadrature points, summed into nodes (n_c,)."""
         per_cell = np.einsum("eq,eqa,eq->ea", self.geo.wdet, self.b_v, values)
         return np.bincount(self.cells.ravel(), per_cell.ravel(), minlength=self.n_c)
 
     def equilibrium(self, y):
         eps, _ = self._strain(y)
-        return self.scale * self._rows(law.stress_excess(eps, *self.lame))
+        return self.scale * self._nodal(law.stress_excess(eps, *self.lame))
 
     def diffusion(self, y):
         eps, dc = self._strain(y)
-        return self.scale * self._rows(self.D * law.mobility_excess(eps, *self.lame) * dc)
+        return self.scale * self._nodal(self.D * law.mobility_excess(eps, *self.lame) * dc)
 
     def equilibrium_jacobian(self, y) -> sp.csr_matrix:
+        """∂(excess equilibrium)/∂y, (n_u, n_u + n_c), CSR on the plan's u rows."""
+        return self._rows(self.equilibrium_blocks(y), "u")
+
+    def equilibrium_blocks(self, y) -> dict:
         eps, _ = self._strain(y)
         w = self.scale * self.geo.wdet * law.stress_excess_d(eps, *self.lame)
         block = np.einsum("eq,eqa,eqb->eab", w, self.b_v, self.b_v)
-        return assemble_rect(self.udofs, self.udofs, block, (self.n_u, self.n_u + self.n_c))
+        return {("u", "u"): self.plan.values("u", "u", block, keep=True)}
 
     def diffusion_jacobian(self, y) -> sp.csr_matrix:
+        """∂(excess diffusion)/∂y, (n_c, n_u + n_c), CSR on the plan's c rows."""
+        return self._rows(self.diffusion_blocks(y), "c")
+
+    def diffusion_blocks(self, y) -> dict:
         eps, dc = self._strain(y)
         w = self.scale * self.geo.wdet * self.D
         block_c = np.einsum("eq,eqa,eqb->eab", w * law.mobility_excess(eps, *self.lame), self.b_v, self.b_v)
         block_u = np.einsum("eq,eqa,eqb->eab", w * law.mobility_excess_d(eps, *self.lame) * dc, self.b_v, self.b_v)
-        return self._rows_by_field(block_u, block_c)
+        return {("c", "u"): self.plan.values("c", "u", block_u, keep=True),
+                ("c", "c"): self.plan.values("c", "c", block_c, keep=True)}
 
 
 #: the nonlinear part of each nonlinear model

@@ -101,7 +101,7 @@ class NonlinearOperators(Operators):
         g = self.system.fixed_values(t1)
         lin = self.linear
         if key not in self._matrices:               # the row-scaled step matrix, built once
-            self._matrices[key] = (sp.diags(rows) @ build()).tocsr()
+            self._matrices[key] = self._scaled(build(), rows)
         a_mat = self._matrices[key]
         scaled = lambda: a_mat                      # what the linear factorisation factors
         ones = np.ones(rhs.size)
@@ -139,7 +139,7 @@ class NonlinearOperators(Operators):
                                   "range: at finite strain, a stretch 1 + ∂u/∂X at or below zero); "
                                   "try smaller steps or a smaller load")
             if opt.method == "full" or (opt.method == "chord" and chord is None):
-                jac = a_mat + sp.diags(rows) @ self._tangent(y, weights)
+                jac = self.plan.csr(a_mat.data + rows[self.plan.row_of] * self._tangent(y, weights))
                 chord = Factorized(lin.reduced(jac)[0], "lu", overwrite=True)
                 n_fact += 1
             if opt.method in ("full", "chord"):
@@ -168,17 +168,28 @@ class NonlinearOperators(Operators):
             return "the undrained response to the sudden load (t = 0+ of the first time)"
         return f"step {self.step_index} (t = {t1:.6g} s)"
 
-    def _tangent(self, y: np.ndarray, weights) -> sp.csr_matrix:
-        """The derivative of :meth:`_nonlinear`, (n, n)."""
+    def _scaled(self, a: sp.csr_matrix, rows: np.ndarray) -> sp.csr_matrix:
+        """diag(rows) A on the plan's pattern (every step matrix is on it: the tangents built
+        from it share its pattern, and so the solvers' gathers)."""
+        if not self.plan.is_pattern_of(a):
+            raise RuntimeError("a step matrix off the problem's sparsity plan")
+        return self.plan.csr(rows[self.plan.row_of] * a.data)
+
+    def _tangent(self, y: np.ndarray, weights) -> np.ndarray:
+        """The derivative of :meth:`_nonlinear` as values on the plan, (nnz,): the excess
+        terms' blocks weighted as the step matrix's rows."""
         theta_u, a, w_d = weights
         ex = self.excess
-        lower = a * ex.jacobian(y)
-        upper = sp.csr_matrix((self.n_u, lower.shape[1]))
+        parts = [(a, ex.content_blocks(y))]
         if ex.has_equilibrium:
-            upper = theta_u * ex.equilibrium_jacobian(y)
+            parts.append((theta_u, ex.equilibrium_blocks(y)))
         if ex.has_diffusion:
-            lower = lower + w_d * ex.diffusion_jacobian(y)
-        return sp.vstack([upper, lower]).tocsr()
+            parts.append((w_d, ex.diffusion_blocks(y)))
+        blocks: dict = {}
+        for w, part in parts:
+            for key, values in part.items():
+                blocks[key] = blocks.get(key, 0.0) + w * values
+        return self.plan.place(blocks)
 
     def _search(self, y, delta, r, residual, line_search: bool):
         """y + α δ (δ on the free dofs) with α halved (at most 6 times) while ‖R‖ does not
