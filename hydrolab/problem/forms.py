@@ -18,12 +18,13 @@ name         test   trial  element matrix
 Every term's values are one vector on the problem's :class:`~hydrolab.fem.plan.Plan`: the
 schemes, Newton, the bounds and the post-processing combine terms by name, and a block
 (K_s, M, …) is a slice of a term.  The loads (tractions, pressures, fluxes, the membranes'
-bath, the volume sources) are the linear forms of :class:`~hydrolab.problem.System`.
+bath) are the named facet linear forms of :func:`facet_loads`, evaluated by
+:class:`~hydrolab.problem.System` with the volume sources.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable
+from typing import Callable, NamedTuple
 
 import numpy as np
 import scipy.sparse as sp
@@ -153,4 +154,29 @@ def _membranes(problem, plan: Plan) -> np.ndarray:
     return out
 
 
-__all__ = ["FACET_FORMS", "FORMS", "Form", "Terms", "assemble_terms"]
+class FacetLoad(NamedTuple):
+    """A facet linear form: ``weight`` · ∫_Γ N v dS of ``value`` v (a number, a time
+    function or a :class:`~hydrolab.problem.timefunctions.Field`) on ``boundary``, into the
+    rows of ``field`` ("u": along ``component``, an index or "normal"; "c": component None)."""
+
+    name: str
+    value: object
+    field: str
+    weight: float
+    boundary: str
+    component: object
+
+
+def facet_loads(problem) -> list[FacetLoad]:
+    """The problem's facet loads, each a named linear form: "traction" (per component),
+    "flux" (outward, so −), "pressure" (along −n) and "bath" (each membrane's +∫ h N c_bath)."""
+    out = [FacetLoad("traction", value, "u", 1.0, load.boundary, comp)
+           for load in problem.tractions for comp, value in enumerate(load.components())]
+    out += [FacetLoad("flux", load.value, "c", -1.0, load.boundary, None) for load in problem.fluxes]
+    out += [FacetLoad("pressure", load.value, "u", -1.0, load.boundary, "normal")
+            for load in problem.pressures]
+    out += [FacetLoad("bath", m.c_bath, "c", m.h, m.boundary, None) for m in problem.membranes]
+    return out
+
+
+__all__ = ["FACET_FORMS", "FORMS", "FacetLoad", "Form", "Terms", "assemble_terms", "facet_loads"]

@@ -19,7 +19,7 @@ import scipy.sparse as sp
 from ..fem import kernels
 from ..fem.geometry import facet_geometry, geometry, rule_degree
 from ..fem.normals import outward_normals
-from .forms import Terms
+from .forms import FacetLoad, Terms, facet_loads
 from .plates import plate_dofs
 from .timefunctions import Field, evaluate
 from ..errors import InputError
@@ -128,60 +128,47 @@ class System:
         the body force and the ion source over the cells.  A load uniform in space is its
         time function's value times a vector assembled once."""
         f_s, f_c = np.zeros(self.n_u), np.zeros(self.n_c)
-        for fn, target, unit in self._uniform_loads:
+        for fn, field, unit in self._uniform_loads:
             v = fn(t)
             if v:
-                (f_s if target == "s" else f_c)[:] += v * unit
-        for term in self._field_loads:
-            self._add_facet_term(f_s, f_c, t, *term)
+                (f_s if field == "u" else f_c)[:] += v * unit
+        for load in self._field_loads:
+            self._add_facet_term(f_s, f_c, t, load)
         for group, pl in zip(self.ties(), self.problem.plates):
             f_s[group[0]] += pl.force(t)              # the resultant, on the plate's unknown
         self._add_volume_loads(t, f_s, f_c)
         return f_s, f_c
 
-    def _facet_terms(self):
-        """(value, target "s" | "c", sign, boundary, component | "normal" | None) of each
-        facet load: traction components, fluxes (outward, so −), pressures (along −n), the
-        bath of each membrane (weighted by its h)."""
-        for load in self.problem.tractions:
-            for comp, value in enumerate(load.components()):
-                yield value, "s", 1.0, load.boundary, comp
-        for load in self.problem.fluxes:
-            yield load.value, "c", -1.0, load.boundary, None
-        for load in self.problem.pressures:
-            yield load.value, "s", -1.0, load.boundary, "normal"
-        for load in self.problem.membranes:                 # the bath's part: +∫ h N c_bath
-            yield load.c_bath, "c", load.h, load.boundary, None
-
-    def _add_facet_term(self, f_s, f_c, t, value, target, sign, boundary, comp) -> None:
-        """Add sign·∫ N v dS of one facet term (v = ``value`` at t) into F_s or F_c."""
-        dim = self.problem.mesh.dim
-        if comp == "normal":
-            nodes, w = self._facet_weights(boundary, value, t, self._normals(boundary))
+    def _add_facet_term(self, f_s, f_c, t, load: FacetLoad, value=None) -> None:
+        """Add weight·∫ N v dS of one facet load (v its value at t, or ``value``) into F_s or
+        F_c."""
+        dim, value = self.problem.mesh.dim, load.value if value is None else value
+        if load.component == "normal":
+            nodes, w = self._facet_weights(load.boundary, value, t, self._normals(load.boundary))
             for k in range(dim):
-                np.add.at(f_s, dim * nodes + k, sign * w[:, k])
-        elif target == "s":
-            nodes, w = self._facet_weights(boundary, value, t)
-            np.add.at(f_s, dim * nodes + comp, sign * w)
+                np.add.at(f_s, dim * nodes + k, load.weight * w[:, k])
+        elif load.field == "u":
+            nodes, w = self._facet_weights(load.boundary, value, t)
+            np.add.at(f_s, dim * nodes + load.component, load.weight * w)
         else:
-            nodes, w = self._facet_weights(boundary, value, t)
-            np.add.at(f_c, nodes, sign * w)
+            nodes, w = self._facet_weights(load.boundary, value, t)
+            np.add.at(f_c, nodes, load.weight * w)
 
     @cached_property
     def _field_loads(self) -> list:
-        """The facet terms whose value is a Field (evaluated at the facet points each time)."""
-        return [term for term in self._facet_terms() if isinstance(term[0], Field)]
+        """The facet loads whose value is a Field (evaluated at the facet points each time)."""
+        return [load for load in facet_loads(self.problem) if isinstance(load.value, Field)]
 
     @cached_property
     def _uniform_loads(self) -> list:
-        """(time function, target, unit vector) of each facet load uniform in space: the
+        """(time function, field, unit vector) of each facet load uniform in space: the
         load of value 1 assembled once."""
         out = []
-        for value, target, sign, boundary, comp in self._facet_terms():
-            if not isinstance(value, Field):
+        for load in facet_loads(self.problem):
+            if not isinstance(load.value, Field):
                 f_s, f_c = np.zeros(self.n_u), np.zeros(self.n_c)
-                self._add_facet_term(f_s, f_c, 0.0, lambda t: 1.0, target, sign, boundary, comp)
-                out.append((value, target, f_s if target == "s" else f_c))
+                self._add_facet_term(f_s, f_c, 0.0, load, value=lambda t: 1.0)
+                out.append((load.value, load.field, f_s if load.field == "u" else f_c))
         return out
 
     def ties(self) -> list[np.ndarray]:
