@@ -46,3 +46,12 @@ def test_the_readme_quotes_the_work_estimate_benchmark():
     head = (RESULTS / "work_estimate.md").read_text()
     assert (f"PER_STEP = {workload.PER_STEP:g} s, PER_UNKNOWN_STEP = "
             f"{workload.PER_UNKNOWN_STEP:g} s, NEWTON = {workload.NEWTON:g}") in head
+
+
+def test_the_readme_quotes_the_plan_setup_benchmark():
+    readme = " ".join((ROOT / "README.md").read_text().split())
+    rows = {r[0]: r[1:] for r in _rows("plan_setup.md")}
+    b, n = rows["before"], rows["now"]
+    assert f"set-up fell from {b[0]} ms to {n[0]} ms and its 40-step run from {b[1]} ms to {n[1]} ms" in readme
+    assert f"482403 unknowns sets up in {n[2]} s against {b[2]} s, with {n[3]} MB of peak memory against {b[3]}" in readme
+    assert "agree to 0.0e+00" in (RESULTS / "plan_setup.md").read_text()     # the same states

@@ -46,8 +46,8 @@ class Plan:
         self._pair_of = pair_of.reshape(cells.shape + cells.shape[1:])  # (n_el, nen, nen)
         self._i, self._j = np.divmod(self._pairs, self.n_nodes)
         self._deg = np.bincount(self._i, minlength=self.n_nodes)
-        first = np.concatenate([[0], np.cumsum(self._deg)])[:-1]
-        self._k = np.arange(self._pairs.size) - first[self._i]          # j's place among i's
+        self._first = np.concatenate([[0], np.cumsum(self._deg)])[:-1]  # node i's first pair
+        self._k = np.arange(self._pairs.size) - self._first[self._i]    # j's place among i's
         width = (self.dim + 1) * self._deg
         indptr = np.concatenate([[0], np.cumsum(np.concatenate([np.repeat(width, self.dim), width]))])
         self.nnz = int(indptr[-1])
@@ -74,16 +74,15 @@ class Plan:
         return indptr[n_r * self._i[pair] + r] + n_s * self._k[pair] + s
 
     def _block_layout(self, test: str, trial: str):
-        """(indptr, indices) of the (test × trial) block."""
+        """(indptr, indices) of the (test × trial) block: node i's n_r rows each hold the
+        n_s columns of every neighbour j, in order (one ragged gather of the pairs' columns)."""
         if (test, trial) not in self._layouts:
             n_r, n_s = self._width(test), self._width(trial)
-            indptr = np.concatenate([[0], np.cumsum(np.repeat(n_s * self._deg, n_r))]).astype(self.index)
-            self._layouts[test, trial] = (indptr, None)
-            indices = np.empty(int(indptr[-1]), dtype=self.index)
-            every = np.arange(self._pairs.size)
-            for r in range(n_r):
-                for s in range(n_s):
-                    indices[self._slot(every, test, trial, r, s)] = n_s * self._j + s
+            widths = np.repeat(n_s * self._deg, n_r)                      # per block row
+            indptr = np.concatenate([[0], np.cumsum(widths)]).astype(self.index)
+            columns = (n_s * self._j[:, None] + np.arange(n_s)).ravel()    # node by node
+            first = np.repeat(n_s * self._first, n_r)                      # node i's segment
+            indices = columns[_ragged(first, widths, int(indptr[-1]))].astype(self.index)
             self._layouts[test, trial] = (indptr, indices)
         return self._layouts[test, trial]
 
@@ -92,18 +91,16 @@ class Plan:
         return {}
 
     def to_full(self, test: str, trial: str) -> np.ndarray:
-        """The slot in the whole pattern of every entry of the block, (block nnz,)."""
+        """The slot in the whole pattern of every entry of the block, (block nnz,): block row
+        (i, r) is a contiguous run of full row (i, r), after its u columns if trial is c."""
         if (test, trial) not in self._full:
-            n_r, n_s = self._width(test), self._width(trial)
-            every = np.arange(self._pairs.size)
-            out = np.empty(self.block_nnz(test, trial), dtype=self.index)
-            start = 0 if trial == "u" else self.dim * self._deg[self._i]
-            for r in range(n_r):
-                row = (self.dim * self._i + r) if test == "u" else self.n_u + self._i
-                for s in range(n_s):
-                    out[self._slot(every, test, trial, r, s)] = (self.indptr[row] + start
-                                                                 + n_s * self._k + s)
-            self._full[test, trial] = out
+            n_r = self._width(test)
+            nodes = np.repeat(np.arange(self.n_nodes), n_r)
+            rows = (self.dim * nodes + np.tile(np.arange(n_r), self.n_nodes) if test == "u"
+                    else self.n_u + nodes)
+            start = self.indptr[rows].astype(np.int64) + (0 if trial == "u" else self.dim * self._deg[nodes])
+            indptr = self._block_layout(test, trial)[0]
+            self._full[test, trial] = _ragged(start, np.diff(indptr), int(indptr[-1])).astype(self.index)
         return self._full[test, trial]
 
     @cached_property
@@ -119,9 +116,11 @@ class Plan:
         n_r, n_s = self._width(test), self._width(trial)
         n, m = pair.shape[0], pair.shape[1]
         out = np.empty((n, m, n_r, m, n_s), dtype=self.index)
+        every = np.arange(self._pairs.size)
         for r in range(n_r):
+            base = self._slot(every, test, trial, r, 0).astype(self.index)[pair]   # one gather
             for s in range(n_s):
-                out[:, :, r, :, s] = self._slot(pair, test, trial, r, s)
+                out[:, :, r, :, s] = base + s
         return out.reshape(n, m * n_r, m * n_s)
 
     def facet_pairs(self, facets: np.ndarray) -> np.ndarray:
@@ -136,6 +135,12 @@ class Plan:
     def block_nnz(self, test: str, trial: str) -> int:
         """The entries of the (test × trial) block."""
         return int(self._block_layout(test, trial)[0][-1])
+
+    def sums(self, test: str, trial: str, stacks: list) -> list:
+        """:meth:`values` of several stacks of element matrices of one block (the cells'
+        slots found once)."""
+        slots = self.slots(test, trial).ravel()
+        return [np.bincount(slots, np.ravel(m), minlength=self.block_nnz(test, trial)) for m in stacks]
 
     def values(self, test: str, trial: str, matrices: np.ndarray, pair_of=None,
                keep: bool = False) -> np.ndarray:
@@ -161,11 +166,16 @@ class Plan:
         out.has_canonical_format = True
         return out
 
-    def place(self, blocks: dict) -> np.ndarray:
-        """Σ over ``blocks`` {(test, trial): values} on the whole pattern, (nnz,)."""
-        out = np.zeros(self.nnz)
+    def place(self, blocks: dict, rows: str | None = None) -> np.ndarray:
+        """Σ over ``blocks`` {(test, trial): values} on the whole pattern, (nnz,), or on the
+        rows of one field only (``rows`` "u": ``nnz_u`` entries, "c": the rest); the blocks,
+        distinct keys, never share a slot."""
+        lo, hi = {None: (0, self.nnz), "u": (0, self.nnz_u), "c": (self.nnz_u, self.nnz)}[rows]
+        out = np.zeros(hi - lo)
         for (test, trial), values in blocks.items():
-            out[self.to_full(test, trial)] += values
+            if rows is not None and test != rows:
+                raise InputError(f"block ({test}, {trial}) is not on the {rows} rows")
+            out[self.to_full(test, trial) - lo] = values
         return out
 
     def lumped(self, values: np.ndarray) -> np.ndarray:
@@ -209,6 +219,12 @@ class Plan:
                             shape=(hi - lo, self.n))
         out.has_canonical_format = True
         return out
+
+
+def _ragged(starts: np.ndarray, widths: np.ndarray, total: int) -> np.ndarray:
+    """Concatenated runs ``starts[k] + arange(widths[k])``, (total,) = Σ widths."""
+    begin = np.concatenate([[0], np.cumsum(widths)[:-1]])
+    return np.arange(total) + np.repeat(starts - begin, widths)
 
 
 __all__ = ["FIELDS", "Plan"]

@@ -100,13 +100,14 @@ class Terms:
             raise InputError(f"terms {names} lie in different blocks {sorted(fields)}")
         return self.plan.block(sum(self.values[n] for n in names), *fields.pop())
 
-    def placed(self, weights: dict) -> np.ndarray:
-        """Σ w · term over ``weights`` {name: w} on the whole pattern of the plan, (nnz,)."""
+    def placed(self, weights: dict, rows: str | None = None) -> np.ndarray:
+        """Σ w · term over ``weights`` {name: w} on the plan's pattern (its ``rows`` only, if
+        given: see :meth:`~hydrolab.fem.plan.Plan.place`)."""
         blocks: dict = {}
         for name, w in weights.items():
             key = fields_of(name)
             blocks[key] = blocks.get(key, 0.0) + w * self.values[name]
-        return self.plan.place(blocks)
+        return self.plan.place(blocks, rows)
 
 
 def fields_of(name: str) -> tuple[str, str]:
@@ -130,8 +131,11 @@ def assemble_terms(problem) -> Terms:
     for f in FORMS:
         matrices[f.name] = (matrices[f.transpose_of].transpose(0, 2, 1) if f.transpose_of
                             else f.kernel(problem, geo))
-    values = {f.name: plan.values(f.test, f.trial, _for_all(matrices[f.name], mesh.n_el))
-              for f in FORMS}
+    values = {}
+    for block in dict.fromkeys((f.test, f.trial) for f in FORMS):     # each block's slots once
+        names = [f.name for f in FORMS if (f.test, f.trial) == block]
+        sums = plan.sums(*block, [_for_all(matrices[n], mesh.n_el) for n in names])
+        values.update(zip(names, sums))
     values["membrane"] = _membranes(problem, plan)
     return Terms(plan, values, beta, capacity)
 

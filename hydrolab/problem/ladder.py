@@ -105,8 +105,7 @@ class ExcessContent:
 
     def _rows(self, blocks: dict, field: str) -> sp.csr_matrix:
         """The rows of ``field`` of the blocks' sum as CSR on the plan's pattern."""
-        placed, n_u = self.plan.place(blocks), self.plan.nnz_u
-        return self.plan.row_block(placed[:n_u] if field == "u" else placed[n_u:], field)
+        return self.plan.row_block(self.plan.place(blocks, field), field)
 
 
 class FiniteStrain1D(ExcessContent):

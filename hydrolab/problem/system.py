@@ -85,11 +85,11 @@ class System:
         """The values of the three row blocks every scheme combines, on the rows of the plan
         they live on: "equilibrium" K_s + χRTβ M (the u rows, ``plan.nnz_u`` entries),
         "capacity" c0β Mᵀ + X and "diffusion" K_c, membranes included (the c rows)."""
-        t, n_u = self.terms, self.terms.plan.nnz_u
+        t = self.terms
         capacity = {("c", "u"): self.storage_coupling * t["storage"], ("c", "c"): self.x_values()}
-        return {"equilibrium": t.placed({"elastic": 1.0, "coupling": self.coupling})[:n_u],
-                "capacity": t.plan.place(capacity)[n_u:],
-                "diffusion": t.placed({"diffusion": 1.0, "membrane": 1.0})[n_u:]}
+        return {"equilibrium": t.placed({"elastic": 1.0, "coupling": self.coupling}, "u"),
+                "capacity": t.plan.place(capacity, "c"),
+                "diffusion": t.placed({"diffusion": 1.0, "membrane": 1.0}, "c")}
 
     def x_values(self) -> np.ndarray:
         """X on the plan (nnz,) (:func:`capacity_values`)."""

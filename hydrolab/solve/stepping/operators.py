@@ -45,7 +45,7 @@ class Operators:
         """[c0β Mᵀ, −X]: the right-hand side of the printed (38), built when first asked for."""
         s = self.system
         printed = {("c", "u"): s.storage_coupling * s.terms["storage"], ("c", "c"): -s.x_values()}
-        return self.plan.row_block(self.plan.place(printed)[self.plan.nnz_u:], "c")
+        return self.plan.row_block(self.plan.place(printed, "c"), "c")
 
     def content(self, *terms: tuple[float, np.ndarray]) -> np.ndarray:
         """Σ_k w_k m(y_k) for ``terms`` (w_k, y_k), m(y) = [c0β Mᵀ, X] y the discrete ion
