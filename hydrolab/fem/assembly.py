@@ -25,8 +25,3 @@ def assemble_rect(row_dofs: np.ndarray, col_dofs: np.ndarray, element_matrices: 
     rows = np.repeat(row_dofs, s, axis=1).ravel()
     cols = np.tile(col_dofs, (1, r)).ravel()
     return sp.coo_matrix((element_matrices.ravel(), (rows, cols)), shape=shape).tocsr()
-
-
-def lump(matrix: sp.spmatrix) -> sp.csr_matrix:
-    """Row-sum lumping: diag(Σ_j A_ij), the lumped capacity."""
-    return sp.diags(np.asarray(matrix.sum(axis=1)).ravel()).tocsr()
