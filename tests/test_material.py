@@ -47,3 +47,20 @@ def test_printed_convention_refused_past_its_bound():
     with pytest.raises(ValueError, match="ill-posed"):
         layer(bad, c_b=1.0)                 # refused before any assembly
     Material(convention="swelling", c0=c0).effective_diffusivity()   # the other convention is fine
+
+
+@pytest.mark.parametrize("convention", ["swelling", "printed"])
+def test_the_swelling_strain_is_the_strain_a_free_layer_takes(convention):
+    """A layer free of load drained to c_b for many diffusion times: every cell's strain is
+    the material's swelling strain times c_b/c0 (the stationary state of the coupled run, not
+    the formula), and the storage is 1 plus it."""
+    import numpy as np
+    from hydrolab.problem import layer
+    from hydrolab.solve.integrate import integrate
+    m = Material(convention=convention)
+    p = layer(m, 1e-3, 8, c_b=2.0)
+    times = np.concatenate([[0.0], np.geomspace(1.0, 200 * 1e-6 / m.D, 60)])
+    last = list(integrate(p, times, capacity="lumped"))[-1][1]
+    strain = np.diff(np.ravel(last.u)) / np.diff(p.mesh.nodes[:, 0])
+    assert np.allclose(strain, m.swelling_strain * 2.0 / m.c0, rtol=1e-9, atol=0)
+    assert m.storage(m.oedometric) == 1.0 + m.swelling_strain

@@ -87,6 +87,13 @@ class Material:
         return self.lam + 2 * self.mu
 
     @property
+    def swelling_strain(self) -> float:
+        """−χ RT c0 / (λ + 2μ): the strain per unit of c/c0 of a layer in uniaxial strain free
+        of load (σ = (λ+2μ) ε + χ RT c = 0), so its storage S = 1 + this (:meth:`storage`); the
+        coupling the monotonicity bounds and Newton's displacement scale read."""
+        return -self.chi * self.RTc0 / self.oedometric
+
+    @property
     def plane_strain_bulk(self) -> float:
         """λ + μ (Pa): the modulus a plane-strain plate free in its plane leaves."""
         return self.lam + self.mu

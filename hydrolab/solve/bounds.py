@@ -32,7 +32,7 @@ class MonotonicityWarning(UserWarning):
 
 def storage(material) -> float:
     """S = 1 − χ RT c0 / (λ + 2μ)."""
-    return material.storage(material.oedometric)
+    return 1.0 + material.swelling_strain
 
 
 def line2_bound(material, h: float, theta: float = 1.0, capacity: str = "consistent") -> float:
@@ -44,7 +44,7 @@ def line2_bound(material, h: float, theta: float = 1.0, capacity: str = "consist
     Δt ≥ (h²/(θ D)) (1/6 + a/4); a lumped X removes the h/6 but not the coupling's a h/4, so
     "swelling" (a > 0) still needs Δt ≥ (h²/(θ D)) a/4.
     """
-    a = -material.chi * material.RTc0 / material.oedometric
+    a = material.swelling_strain
     x_part = 1 / 6 if capacity == "consistent" else 0.0
     return max(0.0, h**2 / (theta * material.D) * (x_part + a / 4))
 
@@ -180,7 +180,7 @@ def predicted_overshoot(problem, steps, bound: float, theta: float, capacity: st
     is an estimate: the model line of a consistent capacity with the laterally constrained
     coupling a = S − 1, its steps scaled to the same bound, times :data:`MARGIN_2D`."""
     m = problem.material
-    a = -m.chi * m.RTc0 / m.oedometric
+    a = m.swelling_strain
     if problem.mesh.dim == 1 and problem.element.order == 1:
         h = np.diff(np.sort(problem.mesh.nodes[:, 0])).max()
         off, diag = (1 / 6 + a / 4, 2 / 3 + a / 2) if capacity == "consistent" else (a / 4, 1 + a / 2)

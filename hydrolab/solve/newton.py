@@ -226,7 +226,7 @@ class NonlinearOperators(Operators):
     @cached_property
     def _u0(self) -> float:
         m, nodes = self.system.problem.material, self.system.problem.mesh.nodes
-        return abs(m.chi) * m.RTc0 / m.oedometric * float(np.ptp(nodes, axis=0).max())
+        return abs(m.swelling_strain) * float(np.ptp(nodes, axis=0).max())
 
 
 def equilibrate(ops: NonlinearOperators, y: np.ndarray, t0: float) -> np.ndarray:
