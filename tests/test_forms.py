@@ -79,6 +79,11 @@ def test_a_facet_off_the_mesh_and_an_unknown_field_are_refused():
         plan.facet_pairs(np.array([[0, mesh.n_nodes - 1]]))
     with pytest.raises(InputError, match="field = 'p' is out of range"):
         plan.values("p", "c", np.zeros((mesh.n_el, 4, 4)))
+    terms = assemble_terms(_plate())
+    with pytest.raises(InputError, match="form = 'hoop' is out of range: allowed one of"):
+        terms.block("hoop")
+    with pytest.raises(InputError, match="lie in different blocks"):
+        terms.block("elastic", "mass")
 
 
 def _plate(plane="strain", membranes=()):

@@ -114,7 +114,11 @@ def fields_of(name: str) -> tuple[str, str]:
     """(test, trial) of the form named ``name``."""
     if name in FACET_FORMS:
         return FACET_FORMS[name]
-    return next((f.test, f.trial) for f in FORMS if f.name == name)
+    for f in FORMS:
+        if f.name == name:
+            return f.test, f.trial
+    raise InputError(f"form = {name!r} is out of range: allowed one of "
+                     f"{sorted([f.name for f in FORMS] + list(FACET_FORMS))}")
 
 
 def assemble_terms(problem) -> Terms:
