@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from ..problem import Dirichlet, Flux, Membrane, Pressure, Traction, plate, traction
 from ..problem import timefunctions as tf
+from ..problem.conditions import displacement_fields
 from .tables import NUM, check_keys, choice, fail, integer, number
 
 
@@ -39,7 +40,7 @@ def time_function(spec, where: str):
 
 def conditions(data, where, dim):
     """The ``[[dirichlet]]``, ``[[traction]]`` and ``[[flux]]`` tables as conditions."""
-    fields = {"u", "c"} if dim == 1 else {"ux", "uy", "c"}
+    fields = {*displacement_fields(dim), "c"}
     dirichlet, tractions, fluxes = [], [], []
     for k, d in enumerate(data.get("dirichlet", [])):
         w = f"{where}: dirichlet[{k}]"
@@ -68,7 +69,7 @@ def plates(data, where, dim) -> tuple:
     or "uy" in 2D), ``force`` (the resultant, a number or a time function table) and
     ``frictionless`` (default true)."""
     out = []
-    fields = {"u"} if dim == 1 else {"ux", "uy"}
+    fields = set(displacement_fields(dim))
     for k, d in enumerate(data.get("plate", [])):
         w = f"{where}: plate[{k}]"
         check_keys(d, w, {"boundary", "field", "force"}, {"frictionless"})

@@ -18,6 +18,12 @@ FIELDS = ("u", "ux", "uy", "c")
 COMPONENT = {"u": 0, "ux": 0, "uy": 1}
 
 
+def displacement_fields(dim: int) -> tuple[str, ...]:
+    """The displacement fields of a ``dim``-dimensional mesh: ("u",) in 1D, ("ux", "uy") in
+    2D (the one place the names depend on the dimension)."""
+    return ("u",) if dim == 1 else ("ux", "uy")
+
+
 @dataclass(frozen=True)
 class Dirichlet:
     """Prescribed ``field`` ("u", "ux", "uy" or "c") on the nodes of ``boundary``."""

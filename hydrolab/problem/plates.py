@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .conditions import COMPONENT, RigidPlate
+from .conditions import COMPONENT, RigidPlate, displacement_fields
 from .timefunctions import bounds
 from ..errors import InputError
 
@@ -23,7 +23,7 @@ def check_plates(plates, dirichlet, tractions, boundaries: dict, dim: int) -> No
     and along different axes), on nodes whose normal
     displacement a Dirichlet condition prescribes, or with a traction along their axis on
     their boundary (each message names the parties)."""
-    fields = ("u",) if dim == 1 else ("ux", "uy")
+    fields = displacement_fields(dim)
     seen = []                                        # (plate, its nodes) so far
     for k, pl in enumerate(plates):
         if not isinstance(pl, RigidPlate):

@@ -14,7 +14,7 @@ from ..fem.geometry import geometry
 from ..mesh import Mesh
 from ..mesh.checks import check_cells
 from ..model import Material, case_for
-from .conditions import COMPONENT, DirichletDofs, dof_map
+from .conditions import COMPONENT, DirichletDofs, displacement_fields, dof_map
 from .initial import Boxes, Projected, project
 from .ladder import check_model
 from .axis import check_axis
@@ -167,7 +167,7 @@ class Problem:
             raise InputError(f"element = {el.name!r} ({el.dim}D, {el.nen} nodes) does not fit "
                              f"the mesh's {dim}D cells of {mesh.cells.shape[1]} nodes")
         check_cells(mesh, el)
-        fields = ("u", "c") if dim == 1 else ("ux", "uy", "c")
+        fields = (*displacement_fields(dim), "c")
         for d in self.dirichlet:
             if d.field not in fields:
                 raise InputError(f"field = {d.field!r} is out of range: allowed one of {fields}")
