@@ -55,7 +55,6 @@ def test_every_block_of_the_plan_is_scipys_assembly_of_the_same_element_matrices
     placed = plan.place(blocks)
     a = plan.csr(placed)
     assert np.abs(a.toarray() - whole).max() <= 1e-14 * np.abs(whole).max()
-    assert np.array_equal(plan.dense(placed), a.toarray())
     top, bottom = plan.row_block(placed[:plan.nnz_u], "u"), plan.row_block(placed[plan.nnz_u:], "c")
     assert np.array_equal(sp.vstack([top, bottom]).toarray(), a.toarray())
     # the pattern is the node graph with a full (dim+1)² block per neighbouring pair

@@ -204,12 +204,6 @@ class Plan:
         out.has_canonical_format = True
         return out
 
-    def dense(self, values: np.ndarray) -> np.ndarray:
-        """The (n, n) array of ``values`` (nnz,): small systems need no sparse object."""
-        out = np.zeros((self.n, self.n))
-        out[self.row_of, self.indices] = values
-        return out
-
     def row_block(self, values: np.ndarray, field: str) -> sp.csr_matrix:
         """The rows of ``field`` as CSR ((n_u, n) for "u", (n_c, n) for "c") from the values
         of those rows alone (``nnz_u`` entries for "u", the rest for "c")."""
