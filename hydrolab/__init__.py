@@ -3,11 +3,12 @@
 ``import hydrolab as hl`` gives what a run needs: a material, a mesh, a problem with its
 conditions and time functions, the integrators and the outputs, e.g. Mandel's problem::
 
-    mesh = hl.rectangle(1e-3, 0.25e-3, 16, 2)                       # Q4 cells (the default)
-    problem = hl.Problem(mesh, dirichlet=hl.rollers("left", "bottom") + hl.drained("right"),
-                         plates=[hl.plate("top", "uy", hl.step(-10.0))])
-    for t, state in hl.integrate(problem, hl.geometric_times(5540.0, 60, 1.0), "bdf2"):
-        state.plate                                                 # the plate's settlement (m)
+    problem = hl.Problem(hl.rectangle(1e-3, 0.25e-3, 16, 2),  # Q4 cells (the default)
+                         rollers=("left", "bottom"), drained="right",
+                         plates={"top": hl.step(-10.0)})
+    for t, state in hl.integrate(problem, t_end=5540.0, n_steps=60, first_step=1.0,
+                                 scheme="bdf2"):
+        state.plate                                            # the plate's settlement (m)
 """
 from .model import CONVENTIONS, Material
 from .mesh import line, quarter_disc, rectangle

@@ -20,7 +20,7 @@ from ..model import Material
 from ..post.probes import locate
 from ..problem import CAPACITIES, Boxes, Problem, Projected
 from ..problem.ladder import MODELS
-from ..solve import SCHEMES, geometric_times, make_scheme
+from ..solve import SCHEMES, make_scheme, time_grid
 from ..solve.stepping import DEFAULT_SCHEME
 from ..solve.integrate import JUMPS, check_scheme_for_model
 from . import memory, workload
@@ -102,13 +102,13 @@ class Scene:
         choice(t, "capacity", where, set(CAPACITIES), "consistent")
         choice(t, "jump", where, set(JUMPS), "undrained")
         if grid == "uniform":
-            return np.linspace(0.0, t_end, n + 1)
+            return time_grid(t_end, n)
         first = number(t, "first_step", where, 0, high=t_end, strict_low=True)
         hold = integer(t, "hold_steps", where, low=0, default=0)
         if hold >= n or hold * first >= t_end:
             fail(f"{where}.hold_steps", f"{hold} is out of range: allowed hold_steps < n_steps "
                   "and hold_steps * first_step < t_end")
-        return geometric_times(t_end, n, first, hold)
+        return time_grid(t_end, n, first, hold)
 
     def integrator_options(self) -> dict:
         t = self.data["time"]

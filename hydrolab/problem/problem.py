@@ -2,7 +2,7 @@
 constitutive case, boundary conditions, initial concentration, volume loads."""
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import InitVar, dataclass
 from functools import cached_property
 from typing import Callable, Union
 
@@ -19,6 +19,7 @@ from .initial import Boxes, Projected, project
 from .ladder import check_model
 from .axis import check_axis
 from .plates import check_plates
+from .shorthand import as_plates, shorthand_dirichlet
 from .forms import assemble_terms
 from .system import System
 from .timefunctions import Field, bounds
@@ -71,6 +72,10 @@ class Problem:
         named facet sets of a 2D mesh, along each facet's outward normal (Cryer's sphere).
     membranes : tuple of :class:`~hydrolab.problem.conditions.Membrane`: semi-permeable skins
         on named facet sets, an outward flux h (c − c_bath) (a gel behind a skin).
+    rollers, drained : shorthands (:mod:`hydrolab.problem.shorthand`), a side's name or a
+        sequence of them: zero normal displacement, c = 0; appended to ``dirichlet``.
+        ``plates`` may likewise be a mapping {side: force} of frictionless plates along each
+        side's normal.
     model : "linear" (the paper's, default), "log-small-strain" (the logarithmic chemical
         potential kept, rung 1 of the model ladder) or, in 1D, "finite-strain" (rung 2); the
         nonlinear rungs are solved by Newton's method: see :mod:`hydrolab.problem.ladder`.
@@ -95,8 +100,10 @@ class Problem:
     plates: tuple = ()
     pressures: tuple = ()
     membranes: tuple = ()
+    rollers: InitVar[tuple] = ()
+    drained: InitVar[tuple] = ()
 
-    def __post_init__(self):
+    def __post_init__(self, rollers=(), drained=()):
         if self.element is None:                      # the mesh names its cells' element
             object.__setattr__(self, "element", get_element(self.mesh.element, self.mesh.dim))
         if self.material is None:
@@ -108,7 +115,9 @@ class Problem:
                              "None; use a 2D mesh for plane strain, plane stress or a body of "
                              "revolution")
         object.__setattr__(self, "plane", None if self.mesh.dim == 1 else (self.plane or "strain"))
-        object.__setattr__(self, "plates", tuple(self.plates))
+        object.__setattr__(self, "dirichlet", tuple(self.dirichlet)
+                           + shorthand_dirichlet(self.mesh, rollers, drained))
+        object.__setattr__(self, "plates", as_plates(self.mesh, self.plates))
         object.__setattr__(self, "pressures", tuple(self.pressures))
         case_for(self.mesh.dim, self.plane)
         self._check_integration()

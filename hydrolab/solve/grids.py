@@ -35,3 +35,21 @@ def geometric_times(t_end: float, n_steps: int, first_step: float, hold_steps: i
     head = first_step * np.arange(hold + 1)
     tail = np.geomspace(max(hold, 1) * first_step, t_end, n_steps - hold + (hold > 0))[(hold > 0):]
     return np.concatenate([head, tail]) if hold else np.concatenate([[0.0], tail])
+
+
+def time_grid(t_end: float, n_steps: int, first_step: float | None = None,
+              hold_steps: int = 0) -> np.ndarray:
+    """Times (n_steps + 1,) in s from 0 to ``t_end``: uniform without ``first_step``,
+    :func:`geometric_times` with it (a scene's ``[time]`` table and
+    :func:`~hydrolab.solve.integrate` keywords both read this).
+
+    >>> time_grid(10.0, 2).tolist(), time_grid(100.0, 2, first_step=10.0).round(6).tolist()
+    ([0.0, 5.0, 10.0], [0.0, 10.0, 100.0])
+    """
+    if first_step is not None:
+        return geometric_times(t_end, n_steps, first_step, hold_steps)
+    geometric_times(t_end, n_steps, t_end)                 # the same checks of t_end, n_steps
+    if hold_steps:
+        raise InputError(f"hold_steps = {hold_steps!r} is out of range without first_step: "
+                         "allowed 0 (a uniform grid holds nothing)")
+    return np.linspace(0.0, t_end, n_steps + 1)

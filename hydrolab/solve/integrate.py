@@ -17,6 +17,7 @@ from ..problem.ladder import excess_for
 from ..problem.system import assemble_system
 from .bounds import sudden_loads, warn_if_not_monotone
 from .dirichlet import DirichletSolver
+from .grids import time_grid
 from .newton import Newton, NonlinearOperators, as_newton, equilibrate
 from .stepping import DEFAULT_SCHEME, Operators, make_scheme
 from ..errors import InputError
@@ -84,6 +85,20 @@ def check_times(times) -> np.ndarray:
     return t
 
 
+def given_times(times, t_end, n_steps, first_step):
+    """``times``, or the grid of ``t_end``, ``n_steps`` and ``first_step``: one of the two."""
+    grid = {"t_end": t_end, "n_steps": n_steps, "first_step": first_step}
+    if times is not None and any(v is not None for v in grid.values()):
+        raise InputError("times and t_end/n_steps/first_step are both given: allowed one of "
+                         "the two (the times, or the grid that makes them)")
+    if times is not None:
+        return times
+    if t_end is None or n_steps is None:
+        raise InputError(f"times = None and t_end = {t_end!r}, n_steps = {n_steps!r}: allowed "
+                         "the times (s), or t_end and n_steps (with first_step, a geometric grid)")
+    return time_grid(t_end, n_steps, first_step)
+
+
 def check_scheme_for_model(scheme, model: str) -> None:
     """Refuse the literal Eq. (38) schemes for a nonlinear model (Newton serves the θ family
     and BDF2, whose new content enters with one coefficient)."""
@@ -131,11 +146,15 @@ def operators_for(system, solver: str, newton: Newton, log) -> Operators:
     return NonlinearOperators(system, excess, newton, solver, log)
 
 
-def integrate(problem, times, scheme=DEFAULT_SCHEME, theta: float | None = None,
+def integrate(problem, times=None, scheme=DEFAULT_SCHEME, theta: float | None = None,
               capacity: str = "consistent", solver: str = "auto",
               startup: int = 0, newton: str | Newton = "full",
-              log: list | None = None, jump: str = "undrained") -> Iterator[tuple[float, State]]:
+              log: list | None = None, jump: str = "undrained", *, t_end: float | None = None,
+              n_steps: int | None = None, first_step: float | None = None
+              ) -> Iterator[tuple[float, State]]:
     """Yield ``(t, State)`` at each of ``times`` (s), the first being the initial state.
+    Instead of ``times``: ``t_end`` and ``n_steps`` (a uniform grid from 0), with
+    ``first_step`` a geometric one (:func:`~hydrolab.solve.grids.time_grid`).
 
     ``scheme``: a name of :data:`hydrolab.solve.stepping.SCHEMES` (with ``theta`` and
     ``startup`` backward-Euler first steps) or a scheme object; ``solver``: see
@@ -156,7 +175,7 @@ def integrate(problem, times, scheme=DEFAULT_SCHEME, theta: float | None = None,
     >>> [round(t) for t, _ in run]
     [0, 1000, 2000]
     """
-    t = check_times(times)
+    t = check_times(given_times(times, t_end, n_steps, first_step))
     if jump not in JUMPS:
         raise InputError(f"jump = {jump!r} is out of range: allowed one of {JUMPS}")
     newton = as_newton(newton)
