@@ -44,9 +44,9 @@ def main(n: int = 12) -> int:
     if CHROMIUM is None:
         print("no Chromium: apt-get install chromium")
         return 1
-    with served() as url, sync_playwright() as p:
+    with served() as server, sync_playwright() as p:
         browser = p.chromium.launch(executable_path=CHROMIUM, headless=True, args=FLAGS)
-        page = open_page(browser, url)
+        page = open_page(browser, server)
         t = moves(page, n)
         browser.close()
     first, rest = t[0], t[1:]

@@ -20,24 +20,24 @@ LOCAL_HOSTS = {"127.0.0.1", "localhost"}
 
 
 @pytest.fixture(scope="module")
-def voila_url():
+def voila():
     if CHROMIUM is None:
         pytest.skip("no Chromium: install Debian's browser with `apt-get install chromium`")
     pytest.importorskip("playwright", reason="pip install playwright (the lab extra)")
     if not VOILA.exists():
         pytest.skip("no voila: pip install voila (the lab extra)")
     try:
-        with served() as url:
-            yield url
+        with served() as server:
+            yield server
     except RuntimeError as err:
         pytest.fail(str(err))
 
 
-def test_slider_move_changes_the_figure(voila_url, tmp_path):
+def test_slider_move_changes_the_figure(voila, tmp_path):
     from playwright.sync_api import sync_playwright
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path=CHROMIUM, headless=True, args=FLAGS)
-        page = open_page(browser, voila_url)
+        page = open_page(browser, voila)
         handle = page.locator(".widget-slider .noUi-handle").first
         handle.wait_for(timeout=120_000)
         image = page.locator(".widget-output img").last
@@ -67,7 +67,7 @@ def _off_host(url: str) -> bool:
     return parts.hostname not in LOCAL_HOSTS
 
 
-def test_page_loads_everything_from_this_host(voila_url):
+def test_page_loads_everything_from_this_host(voila):
     """Offline course: no request to another host, no failed request, no console error."""
     from playwright.sync_api import sync_playwright
     requests, failed, errors = [], [], []
@@ -84,7 +84,7 @@ def test_page_loads_everything_from_this_host(voila_url):
             # about shared-module versions it then resolves, and Voilà logs at debug level)
             page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
             page.on("pageerror", lambda e: errors.append(f"uncaught: {e}"))
-        page = open_page(browser, voila_url, listen)
+        page = open_page(browser, voila, listen)
         image = page.locator(".widget-output img").last
         image.wait_for(timeout=120_000)
         before = image.get_attribute("src")

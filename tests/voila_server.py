@@ -28,6 +28,10 @@ VOILA_ARGS = ["--template=hydrolab", "--VoilaConfiguration.allow_template_overri
               '--VoilaConfiguration.extension_denylist=["@jupyter/nbgrader",'
               ' "@jupyter-notebook/lab-extension"]']
 
+# what the readiness probe asks for: a file of the template, served without a kernel (a probe
+# of the page itself would run the notebook in a kernel of its own, beside the browser's)
+PROBE = "voila/templates/hydrolab/static/index.css"
+
 
 def _free_port() -> int:
     with socket.socket() as s:
@@ -35,53 +39,79 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
-@contextmanager
-def served(notebook: Path = NOTEBOOK, timeout: float = 60.0):
-    """Yield the URL of ``notebook`` served by Voilà on a free local port; RuntimeError when
-    Voilà does not answer within ``timeout`` s.  The server is stopped on exit."""
-    port = _free_port()
-    env = dict(os.environ)
-    env["JUPYTER_PATH"] = os.pathsep.join(filter(None, [str(TEMPLATES), env.get("JUPYTER_PATH")]))
-    proc = subprocess.Popen([str(VOILA), str(notebook), f"--port={port}", "--no-browser",
-                             "--Voila.ip=127.0.0.1", *VOILA_ARGS],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=ROOT, env=env)
-    url = f"http://127.0.0.1:{port}/"
-    try:
-        deadline = time.time() + timeout
+class Server:
+    """``notebook`` served by Voilà on a free local port: :attr:`url`, :meth:`restart`,
+    :meth:`stop`.  RuntimeError when Voilà does not answer within ``timeout`` s."""
+
+    def __init__(self, notebook: Path = NOTEBOOK, timeout: float = 60.0):
+        self.notebook, self.timeout, self.proc = notebook, timeout, None
+        self.restart()
+
+    def restart(self) -> None:
+        """Stop the server (if any) and start a fresh one: a new process, port and kernel."""
+        self.stop()
+        port = _free_port()
+        env = dict(os.environ)
+        env["JUPYTER_PATH"] = os.pathsep.join(filter(None, [str(TEMPLATES), env.get("JUPYTER_PATH")]))
+        self.proc = subprocess.Popen([str(VOILA), str(self.notebook), f"--port={port}",
+                                      "--no-browser", "--Voila.ip=127.0.0.1", *VOILA_ARGS],
+                                     stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                     cwd=ROOT, env=env)
+        self.url = f"http://127.0.0.1:{port}/"
+        deadline = time.time() + self.timeout
         while True:
             try:
-                urllib.request.urlopen(url, timeout=2)
-                break
+                urllib.request.urlopen(self.url + PROBE, timeout=2)
+                return
             except OSError:
                 if time.time() > deadline:
-                    raise RuntimeError(f"voila did not answer within {timeout:g} s") from None
+                    self.stop()
+                    raise RuntimeError(f"voila did not answer within {self.timeout:g} s") from None
                 time.sleep(0.5)
-        yield url
-    finally:
-        proc.terminate()
+
+    def stop(self) -> None:
+        if self.proc is None:
+            return
+        self.proc.terminate()
         try:
-            proc.wait(timeout=10)
+            self.proc.wait(timeout=10)
         except subprocess.TimeoutExpired:
-            proc.kill()
+            self.proc.kill()
+        self.proc = None
 
 
-def open_page(browser, url: str, setup=None, attempts: int = 2, timeout: float = 45_000):
-    """A new page of ``url`` loaded up to its first figure.  Voilà's first page load on a
-    fresh server stalls now and then, with its stock ``lab`` template as with ours (measured
-    here: 1 in 10 fresh servers each; the kernel runs the notebook, the page never completes);
-    a load that does not finish within ``timeout`` ms is abandoned, and tried once more on a
-    new page.  ``setup(page)`` runs on each new page before the load (listeners)."""
+@contextmanager
+def served(notebook: Path = NOTEBOOK, timeout: float = 60.0):
+    """Yield a :class:`Server` of ``notebook``; it is stopped on exit."""
+    server = Server(notebook, timeout)
+    try:
+        yield server
+    finally:
+        server.stop()
+
+
+def open_page(browser, server: Server, setup=None, attempts: int = 4, timeout: float = 40_000):
+    """A new page of ``server`` loaded up to its first figure.  Voilà's page load stalls now
+    and then for good: the kernel and the server both idle, the page on "Executing 10 of 29".
+    Measured here with two processes spinning on the two cores: 8 stalls in 10 fresh servers
+    (7 in 10 with ipykernel 6, 5 in 10 with progressive rendering, 6 in 8 with a preheated
+    kernel); beside the test suite, 5 in the first 9; idle, none in 7.  A load that
+    completes shows its figure in 5 s idle, 8-17 s busy.  A load that has not shown it
+    within ``timeout`` ms is abandoned and tried again on a fresh server (a new page on the
+    same server stalled again).  ``setup(page)`` runs on each new page before the load."""
     from playwright.sync_api import TimeoutError as PageTimeout
     for attempt in range(attempts):
         page = browser.new_page(viewport={"width": 1200, "height": 1600})
         if setup is not None:
             setup(page)
         try:
-            page.goto(url, timeout=timeout)
+            page.goto(server.url, timeout=timeout, wait_until="commit")
             page.locator(".widget-output img").last.wait_for(timeout=timeout)
             return page
         except PageTimeout:
             page.close()
             if attempt == attempts - 1:
                 raise
-            print(f"voila: page load {attempt + 1} stalled for {timeout / 1e3:g} s; loading again")
+            print(f"voila: page load {attempt + 1} stalled for {timeout / 1e3:g} s; "
+                  "loading again from a fresh server")
+            server.restart()
