@@ -402,3 +402,42 @@ def test_one_rule_finds_a_sudden_load_of_every_form():
         assert mechanical_jump(assemble_system(p), t0) == (name != "ramp"), name
     pushed = dataclasses.replace(base, body_force=Field(lambda p, t: np.full(len(p), 1e6 * (t > 0))))
     assert bounds.sudden_loads(pushed) == [(0.0, "the body force", True)]
+
+
+@pytest.mark.parametrize("name", ["t3", "q8", "t6"])
+def test_an_element_without_a_bound_quotes_its_measured_overshoot(name):
+    """On T3 (right triangles), Q8 and T6 no step makes S X + θΔt K_c monotone (the bound is
+    infinite), and the 1D model does not bound their overshoot (measured / model up to 20 on
+    T6), so the warning quotes what was measured: Example 1's plate on the element, one to
+    three backward-Euler steps of 0.001 to 0.9 of the Q4 bound of its cell size, the largest
+    overshoot equal to the element's figure to its two digits (above the threshold); steps of
+    2 and 10 bounds stay below the threshold (so steps of at least the bound are not warned
+    about); a run with a sudden load and a smaller step warns once, saying so."""
+    from hydrolab.fem.elements import get
+    from hydrolab.mesh import rectangle
+    from hydrolab.problem import Problem
+    q4 = _example1_plate()
+    p = Problem(rectangle(22e-3, 4e-3, 22, 4, name), get(name), Material(), dirichlet=q4.dirichlet)
+    s = assemble_system(p)
+    assert np.isinf(bounds.monotone_step_bound(s.X, s.K_c, bounds.storage(p.material)))
+    bound = bounds.q4_bound(p, 1.0)
+    measure = lambda fractions: max(_overshoot(p, f * bound * np.arange(n + 1))
+                                    for f in fractions for n in (1, 3))
+    assert float(f"{measure((0.001, 0.01, 0.1, 0.5, 0.9)):.2g}") == get(name).overshoot
+    assert get(name).overshoot > bounds.THRESHOLD > measure((2.0, 10.0))
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always")
+        list(integrate(p, [0.0, 0.1 * bound, 0.2 * bound]))
+        list(integrate(p, [0.0, 2 * bound, 4 * bound]))
+    said = [str(w.message) for w in seen if issubclass(w.category, MonotonicityWarning)]
+    assert len(said) == 1 and f"{100 * get(name).overshoot:.2g} % of the jump" in said[0]
+    assert f"does not predict for {name}" in said[0] and "here dirichlet" in said[0]
+    readme = " ".join((Path(__file__).parents[1] / "README.md").read_text().split())
+    assert f"{100 * get(name).overshoot:.2g} % ({name.upper()})" in readme
+
+
+def test_q4_bound_of_the_cell_size_is_the_plates_own():
+    p = _example1_plate()
+    s = assemble_system(p)
+    assert bounds.q4_bound(p, 1.0) == pytest.approx(
+        bounds.monotone_step_bound(s.X, s.K_c, bounds.storage(p.material)), rel=1e-12)

@@ -209,19 +209,60 @@ def warn_if_not_monotone(system, times, theta: float, capacity: str) -> None:
         bound = monotone_step_bound(system.X, system.K_c, storage(problem.material), theta)
     else:
         return
+    times = np.asarray(times, dtype=float)
+    if np.isinf(bound) and problem.element.overshoot is not None:
+        _warn_if_measured(problem, times, theta)
+        return
     if not np.isfinite(bound) or bound == 0:
         return
-    times = np.asarray(times, dtype=float)
-    drained = any(d.field == "c" for d in problem.dirichlet) or bool(problem.membranes)
-    for when, load, mechanical in sudden_loads(problem, float(times[0])):
-        if mechanical and not drained:     # a closed body's undrained response is uniform:
-            continue                       # no boundary held at c, no layer
+    for when, load in _layer_loads(problem, float(times[0])):
         steps = steps_after(times, when, bound)
         if not (steps < bound).any():
             continue
         size = predicted_overshoot(problem, steps, bound, theta, capacity)
         if size > THRESHOLD:
             _warn(steps.min(), bound, when, load, capacity, problem.mesh.dim, size)
+            return
+
+
+def _layer_loads(problem, t0: float) -> list:
+    """(time, name) of the sudden loads that make a boundary layer of c: all but a mechanical
+    load on a closed body (its undrained response is uniform: no boundary held at c)."""
+    drained = any(d.field == "c" for d in problem.dirichlet) or bool(problem.membranes)
+    return [(when, load) for when, load, mechanical in sudden_loads(problem, t0)
+            if drained or not mechanical]
+
+
+def q4_bound(problem, theta: float) -> float:
+    """The bound (s) of square Q4 cells of the mesh's cell size h (the largest extent of a
+    cell along x or y): S h²/(3 θ D), where the edge neighbours' S X_ij = S h²/18 meets
+    θΔt K_ij = −θΔt D/6 (Example 1's plate, h = 1 mm: 923 s, as :func:`monotone_step_bound`)."""
+    mesh, m = problem.mesh, problem.material
+    h = float(np.ptp(mesh.nodes[mesh.cells], axis=1).max())
+    return storage(m) * h**2 / (3 * theta * m.D)
+
+
+def _warn_if_measured(problem, times: np.ndarray, theta: float) -> None:
+    """For an element whose bound is infinite: warn once, quoting the overshoot measured on
+    Example 1's plate (``element.overshoot``), when a step within the Q4 bound of its cell size
+    of a sudden load is below that bound (steps of 2 and 10 bounds showed none)."""
+    el = problem.element
+    if el.overshoot <= THRESHOLD:
+        return
+    bound = q4_bound(problem, theta)
+    for when, load in _layer_loads(problem, float(times[0])):
+        steps = steps_after(times, when, bound)
+        if (steps < bound).any():
+            remedy = ("use capacity='lumped'" if el.lumping
+                      else f"{el.name} admits no lumping: use q4 with capacity='lumped'")
+            warnings.warn(
+                f"dt = {steps.min():.4g} s is below {bound:.4g} s (the bound of Q4 cells of this "
+                f"size) near a sudden load (here {load} at t = {when:.4g} s): a consistent "
+                f"capacity on {el.name} cells lets c overshoot or go negative by an amount "
+                f"hydrolab does not predict for {el.name} (no step size makes its matrix "
+                f"monotone); on Example 1's plate it reached {100 * el.overshoot:.2g} % of the "
+                f"jump; {remedy}, or compare with a finer run in space and time",
+                MonotonicityWarning, stacklevel=4)
             return
 
 

@@ -41,6 +41,13 @@ class Element:
     distortion : the largest amplitude (excluded) of ``hydrolab.mesh.distorted`` for which
         no cell of a rectangle's mesh inverts: 1/(2π c), c a bound of |∂₁f_h + ∂₂f_h| over
         max |∇f| for the element's interpolant f_h (0: not for this element).
+    overshoot : None where :mod:`hydrolab.solve.bounds` predicts the overshoot of c that a
+        consistent capacity lets through near a sudden load (from the element's own step
+        bound); for an element whose bound is infinite (no step makes the matrix monotone),
+        the largest overshoot measured on Example 1's plate (22 × 4 cells, c held on three
+        sides, one to three backward-Euler steps of 0.001 to 0.9 of the Q4 bound of its cell
+        size), a fraction of the jump, which the warning quotes (``tests/test_stability.py``
+        measures it again).
     """
 
     name: str
@@ -61,6 +68,7 @@ class Element:
     xdmf: str = ""
     stencil: float = 0.0
     distortion: float = 0.0
+    overshoot: float | None = None
 
     @property
     def nen(self) -> int:

@@ -29,5 +29,6 @@ ELEMENT = Element(name="q8", dim=2, order=2, reference="quad", nodes=NODES,
                   reverse=(0, 3, 2, 1, 7, 6, 5, 4), lumping=False, rate=3.0,
                   split=("q9", ((0, 1, 2, 3, 4, 5, 6, 7),)),   # a q9 square without its centre
                   monomials=MONOMIALS, xdmf="Quadrilateral_8", stencil=47 / 3,
-                  distortion=1 / (10 * math.pi))   # c = 5, as q9 (an LP over nodal values
+                  distortion=1 / (10 * math.pi),   # c = 5, as q9 (an LP over nodal values
                                                    # with |∂f| <= 1 bounds both by 4)
+                  overshoot=0.036)
