@@ -441,3 +441,48 @@ def test_q4_bound_of_the_cell_size_is_the_plates_own():
     s = assemble_system(p)
     assert bounds.q4_bound(p, 1.0) == pytest.approx(
         bounds.monotone_step_bound(s.X, s.K_c, bounds.storage(p.material)), rel=1e-12)
+
+
+def _undrained_start(scene: str, element: str, cells: int, capacity: str = "consistent"):
+    """The state at t = 0 (the undrained start) of a Terzaghi column: (max c, c at the far
+    end), mol/m³."""
+    import copy
+    from hydrolab.io.scene import Scene
+    data = copy.deepcopy(Scene.from_toml(Path(__file__).parents[1] / "scenes" / f"{scene}.toml").data)
+    data["geometry"]["element"] = element
+    data["geometry"]["ny" if "ny" in data["geometry"] else "n_el"] = cells
+    sc = Scene(data)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", MonotonicityWarning)      # the steps' own, not this start's
+        _, s0 = next(iter(integrate(sc.problem, sc.times()[:2],
+                                    **{**sc.integrator_options(), "capacity": capacity})))
+    far = np.argmin(sc.problem.mesh.nodes[:, -1])              # the base, far from the face
+    return s0.c.max(), s0.c[far]
+
+
+@pytest.mark.parametrize("capacity", ["consistent", "lumped"])
+def test_the_undrained_start_overshoots_beside_a_drained_face_by_a_fixed_fraction(capacity):
+    """The zero-length undrained step keeps every node's content, so beside a face held at
+    c = 0 the capacity's positive off-diagonal pushes the next node up: on linear cells
+    c_k = c_u (1 − r^k), r the root in (−1, 0) of o r² + d r + o = 0 (o, d the capacity's
+    off-diagonal and interior diagonal per h, u eliminated: 1/6 + a/4, 2/3 + a/2 consistent;
+    a/4, 1 + a/2 lumped), so the overshoot 1 − r does not shrink with h (16 and 64 cells),
+    and the Q4 column is the line2 layer.  The README quotes the fractions."""
+    a = Material().swelling_strain
+    o, d = (1 / 6 + a / 4, 2 / 3 + a / 2) if capacity == "consistent" else (a / 4, 1 + a / 2)
+    r = (-d + np.sqrt(d * d - 4 * o * o)) / (2 * o)
+    for scene, element in (("gallery_terzaghi_1d", "line2"), ("gallery_terzaghi_2d", "q4")):
+        for cells in (16, 64):
+            top, c_u = _undrained_start(scene, element, cells, capacity)
+            assert top / c_u == pytest.approx(1 - r, rel=1e-7)
+    readme = " ".join((Path(__file__).parents[1] / "README.md").read_text().split())
+    assert f"{100 * -r:.0f} % {capacity}" in readme
+
+
+def test_the_undrained_start_overshoot_of_each_plane_element_is_the_readmes():
+    readme = " ".join((Path(__file__).parents[1] / "README.md").read_text().split())
+    for element in ("q9", "q8", "t3", "t6"):
+        fractions = [(lambda m, c: m / c - 1)(*_undrained_start("gallery_terzaghi_2d", element, n))
+                     for n in (16, 64)]
+        assert abs(fractions[0] - fractions[1]) < 1e-3                  # not shrinking with h
+        assert f"{100 * fractions[1]:.0f} % ({element.upper()}" in readme
