@@ -209,19 +209,21 @@ def warn_if_not_monotone(system, times, theta: float, capacity: str) -> None:
         bound = monotone_step_bound(system.X, system.K_c, storage(problem.material), theta)
     else:
         return
-    times = np.asarray(times, dtype=float)
-    if np.isinf(bound) and problem.element.overshoot is not None:
-        _warn_if_measured(problem, times, theta)
-        return
+    el = problem.element
+    measured = bool(np.isinf(bound)) and el.overshoot is not None   # no bound: the plate's figure
+    if measured:
+        bound = q4_bound(problem, theta)
     if not np.isfinite(bound) or bound == 0:
         return
+    times = np.asarray(times, dtype=float)
     for when, load in _layer_loads(problem, float(times[0])):
         steps = steps_after(times, when, bound)
         if not (steps < bound).any():
             continue
-        size = predicted_overshoot(problem, steps, bound, theta, capacity)
+        size = el.overshoot if measured else predicted_overshoot(problem, steps, bound, theta, capacity)
         if size > THRESHOLD:
-            _warn(steps.min(), bound, when, load, capacity, problem.mesh.dim, size)
+            _warn(steps.min(), bound, when, load, capacity, problem.mesh.dim, size,
+                  el if measured else None)
             return
 
 
@@ -242,38 +244,27 @@ def q4_bound(problem, theta: float) -> float:
     return storage(m) * h**2 / (3 * theta * m.D)
 
 
-def _warn_if_measured(problem, times: np.ndarray, theta: float) -> None:
-    """For an element whose bound is infinite: warn once, quoting the overshoot measured on
-    Example 1's plate (``element.overshoot``), when a step within the Q4 bound of its cell size
-    of a sudden load is below that bound (steps of 2 and 10 bounds showed none)."""
-    el = problem.element
-    if el.overshoot <= THRESHOLD:
-        return
-    bound = q4_bound(problem, theta)
-    for when, load in _layer_loads(problem, float(times[0])):
-        steps = steps_after(times, when, bound)
-        if (steps < bound).any():
-            remedy = ("use capacity='lumped'" if el.lumping
-                      else f"{el.name} admits no lumping: use q4 with capacity='lumped'")
-            warnings.warn(
-                f"dt = {steps.min():.4g} s is below {bound:.4g} s (the bound of Q4 cells of this "
-                f"size) near a sudden load (here {load} at t = {when:.4g} s): a consistent "
-                f"capacity on {el.name} cells lets c overshoot or go negative by an amount "
-                f"hydrolab does not predict for {el.name} (no step size makes its matrix "
-                f"monotone); on Example 1's plate it reached {100 * el.overshoot:.2g} % of the "
-                f"jump; {remedy}, or compare with a finer run in space and time",
-                MonotonicityWarning, stacklevel=4)
-            return
-
-
 def _warn(dt: float, bound: float, when: float, load: str, capacity: str, dim: int,
-          size: float) -> None:
+          size: float, measured=None) -> None:
+    """Warn of the overshoot ``size``: predicted, or for ``measured`` (an element without a
+    bound, ``bound`` then the Q4 bound of its cells' size) the figure Example 1's plate gave."""
     remedy = ("use capacity='lumped' or steps of at least the bound"
               if capacity == "consistent" else "use steps of at least the bound")
     caveat = ("" if dim == 1 else
               " (in 2D the bound and the size are estimates, and the coupled solution itself "
               "can leave the range of its loads: compare with a finer run in space and time)")
-    warnings.warn(f"dt = {dt:.4g} s is below {bound:.4g} s, the step under which a "
-                  f"{capacity} capacity lets c overshoot or go negative near sudden loads "
-                  f"(here {load} at t = {when:.4g} s): predicted {100 * size:.2g} % of the "
-                  f"jump; {remedy}{caveat}", MonotonicityWarning, stacklevel=4)
+    if measured is None:
+        warnings.warn(f"dt = {dt:.4g} s is below {bound:.4g} s, the step under which a "
+                      f"{capacity} capacity lets c overshoot or go negative near sudden loads "
+                      f"(here {load} at t = {when:.4g} s): predicted {100 * size:.2g} % of the "
+                      f"jump; {remedy}{caveat}", MonotonicityWarning, stacklevel=4)
+        return
+    name = measured.name
+    remedy = ("use capacity='lumped'" if measured.lumping
+              else f"{name} admits no lumping: use q4 with capacity='lumped'")
+    warnings.warn(f"dt = {dt:.4g} s is below {bound:.4g} s (the bound of Q4 cells of this size) "
+                  f"near a sudden load (here {load} at t = {when:.4g} s): a consistent capacity "
+                  f"on {name} cells lets c overshoot or go negative by an amount hydrolab does "
+                  f"not predict for {name} (no step size makes its matrix monotone); on Example "
+                  f"1's plate it reached {100 * size:.2g} % of the jump; {remedy}, or compare "
+                  "with a finer run in space and time", MonotonicityWarning, stacklevel=4)
