@@ -7,7 +7,7 @@ BASE   := $(VENV)/.installed-base
 COURSE := $(VENV)/.installed-course
 FULL   := $(VENV)/.installed-test
 
-.PHONY: demo test fast mutate bench derive notebooks lab student book clean
+.PHONY: demo test fast course mutate bench derive notebooks lab student book clean
 
 # one virtual environment, filled as far as the target needs: the package alone (demo), the
 # course (lab), everything the test suite runs (test, bench, mutate)
@@ -38,6 +38,9 @@ test: $(FULL)             ## unit tests, doctests and every notebook under nbval
 fast: $(FULL)             ## the fast suite: unit tests and doctests, no notebooks
 	$(PY) -m pytest -q $(XDIST) hydrolab tests --ignore=tests/test_browser.py --ignore=tests/test_bench.py \
 	  --ignore=tests/test_exercises.py --ignore=tests/test_book.py
+
+course: $(FULL)           ## execute every notebook's student version under nbgrader (about 3 min on 2 cores)
+	HYDROLAB_STUDENT_RUNS=all $(PY) -m pytest -q $(XDIST) tests/test_exercises.py -k student_version_runs
 
 mutate: $(FULL)           ## break the physics on purpose: every mutation must fail the fast suite
 	$(PY) tests/mutation/mutate.py

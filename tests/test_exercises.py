@@ -6,16 +6,28 @@ version runs through, with errors only in exercise cells, and every exercise tes
 The solution version graded is the notebook nbval has just executed in this run (the root
 ``conftest.py`` keeps its outputs and runs these tests after its cells, on the same worker);
 where nbval has not run it (this file alone, say), nbgrader executes it.
+
+Executing the student version costs as much as executing the course again (about 320 s of
+the workers' time on 2 cores), so ``make test`` executes it for ``EXECUTED`` only and reads
+every notebook's student version for the same two faults (``tests/unanswered.py``: a cell
+outside the exercises that needs an answer, a test that needs none of its own); ``make
+course`` executes every student version (``HYDROLAB_STUDENT_RUNS=all``).
 """
+import os
 import re
 
 import nbformat
 import pytest
 
 from grading import NOTEBOOKS, Course, exercises
+from unanswered import unanswered
 
 pytest.importorskip("nbgrader", reason="pip install nbgrader (the grade extra)")
 COURSE = sorted(NOTEBOOKS.glob("*.ipynb"))
+# executed in make test: the overview and the sliders (short, every exercise kind but code)
+# and the 1D method from scratch (code answers: functions, an assembly, a θ-step)
+EXECUTED = [p for p in COURSE if os.environ.get("HYDROLAB_STUDENT_RUNS") == "all"
+            or p.stem in ("00_overview", "12_interactive", "04_fe_1d")]
 
 
 def per_notebook(paths):
@@ -59,7 +71,7 @@ def test_the_solution_version_gets_full_marks(courses, executed_notebook, notebo
     assert not r.stray_errors[notebook.stem], r.stray_errors
 
 
-@pytest.mark.parametrize("notebook", per_notebook(COURSE))
+@pytest.mark.parametrize("notebook", per_notebook(EXECUTED))
 def test_the_student_version_runs_and_every_exercise_test_fails(courses, notebook):
     r = courses(notebook).autograde("student")
     grades = r.grades[notebook.stem]
@@ -76,6 +88,56 @@ def test_the_student_version_holds_no_solution_and_no_hidden_test(courses, noteb
     assert [p.name for p in release] == [notebook.name]
     text = release[0].read_text()
     assert "BEGIN SOLUTION" not in text and "BEGIN HIDDEN TESTS" not in text
+
+
+def _release(courses, notebook):
+    return nbformat.read(courses(notebook).generate() / notebook.name, as_version=4)
+
+
+@pytest.mark.parametrize("notebook", per_notebook(COURSE))
+def test_the_student_version_needs_no_answer_outside_the_exercises_and_every_test_needs_its_own(
+        courses, notebook):
+    faults = unanswered(nbformat.read(notebook, as_version=4), _release(courses, notebook))
+    assert not faults["stray"], f"cells outside the exercises that need an answer: {faults['stray']}"
+    assert not faults["can pass"], \
+        f"exercise tests that read nothing their own answer cell leaves unbound: {faults['can pass']}"
+
+
+def _cell(nb, grade_id: str):
+    return next(c for c in nb.cells if c.metadata.get("nbgrader", {}).get("grade_id") == grade_id)
+
+
+def _read_release(tmp_path, nb, name: str) -> dict:
+    """unanswered() of ``nb`` against nbgrader's own release of it."""
+    path = tmp_path / "changed" / name
+    path.parent.mkdir(exist_ok=True)
+    nbformat.write(nb, path)
+    release = Course(tmp_path / f"nbgrader-{path.stem}", [path]).generate()
+    return unanswered(nb, nbformat.read(release / name, as_version=4))
+
+
+def test_reading_the_student_version_finds_both_faults(tmp_path):
+    """The reading can fail, on nbgrader's own release of 04 and 00 changed so that the
+    executed student version would show each fault: a cell outside the exercises that calls
+    4.3's assembly (a stub there), one that reads a list 0.1's answer appends to, and 4.3's
+    visible test replaced by one that reads none of 4.3's names (its checks made hidden)."""
+    nb = nbformat.read(NOTEBOOKS / "04_fe_1d.ipynb", as_version=4)
+    test = _cell(nb, "ex-04-3-test")
+    nb.cells.insert(nb.cells.index(test) + 1,
+                    nbformat.v4.new_code_cell("blocks_again = ex4_3_assemble(3, L, mat)"))
+    test.source = "assert L > 0\n### BEGIN HIDDEN TESTS\n" + test.source.replace(
+        "### BEGIN HIDDEN TESTS\n", "").replace("### END HIDDEN TESTS", "") + "\n### END HIDDEN TESTS\n"
+    faults = _read_release(tmp_path, nb, "04_fe_1d.ipynb")
+    assert faults["can pass"] == ["ex-04-3-test"], faults
+    assert [f for f in faults["stray"] if "reads ex4_3_assemble" in f], faults
+
+    nb = nbformat.read(NOTEBOOKS / "00_overview.ipynb", as_version=4)
+    answer = _cell(nb, "ex-00-1-solution")
+    answer.source = "ex0_1_log = []\n" + answer.source.replace(
+        "### BEGIN SOLUTION\n", "### BEGIN SOLUTION\nex0_1_log.append('converted')\n")
+    nb.cells.insert(nb.cells.index(answer) + 2, nbformat.v4.new_code_cell("print(ex0_1_log[0])"))
+    faults = _read_release(tmp_path, nb, "00_overview.ipynb")
+    assert faults == {"stray": [faults["stray"][0]], "can pass": []} and "reads ex0_1_log" in faults["stray"][0], faults
 
 
 def test_a_wrong_answer_loses_its_points_whether_nbgrader_executes_it_or_not(tmp_path):
