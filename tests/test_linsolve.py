@@ -116,6 +116,27 @@ def test_small_systems_are_factored_densely_and_agree_with_the_sparse_solvers():
             assert np.max(np.abs(a_.u - b_.u)) <= 1e-11 * np.abs(b_.u).max(), kind
 
 
+def test_the_dense_scatter_with_a_rigid_plate_agrees_with_the_sparse_blocks():
+    """A small Mandel plate under a rigid plate (45 unknowns: factored densely, each entry
+    of the step matrix added straight to its dense place, the plate's tied dofs summed there)
+    gives the states of the sparse path (SuperLU's, and qdldl's on the same free blocks) to
+    round-off."""
+    import warnings
+    import hydrolab as hl
+    p = hl.Problem(hl.rectangle(2e-3, 1e-3, 4, 2), rollers=("left", "bottom"), drained="right",
+                   plates={"top": hl.step(-10.0)})
+    times = np.linspace(0.0, 200.0, 11)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        runs = {k: [s for _, s in integrate(p, times, "bdf2", solver=k)]
+                for k in ("auto", "superlu", "qdldl")}
+    for kind in ("superlu", "qdldl"):
+        for a_, b_ in zip(runs[kind], runs["auto"]):
+            assert np.max(np.abs(a_.c - b_.c)) <= 1e-11 * np.abs(b_.c).max(), kind
+            assert np.max(np.abs(a_.u - b_.u)) <= 1e-11 * np.abs(b_.u).max(), kind
+    assert np.abs(runs["auto"][-1].u).max() > 0 and np.abs(runs["auto"][-1].c).max() > 0
+
+
 def test_pardiso_finds_its_library_once_per_process(monkeypatch):
     """pypardiso searches the environment's library tree for MKL at every solver it makes
     (0.8 s each here); hydrolab locates it once and hands pypardiso the path."""

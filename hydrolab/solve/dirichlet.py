@@ -75,12 +75,10 @@ class DirichletSolver:
         if key not in self._factors:
             kind = solver or self.solver
             a = sp.csr_matrix(build())
-            reduction = self._reduction(a)
-            a, a_fd = reduction(a, rows)
             chosen = available_direct(self.n_kept) if kind == "auto" else kind
+            reduction = self._reduction(a, dense=chosen == "dense")   # small: scattered densely
+            a, a_fd = reduction(a, rows)
             plan = None if chosen in ("dense", "lu") else reduction.symmetric
-            if chosen == "dense":
-                a = a.toarray()                             # small: factored densely
             self._factors[key] = (Factorized(a, kind, self.n_u_free, overwrite=True, plan=plan),
                                   a_fd)
             del a                                   # only the factors are kept
@@ -94,11 +92,13 @@ class DirichletSolver:
         a = sp.csr_matrix(a)
         return self._reduction(a)(a, np.ones(a.shape[0]) if rows is None else rows)
 
-    def _reduction(self, a: sp.csr_matrix) -> "_Reduction":
-        """The :class:`_Reduction` of ``a``'s pattern, made the first time it is seen (the
-        last ``PLANS`` patterns are kept: a tangent's pattern may change within a run)."""
+    def _reduction(self, a: sp.csr_matrix, dense: bool = False) -> "_Reduction":
+        """The :class:`_Reduction` (``dense``: :class:`_DenseReduction`) of ``a``'s pattern,
+        made the first time it is seen (the last ``PLANS`` patterns are kept: a tangent's
+        pattern may change within a run)."""
+        kind = _DenseReduction if dense else _Reduction
         for k, plan in enumerate(self._plans):
-            if same_pattern(a, plan.indptr, plan.indices):
+            if type(plan) is kind and same_pattern(a, plan.indptr, plan.indices):
                 self._plans.insert(0, self._plans.pop(k))
                 return plan
         n_total = a.shape[0]
@@ -107,7 +107,7 @@ class DirichletSolver:
                               else self.tie.tocsr().indices)                       # per row of T
         fixed_pos = np.full(n_total, -1)
         fixed_pos[self.fixed] = np.arange(self.fixed.size)
-        self._plans = [_Reduction(a, kept_of, fixed_pos, self.n_kept)] + self._plans[:PLANS - 1]
+        self._plans = [kind(a, kept_of, fixed_pos, self.n_kept)] + self._plans[:PLANS - 1]
         return self._plans[0]
 
     def release(self, key) -> None:
@@ -186,3 +186,28 @@ class _Reduction:
     def __call__(self, a: sp.csr_matrix, rows: np.ndarray):
         data = rows[self.row] * a.data
         return self.ff(data), self.fd(data)
+
+
+class _DenseReduction:
+    """The blocks of :class:`_Reduction` as dense arrays, each entry of A's data added
+    straight to its place (ties merge by the sum): for the small systems factored densely,
+    no sparse block is made."""
+
+    symmetric = None
+
+    def __init__(self, a: sp.csr_matrix, kept_of: np.ndarray, fixed_pos: np.ndarray,
+                 n_kept: int):
+        self.indptr, self.indices = a.indptr.copy(), a.indices.copy()
+        self.row = np.repeat(np.arange(a.shape[0]), np.diff(a.indptr))
+        row_kept = kept_of[self.row]
+        n_fixed = int((fixed_pos >= 0).sum())
+        self.shapes = ((n_kept, n_kept), (n_kept, n_fixed))
+        self.places = []
+        for col, (_, width) in zip((kept_of[a.indices], fixed_pos[a.indices]), self.shapes):
+            src = np.flatnonzero((row_kept >= 0) & (col >= 0))
+            self.places.append((src, row_kept[src] * width + col[src]))
+
+    def __call__(self, a: sp.csr_matrix, rows: np.ndarray):
+        data = rows[self.row] * a.data
+        return tuple(np.bincount(at, data[src], minlength=shape[0] * shape[1]).reshape(shape)
+                     for (src, at), shape in zip(self.places, self.shapes))
