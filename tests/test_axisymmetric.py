@@ -116,11 +116,12 @@ SPACE = [("q4", "swelling"), ("t3", "swelling"), ("q9", "swelling"), ("t6", "swe
 
 @pytest.mark.parametrize("element, convention", SPACE)
 def test_manufactured_spatial_rates(element, convention):
-    """L2 errors of u and c on 3 meshes, BDF2 with enough steps that time is a tenth of the
-    error (200 linear, 800 quadratic): the fitted rate is order + 1 within 0.15."""
+    """L2 errors of u and c on 3 meshes, BDF2 with enough steps that time is under a tenth
+    of the error (200 linear, 400 quadratic: at most 1.3 % of the 16 × 16 error, measured
+    against 3200 steps): the fitted rate is order + 1 within 0.15."""
     quadratic = ELEMENTS[element].order == 2
     s = spatial_study(lambda n: axisymmetric_case(element, n, convention),
-                      (4, 8, 16) if quadratic else (8, 16, 32), L, 800 if quadratic else 200)
+                      (4, 8, 16) if quadratic else (8, 16, 32), L, 400 if quadratic else 200)
     assert abs(s["rate_u"] - theory_space(element)) <= 0.15
     assert abs(s["rate_c"] - theory_space(element)) <= 0.15
     if (element, convention) == ("q8", "swelling"):                       # the README's figures

@@ -159,12 +159,13 @@ def format_table(rows) -> str:
 def plane_spatial_study(element: str, convention: str = "swelling", plane: str = "strain",
                         sizes=None, n_steps: int | None = None, biot: float | None = None) -> dict:
     """The 2D manufactured solution over mesh refinement.  BDF2 with 200 steps (linear
-    elements) or 800 (quadratic: their finest error, ~1.5e-5, would otherwise meet the time
-    error, ~5e-6 at 200 steps) keeps the time error below a tenth of the spatial one."""
+    elements) or 400 (quadratic: at 200 steps the time error is 10–18 % of their finest c
+    error, ~1.5e-5) keeps the time error below a tenth of the spatial one: at 400 steps it
+    is at most 1.1 % of the 16 × 16 error of Q8, Q9 and T6 (measured against 3200 steps)."""
 
     quadratic = ELEMENTS[element].order == 2
     sizes = sizes or ((4, 8, 16) if quadratic else (8, 16, 32))
-    n_steps = n_steps or (800 if quadratic else 200)
+    n_steps = n_steps or (400 if quadratic else 200)
     return spatial_study(lambda n: plane_case(element, n, convention, plane, biot=biot), sizes,
                          SIDE, n_steps)
 
