@@ -32,7 +32,7 @@ from __future__ import annotations
 import sympy as sp
 
 from .manufactured import LAM, MU, PARAMS, RT, D, L, T, U, C, c0, chi, t, x, y
-from .plane import SHAPES, eta, reference_integral, shape_functions, xi
+from .plane import SHAPES, dot, eta, polys, product, reference_integral, shape_functions, strain_rows, xi
 
 
 def elasticity_matrix() -> sp.Matrix:
@@ -51,10 +51,10 @@ def _cell_map(name: str, r0, a, b):
 
 
 def _over_r(expr, r, shape: str, cache: dict):
-    """∫ expr / r over the reference cell, expr a polynomial in ξ, η and r affine in ξ:
+    """∫ expr / r over the reference cell, expr a polynomial (``Poly``) in ξ, η and r affine in ξ:
     term by term, each monomial's integral (with logarithms) computed once."""
     total = sp.Integer(0)
-    for (i, j), coeff in sp.Poly(sp.expand(expr), xi, eta).terms():
+    for (i, j), coeff in expr.terms():
         if (i, j) not in cache:
             inner = (eta, -1, 1) if shape == "quad" else (eta, 0, 1 - xi)
             outer = (xi, -1, 1) if shape == "quad" else (xi, 0, 1)
@@ -68,25 +68,27 @@ def cell_integrals(name: str, r0, a, b, c_voigt: sp.Matrix | None = None) -> dic
     :func:`hydrolab.derive.plane.cell_integrals` (``stiffness``, ``mass``, ``coupling``,
     ``elastic``), each with the weight 2πr; u dofs interleaved (u_r, u_z) per node."""
     c_voigt = elasticity_matrix() if c_voigt is None else c_voigt
-    n = sp.Matrix(shape_functions(name))
-    r, jac, sx, sy = _cell_map(name, r0, a, b)
-    dx, dy = n.diff(xi) * sx, n.diff(eta) * sy
-    nen = len(n)
-    b_u = sp.zeros(4, 2 * nen)
-    for k in range(nen):
-        b_u[0, 2 * k], b_u[1, 2 * k + 1] = dx[k], dy[k]
-        b_u[2, 2 * k], b_u[2, 2 * k + 1] = dy[k], dx[k]
-    hoop = sp.zeros(4, 2 * nen)
-    for k in range(nen):
-        hoop[3, 2 * k] = n[k]                              # times 1/r
-    b_v = sp.Matrix([[1, 1, 0, 1]]) * (b_u * r + hoop)     # r·B_v: a polynomial
-    poly = lambda m: m.applyfunc(lambda e: 2 * sp.pi * jac * reference_integral(e, SHAPES[name]))
-    elastic = poly(b_u.T * c_voigt * b_u * r + b_u.T * c_voigt * hoop + hoop.T * c_voigt * b_u)
+    n = polys(shape_functions(name))
+    r_expr, jac, sx, sy = _cell_map(name, r0, a, b)
+    r = sp.Poly(r_expr, xi, eta)
+    dx, dy = [f.diff(xi) * sx for f in n], [f.diff(eta) * sy for f in n]
+    b_u = strain_rows(dx, dy, 4)                           # the hoop row (4th) apart:
+    hoop = strain_rows([0 * f for f in n], [0 * f for f in n], 4)
+    for k, f in enumerate(n):
+        hoop[3][2 * k] = f                                 # times 1/r
+    m = 2 * len(n)
+    b_v = [(b_u[0][k] + b_u[1][k]) * r + hoop[3][k] for k in range(m)]   # r·B_v: a polynomial
+    c_b, c_h = product(c_voigt, b_u), product(c_voigt, hoop)
+    ring = lambda rows, cols, f: sp.Matrix(rows, cols, lambda p, q: 2 * sp.pi * jac * reference_integral(
+        f(p, q), SHAPES[name]))
     cache: dict = {}
-    elastic += (hoop.T * c_voigt * hoop).applyfunc(
-        lambda e: 2 * sp.pi * jac * _over_r(e, r, SHAPES[name], cache))
-    return {"stiffness": poly((dx * dx.T + dy * dy.T) * r), "mass": poly(n * n.T * r),
-            "coupling": poly(b_v.T * n.T), "elastic": elastic}
+    over_r = sp.Matrix(m, m, lambda p, q: 2 * sp.pi * jac * _over_r(dot(hoop, c_h, p, q), r_expr,
+                                                                    SHAPES[name], cache))
+    elastic = ring(m, m, lambda p, q: dot(b_u, c_b, p, q) * r + dot(b_u, c_h, p, q)
+                   + dot(hoop, c_b, p, q)) + over_r
+    return {"stiffness": ring(len(n), len(n), lambda p, q: (dx[p] * dx[q] + dy[p] * dy[q]) * r),
+            "mass": ring(len(n), len(n), lambda p, q: n[p] * n[q] * r),
+            "coupling": ring(m, len(n), lambda p, q: b_v[p] * n[q]), "elastic": elastic}
 
 
 def fields() -> dict[str, sp.Expr]:

@@ -63,13 +63,20 @@ def rectangle_integrals(name: str, a, b, plane: str = "strain") -> dict[str, sp.
     return cell_integrals(name, a, b, elasticity_matrix(plane))
 
 
-def reference_integral(expr: sp.Expr, shape: str) -> sp.Expr:
-    """Exact integral of a polynomial in ξ, η over the reference element, term by term:
-    ∫∫ ξ^i η^j = (2/(i+1))(2/(j+1)) for even i, j (else 0) on [−1, 1]², and i! j!/(i+j+2)!
-    on the triangle (the Dirichlet integral; Stroud, *Approximate Calculation of Multiple
-    Integrals*, 1971, §2.7)."""
+def polys(exprs) -> list[sp.Poly]:
+    """Polynomials in ξ, η (sympy's ``Poly``: products expand as they are made, in the
+    coefficients' own domain, far faster than expanding products of expressions)."""
+    return [sp.Poly(e, xi, eta) for e in exprs]
+
+
+def reference_integral(expr, shape: str) -> sp.Expr:
+    """Exact integral of a polynomial in ξ, η (an expression or a ``Poly``) over the reference
+    element, term by term: ∫∫ ξ^i η^j = (2/(i+1))(2/(j+1)) for even i, j (else 0) on
+    [−1, 1]², and i! j!/(i+j+2)! on the triangle (the Dirichlet integral; Stroud,
+    *Approximate Calculation of Multiple Integrals*, 1971, §2.7)."""
     total = sp.Integer(0)
-    for (i, j), coeff in sp.Poly(sp.expand(expr), xi, eta).terms():
+    poly = expr if isinstance(expr, sp.Poly) else sp.Poly(sp.expand(expr), xi, eta)
+    for (i, j), coeff in poly.terms():
         if shape == "quad":
             if i % 2 == 0 and j % 2 == 0:
                 total += coeff * sp.Rational(2, i + 1) * sp.Rational(2, j + 1)
@@ -85,18 +92,42 @@ def cell_integrals(name: str, a, b, c_voigt: sp.Matrix) -> dict[str, sp.Matrix]:
     Keys: ``stiffness`` ∫ ∇N·∇N (for K_c/D), ``mass`` ∫ N Nᵀ (X), ``coupling`` ∫ B_vᵀ N (M,
     rows interleaved u_x, u_y per node), ``elastic`` ∫ B_uᵀ C B_u (K_s).
     """
-    n = sp.Matrix(shape_functions(name))
+    n = polys(shape_functions(name))
     if SHAPES[name] == "quad":
         jac, sx, sy = a * b / 4, 2 / a, 2 / b
     else:
         jac, sx, sy = a * b, 1 / a, 1 / b
-    dx, dy = n.diff(xi) * sx, n.diff(eta) * sy
-    nen = len(n)
-    b_v = sp.Matrix(1, 2 * nen, lambda _, k: dx[k // 2] if k % 2 == 0 else dy[k // 2])
-    b_u = sp.zeros(3, 2 * nen)
-    for k in range(nen):
-        b_u[0, 2 * k], b_u[1, 2 * k + 1] = dx[k], dy[k]
-        b_u[2, 2 * k], b_u[2, 2 * k + 1] = dy[k], dx[k]
-    integ = lambda m: m.applyfunc(lambda e: sp.cancel(jac * reference_integral(e, SHAPES[name])))
-    return {"stiffness": integ(dx * dx.T + dy * dy.T), "mass": integ(n * n.T),
-            "coupling": integ(b_v.T * n.T), "elastic": integ(b_u.T * c_voigt * b_u)}
+    dx, dy = [f.diff(xi) * sx for f in n], [f.diff(eta) * sy for f in n]
+    b_v = [g for pair in zip(dx, dy) for g in pair]                 # (u_x, u_y) per node
+    b_u = strain_rows(dx, dy, 3)
+    c_b = product(c_voigt, b_u)
+    integ = lambda rows, cols, f: sp.Matrix(rows, cols, lambda r, s: sp.cancel(
+        jac * reference_integral(f(r, s), SHAPES[name])))
+    m = len(b_v)
+    return {"stiffness": integ(len(n), len(n), lambda r, s: dx[r] * dx[s] + dy[r] * dy[s]),
+            "mass": integ(len(n), len(n), lambda r, s: n[r] * n[s]),
+            "coupling": integ(m, len(n), lambda r, s: b_v[r] * n[s]),
+            "elastic": integ(m, m, lambda r, s: dot(b_u, c_b, r, s))}
+
+
+def strain_rows(dx: list, dy: list, n_rows: int) -> list[list]:
+    """The rows (ε_xx, ε_yy, 2ε_xy, then zero rows up to ``n_rows``) of B_u as lists of
+    polynomials, u dofs interleaved (u_x, u_y) per node."""
+    zero = sp.Poly(0, xi, eta)
+    rows = [[zero] * (2 * len(dx)) for _ in range(n_rows)]
+    for k, (gx, gy) in enumerate(zip(dx, dy)):
+        rows[0][2 * k], rows[1][2 * k + 1] = gx, gy
+        rows[2][2 * k], rows[2][2 * k + 1] = gy, gx
+    return rows
+
+
+def product(c: sp.Matrix, rows: list[list]) -> list[list]:
+    """The rows of C·B for polynomial rows B (lists of ``Poly``)."""
+    zero = sp.Poly(0, xi, eta)
+    return [[sum((rows[j][k] * c[i, j] for j in range(len(rows)) if c[i, j] != 0), zero)
+             for k in range(len(rows[0]))] for i in range(c.shape[0])]
+
+
+def dot(left: list[list], right: list[list], r: int, s: int):
+    """Σ_i left[i][r] · right[i][s]: entry (r, s) of leftᵀ right."""
+    return sum((left[i][r] * right[i][s] for i in range(len(left))), sp.Poly(0, xi, eta))
