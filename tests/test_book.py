@@ -74,11 +74,11 @@ def visit(browser, url: str, ready: str | None = None):
         page.wait_for_selector(ready, state="attached", timeout=60_000)
     page.evaluate("() => window.MathJax?.startup?.promise ?? true")     # math typeset (fonts asked)
     try:
-        page.wait_for_load_state("networkidle", timeout=30_000)
+        page.wait_for_load_state("networkidle", timeout=10_000)
     except PlaywrightTimeout:
-        # once in CI a local connection to the test's HTTP server stayed open after the page had
-        # loaded (4 s here): every request is recorded when it is made, so the checks still see
-        # all that the page asked for
+        # now and then (1 page in 17 of a CI run: 38 s against 4-8 s) a local connection to the
+        # test's HTTP server stays open after the page has loaded and typeset its math: every
+        # request is recorded when it is made, so the checks still see all the page asked for
         pass
     return page, errors, outside
 

@@ -123,8 +123,8 @@ def _meta(cell) -> dict:
 
 def unanswered(instructor, student) -> dict[str, list[str]]:
     """Faults of the student version ``student`` (nbgrader's release of the notebook
-    ``instructor``, both NotebookNodes): {"stray": ["cell 12 reads ex4_3_assemble (left
-    unbound by ex-04-3-solution)", ...], "can pass": [grade_id, ...]}."""
+    ``instructor``, both NotebookNodes): {"stray": ["code cell 12 reads ex4_3_assemble (left
+    unbound or changed by ex-04-3-solution)", ...], "can pass": [grade_id, ...]}."""
     code = [(a, b) for a, b in zip(instructor.cells, student.cells, strict=True)
             if a.cell_type == "code"]
     missing: dict[str, str] = {}                # name -> the answer cell that leaves it so
