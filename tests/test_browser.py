@@ -33,28 +33,52 @@ def voila():
         pytest.fail(str(err))
 
 
-def test_slider_move_changes_the_figure(voila, tmp_path):
+@pytest.fixture(scope="module")
+def moved(voila, tmp_path_factory):
+    """One load of the page (a Voilà page load costs 5-17 s, and a stalled one 40 s more on a
+    fresh server) and one slider move, recorded for the tests below: the figure's source
+    before and after, the figures on the page, every request (websockets too), failed
+    request and console error."""
     from playwright.sync_api import sync_playwright
+    seen = {"requests": [], "failed": [], "errors": []}
+
+    def listen(page):
+        for record in seen.values():
+            record.clear()                            # a stalled load's records are dropped
+        page.on("request", lambda r: seen["requests"].append(r.url))
+        page.on("websocket", lambda ws: seen["requests"].append(ws.url))
+        page.on("requestfailed", lambda r: seen["failed"].append(f"{r.url}: {r.failure}"))
+        # every console error counts (warnings do not: JupyterLab's module federation warns
+        # about shared-module versions it then resolves, and Voilà logs at debug level)
+        page.on("console", lambda m: seen["errors"].append(m.text) if m.type == "error" else None)
+        page.on("pageerror", lambda e: seen["errors"].append(f"uncaught: {e}"))
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path=CHROMIUM, headless=True, args=FLAGS)
-        page = open_page(browser, voila)
+        page = open_page(browser, voila, listen)
         handle = page.locator(".widget-slider .noUi-handle").first
         handle.wait_for(timeout=120_000)
         image = page.locator(".widget-output img").last
         image.wait_for(timeout=120_000)
-        before = image.get_attribute("src")
+        seen["before"] = image.get_attribute("src")
         # one figure of the model on the page: the live one (no static copy above it)
-        figures = page.locator(".jp-OutputArea-output img").count()
+        seen["figures"] = page.locator(".jp-OutputArea-output img").count()
         handle.focus()
         for _ in range(3):
             page.keyboard.press("ArrowRight")
         page.wait_for_function(
             "s => { const i = [...document.querySelectorAll('.widget-output img')].pop();"
-            " return i && i.src !== s; }", arg=before, timeout=60_000)
-        after = image.get_attribute("src")
-        page.screenshot(path=str(tmp_path / "after.png"))
+            " return i && i.src !== s; }", arg=seen["before"], timeout=60_000)
+        seen["after"] = image.get_attribute("src")
+        page.screenshot(path=str(tmp_path_factory.mktemp("browser") / "after.png"))
+        # whatever a widget loads on use is loaded too
+        page.wait_for_load_state("networkidle", timeout=60_000)
         browser.close()
-    assert figures == 1, f"{figures} figures on the page"
+    return seen
+
+
+def test_slider_move_changes_the_figure(moved):
+    assert moved["figures"] == 1, f"{moved['figures']} figures on the page"
+    before, after = moved["before"], moved["after"]
     assert before.startswith("data:image/png") and after.startswith("data:image/png")
     assert after != before
 
@@ -67,39 +91,12 @@ def _off_host(url: str) -> bool:
     return parts.hostname not in LOCAL_HOSTS
 
 
-def test_page_loads_everything_from_this_host(voila):
+def test_page_loads_everything_from_this_host(moved):
     """Offline course: no request to another host, no failed request, no console error."""
-    from playwright.sync_api import sync_playwright
-    requests, failed, errors = [], [], []
-    with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=CHROMIUM, headless=True, args=FLAGS)
-
-        def listen(page):
-            for record in (requests, failed, errors):
-                record.clear()                        # a stalled load's records are dropped
-            page.on("request", lambda r: requests.append(r.url))
-            page.on("websocket", lambda ws: requests.append(ws.url))
-            page.on("requestfailed", lambda r: failed.append(f"{r.url}: {r.failure}"))
-            # every console error counts (warnings do not: JupyterLab's module federation warns
-            # about shared-module versions it then resolves, and Voilà logs at debug level)
-            page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
-            page.on("pageerror", lambda e: errors.append(f"uncaught: {e}"))
-        page = open_page(browser, voila, listen)
-        image = page.locator(".widget-output img").last
-        image.wait_for(timeout=120_000)
-        before = image.get_attribute("src")
-        # one slider move, so that whatever a widget loads on use is loaded too
-        page.locator(".widget-slider .noUi-handle").first.focus()
-        page.keyboard.press("ArrowRight")
-        page.wait_for_function(
-            "s => { const i = [...document.querySelectorAll('.widget-output img')].pop();"
-            " return i && i.src !== s; }", arg=before, timeout=60_000)
-        page.wait_for_load_state("networkidle", timeout=60_000)
-        browser.close()
-    assert requests, "the page made no request at all"
-    assert [u for u in requests if _off_host(u)] == []
-    assert failed == []
-    assert errors == []
+    assert moved["requests"], "the page made no request at all"
+    assert [u for u in moved["requests"] if _off_host(u)] == []
+    assert moved["failed"] == []
+    assert moved["errors"] == []
 
 
 def test_voila_error_page_links_nothing_off_host(monkeypatch):
