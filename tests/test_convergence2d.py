@@ -40,3 +40,13 @@ def test_time_rates(scheme, convention, plane):
     s = plane_time_study(scheme, convention, plane=plane)
     assert abs(s["rate_u"] - THEORY_TIME[scheme]) <= 0.15
     assert abs(s["rate_c"] - THEORY_TIME[scheme]) <= 0.15
+
+
+def test_the_quadratic_spatial_study_keeps_the_time_error_under_a_tenth():
+    """The studies' own promise for their default step count on quadratic cells (400 BDF2
+    steps): doubling the steps moves the finest (16 × 16) Q9 errors by less than a tenth of
+    them (about 1 % measured against 3200 steps; 200 steps would move c's by about 17 %)."""
+    default = plane_spatial_study("q9", sizes=(8, 16))
+    doubled = plane_spatial_study("q9", sizes=(8, 16), n_steps=800)
+    for field in ("err_u", "err_c"):
+        assert abs(default[field][-1] - doubled[field][-1]) <= 0.1 * doubled[field][-1], field

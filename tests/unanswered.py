@@ -94,10 +94,10 @@ def statements(text: str) -> list[Statement]:
     return out
 
 
-def reads_before_binding(text: str) -> set[str]:
-    """The names a cell reads that it has not bound itself before."""
+def reads_before_binding(cell: list[Statement]) -> set[str]:
+    """The names a cell (its :func:`statements`) reads that it has not bound itself before."""
     seen, out = set(), set()
-    for s in statements(text):
+    for s in cell:
         out |= s.reads - seen
         seen |= s.binds
     return out
@@ -141,13 +141,13 @@ def unanswered(instructor, student) -> dict[str, list[str]]:
             missing.update({n: answer for n in lacking})
         elif meta.get("grade"):
             own = {n for n, origin in missing.items() if origin == answer}
-            if not reads_before_binding(theirs.source) & own:
+            if not reads_before_binding(statements(theirs.source)) & own:
                 faults["can pass"].append(meta["grade_id"])
         else:
-            for n in sorted(reads_before_binding(theirs.source) & missing.keys()):
+            cell = statements(theirs.source)
+            for n in sorted(reads_before_binding(cell) & missing.keys()):
                 faults["stray"].append(f"code cell {k} reads {n} (left unbound or changed by "
                                        f"{missing[n]})")
-            for s in statements(theirs.source):
-                for n in s.binds:
-                    missing.pop(n, None)
+            for n in set().union(*(s.binds for s in cell)):
+                missing.pop(n, None)
     return faults

@@ -72,11 +72,10 @@ def cell_integrals(name: str, r0, a, b, c_voigt: sp.Matrix | None = None) -> dic
     r_expr, jac, sx, sy = _cell_map(name, r0, a, b)
     r = sp.Poly(r_expr, xi, eta)
     dx, dy = [f.diff(xi) * sx for f in n], [f.diff(eta) * sy for f in n]
-    b_u = strain_rows(dx, dy, 4)                           # the hoop row (4th) apart:
-    hoop = strain_rows([0 * f for f in n], [0 * f for f in n], 4)
-    for k, f in enumerate(n):
-        hoop[3][2 * k] = f                                 # times 1/r
     m = 2 * len(n)
+    b_u = strain_rows(dx, dy, 4)                           # ε_θθ's row zero here, and
+    hoop = [[sp.Poly(0, xi, eta)] * m for _ in range(3)]   # in hoop alone: N_a (times 1/r)
+    hoop.append([n[k // 2] if k % 2 == 0 else sp.Poly(0, xi, eta) for k in range(m)])
     b_v = [(b_u[0][k] + b_u[1][k]) * r + hoop[3][k] for k in range(m)]   # r·B_v: a polynomial
     c_b, c_h = product(c_voigt, b_u), product(c_voigt, hoop)
     ring = lambda rows, cols, f: sp.Matrix(rows, cols, lambda p, q: 2 * sp.pi * jac * reference_integral(

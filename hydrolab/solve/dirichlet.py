@@ -191,9 +191,7 @@ class _Reduction:
 class _DenseReduction:
     """The blocks of :class:`_Reduction` as dense arrays, each entry of A's data added
     straight to its place (ties merge by the sum): for the small systems factored densely,
-    no sparse block is made."""
-
-    symmetric = None
+    no sparse block is made (and no symmetric plan: a dense factor needs none)."""
 
     def __init__(self, a: sp.csr_matrix, kept_of: np.ndarray, fixed_pos: np.ndarray,
                  n_kept: int):
