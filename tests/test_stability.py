@@ -486,3 +486,32 @@ def test_the_undrained_start_overshoot_of_each_plane_element_is_the_readmes():
                      for n in (16, 64)]
         assert abs(fractions[0] - fractions[1]) < 1e-3                  # not shrinking with h
         assert f"{100 * fractions[1]:.0f} % ({element.upper()}" in readme
+
+
+@pytest.mark.parametrize("scene, element, cells", [("gallery_terzaghi_1d", "line2", 16),
+                                                   ("gallery_mandel", "q4", 8)])
+def test_the_undrained_start_is_the_limit_of_a_vanishing_first_step(scene, element, cells):
+    """The undrained start (its spike beside a drained face included) is the state the
+    semi-discrete system reaches as t → 0+: one backward-Euler step of 1e-9 of the bound
+    that meets the load itself ("smeared") lands on it to 1e-6 of c_i (the difference is of
+    the step's order, ~1e-9).  The two alternatives measured against it (Mandel, 8/16/32 Q4,
+    640 BDF2 steps): the closed body's response kept at t = 0 and drained by the first step
+    gives the same errors (5.4e-3, 1.3e-3, 3.3e-4) but moves the spike into the first steps
+    (33 % at 0.01 of the bound on line2); the nodal values of the exact t0+ state (c_i inside,
+    the face's value on it) are monotone but lose the face cells' ions at once, and Mandel's
+    centre c then converges at first order (1.2e-2, 5.3e-3, 2.7e-3)."""
+    import copy
+    from hydrolab.io.scene import Scene
+    data = copy.deepcopy(Scene.from_toml(Path(__file__).parents[1] / "scenes" / f"{scene}.toml").data)
+    data["geometry"]["element"] = element
+    data["geometry"]["n_el" if "n_el" in data["geometry"] else "nx"] = cells
+    p = Scene(data).problem
+    s = assemble_system(p)
+    tiny = 1e-9 * bounds.monotone_step_bound(s.X, s.K_c, bounds.storage(p.material))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", MonotonicityWarning)
+        (_, start), _ = integrate(p, [0.0, tiny], "backward-euler", jump="undrained")
+        _, (_, first) = integrate(p, [0.0, tiny], "backward-euler", jump="smeared")
+    c_i = np.median(start.c)
+    assert start.c.max() > 1.1 * c_i                   # the spike is there, in both
+    assert np.abs(first.c - start.c).max() <= 1e-6 * c_i

@@ -17,7 +17,7 @@ linear run, max|c|/c0 and max|ε_v| (at the quadrature points), by which a scene
 measures are read against the map (:func:`estimate`).
 
 ``python -m hydrolab.verify.validity`` recomputes the map and writes
-``hydrolab/verify/validity_table.py`` (a cache; ``tests/test_validity.py`` recomputes points
+``hydrolab/post/validity_table.py`` (a cache; ``tests/test_validity.py`` recomputes points
 of it).
 """
 from __future__ import annotations
