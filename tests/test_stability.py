@@ -494,8 +494,8 @@ def test_the_undrained_start_is_the_limit_of_a_vanishing_first_step(scene, eleme
     """The undrained start (its spike beside a drained face included) is the state the
     semi-discrete system reaches as t → 0+: one backward-Euler step of 1e-9 of the bound
     that meets the load itself ("smeared") lands on it to 1e-6 of c_i (the difference is of
-    the step's order, ~1e-9).  The two alternatives measured against it (Mandel, 8/16/32 Q4,
-    640 BDF2 steps): the closed body's response kept at t = 0 and drained by the first step
+    the step's order, ~1e-9).  The two alternatives, measured once while choosing (Mandel,
+    8/16/32 Q4, 640 BDF2 steps; neither is shipped): the closed body's response kept at t = 0 and drained by the first step
     gives the same errors (5.4e-3, 1.3e-3, 3.3e-4) but moves the spike into the first steps
     (33 % at 0.01 of the bound on line2); the nodal values of the exact t0+ state (c_i inside,
     the face's value on it) are monotone but lose the face cells' ions at once, and Mandel's
