@@ -404,43 +404,62 @@ def test_one_rule_finds_a_sudden_load_of_every_form():
     assert bounds.sudden_loads(pushed) == [(0.0, "the body force", True)]
 
 
-@pytest.mark.parametrize("name", ["t3", "q8", "t6"])
-def test_an_element_without_a_bound_quotes_its_measured_overshoot(name):
-    """On T3 (right triangles), Q8 and T6 no step makes S X + θΔt K_c monotone (the bound is
-    infinite), and the 1D model does not bound their overshoot (measured / model up to 20 on
-    T6), so the warning quotes what was measured: Example 1's plate on the element, one to
-    three backward-Euler steps of 0.001 to 0.9 of the Q4 bound of its cell size, the largest
-    overshoot equal to the element's figure to its two digits (above the threshold); steps of
-    2 and 10 bounds stay below the threshold (so steps of at least the bound are not warned
-    about); a run with a sudden load and a smaller step warns once, saying so."""
+def _figure_problems(name: str) -> list:
+    """The problems an element's measured overshoot is measured on (its docstring)."""
     from hydrolab.fem.elements import get
     from hydrolab.mesh import rectangle
     from hydrolab.problem import Problem
+    if name == "line3":
+        return [layer(c_b=10.0, n_el=n, element=name) for n in (8, 20)]
     q4 = _example1_plate()
-    p = Problem(rectangle(22e-3, 4e-3, 22, 4, name), get(name), Material(), dirichlet=q4.dirichlet)
-    s = assemble_system(p)
-    assert np.isinf(bounds.monotone_step_bound(s.X, s.K_c, bounds.storage(p.material)))
-    bound = bounds.q4_bound(p, 1.0)
-    measure = lambda fractions: max(_overshoot(p, f * bound * np.arange(n + 1))
-                                    for f in fractions for n in (1, 3))
-    assert float(f"{measure((0.001, 0.01, 0.1, 0.5, 0.9)):.2g}") == get(name).overshoot
-    assert get(name).overshoot > bounds.THRESHOLD > measure((2.0, 10.0))
+    sizes = ((44, 4), (22, 8)) if name == "q4" else ((22, 4),)
+    return [Problem(rectangle(22e-3, 4e-3, nx, ny, name), get(name), Material(),
+                    dirichlet=q4.dirichlet) for nx, ny in sizes]
+
+
+@pytest.mark.parametrize("name", ["t3", "q8", "t6", "q9", "q4", "line3"])
+def test_an_element_the_model_does_not_describe_quotes_its_measured_overshoot(name):
+    """The model line is of linear cells: on quadratic cells (line3, Q8, Q9, T6) it does not
+    bound the overshoot (on Q9, whose bound is finite, the estimate said 1.4 % where 4.9 %
+    was measured), and on T3's right triangles and elongated Q4 cells no step makes S X +
+    θΔt K_c monotone (the bound is infinite: before, silent).  So the warning quotes what was
+    measured: one to three backward-Euler steps of 0.001 to 0.9 of the bound of linear cells
+    of the cell size, the largest overshoot equal to the element's figure to its two digits
+    (above the threshold); steps of 2 and 10 bounds stay below the threshold (as the message
+    says); a run with a sudden load and a smaller step warns once, saying so."""
+    from hydrolab.fem.elements import get
+    problems = _figure_problems(name)
+    load = 10.0 if name == "line3" else 20.0
+    if name in ("t3", "q8", "t6", "q4"):
+        for p in problems:
+            s = assemble_system(p)
+            assert np.isinf(bounds.monotone_step_bound(s.X, s.K_c, bounds.storage(p.material)))
+    measure = lambda fractions: max(_overshoot(p, f * bounds.reference_bound(p, 1.0) * np.arange(n + 1),
+                                               load=load)
+                                    for p in problems for f in fractions for n in (1, 3))
+    figure = get(name).overshoot
+    assert float(f"{measure((0.001, 0.01, 0.1, 0.5, 0.9)):.2g}") == figure
+    assert figure > bounds.THRESHOLD > measure((2.0, 10.0))
+    p, bound = problems[0], bounds.reference_bound(problems[0], 1.0)
     with warnings.catch_warnings(record=True) as seen:
         warnings.simplefilter("always")
         list(integrate(p, [0.0, 0.1 * bound, 0.2 * bound]))
         list(integrate(p, [0.0, 2 * bound, 4 * bound]))
     said = [str(w.message) for w in seen if issubclass(w.category, MonotonicityWarning)]
-    assert len(said) == 1 and f"{100 * get(name).overshoot:.2g} % of the jump" in said[0]
-    assert f"does not predict for {name}" in said[0] and "here dirichlet" in said[0]
+    assert len(said) == 1 and f"up to {100 * figure:.2g} % of the jump" in said[0]
+    assert f"on {name} cells" in said[0] and "here dirichlet" in said[0]
     readme = " ".join((Path(__file__).parents[1] / "README.md").read_text().split())
-    assert f"{100 * get(name).overshoot:.2g} % ({name.upper()})" in readme
+    assert f"{100 * figure:.2g} % ({name.upper()}" in readme
 
 
-def test_q4_bound_of_the_cell_size_is_the_plates_own():
+def test_the_reference_bound_of_square_cells_is_the_plates_own():
     p = _example1_plate()
     s = assemble_system(p)
-    assert bounds.q4_bound(p, 1.0) == pytest.approx(
+    assert bounds.reference_bound(p, 1.0) == pytest.approx(
         bounds.monotone_step_bound(s.X, s.K_c, bounds.storage(p.material)), rel=1e-12)
+    line = layer(n_el=20, element="line2")
+    assert bounds.reference_bound(line, 0.5) == pytest.approx(
+        bounds.line2_bound(line.material, 1e-3 / 20, 0.5), rel=1e-12)
 
 
 def _undrained_start(scene: str, element: str, cells: int, capacity: str = "consistent"):
@@ -515,3 +534,24 @@ def test_the_undrained_start_is_the_limit_of_a_vanishing_first_step(scene, eleme
     c_i = np.median(start.c)
     assert start.c.max() > 1.1 * c_i                   # the spike is there, in both
     assert np.abs(first.c - start.c).max() <= 1e-6 * c_i
+
+
+@pytest.mark.parametrize("scene", ["gallery_cryer", "gallery_cylinder", "gallery_mandel",
+                                   "gallery_mandel_distorted", "gallery_terzaghi_2d"])
+def test_after_an_undrained_start_the_small_steps_add_nothing_to_its_spike(scene):
+    """Why a mechanical jump is not warned about on cells the model line does not describe
+    (Q9, and Q4 on the disc or distorted, whose bound is infinite): on each gallery scene,
+    over its own steps within two bounds of linear cells of its cell size (the first
+    16 to 29 of them below the bound), the largest c is the undrained start's (its spike
+    beside the drained face) and c never goes below the face's 0."""
+    from hydrolab.io.scene import Scene
+    sc = Scene.from_toml(Path(__file__).parents[1] / "scenes" / f"{scene}.toml")
+    t = sc.times()
+    t = t[t <= 2 * bounds.reference_bound(sc.problem, 1.0)]
+    assert (np.diff(t) < bounds.reference_bound(sc.problem, 1.0)).sum() >= 10
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", MonotonicityWarning)          # and none is given
+        states = [s.c for _, s in integrate(sc.problem, t, **sc.integrator_options())]
+    top = states[0].max()
+    assert max(c.max() for c in states[1:]) <= top * (1 + 1e-12)
+    assert min(c.min() for c in states) >= -1e-12 * top

@@ -12,8 +12,10 @@ The overshoot needs a layer thinner than a cell, which only a sudden load makes 
 a prescribed concentration, a traction or a flux, or a concentration applied at t = 0 that
 differs from the initial field), so the warning looks at the steps taken within one bound
 of each sudden load only.  The 2D warning uses the S estimate for a consistent X only (a
-limitation: no 2D warning for lumped X).  Quadratic elements have pairs with X_ij > 0 and K_ij ≥ 0: no Δt makes them
-monotone (the bound is infinite, and no warning is given).
+limitation: no 2D warning for lumped X).  The model line is of linear cells: for quadratic
+cells, and for cells whose bound is infinite (pairs with X_ij > 0 and K_ij ≥ 0: T3's right
+triangles, Q4 cells longer one way than the other; no Δt makes them monotone), the warning
+quotes the element's measured overshoot against the bound of linear cells of its cell size.
 """
 from __future__ import annotations
 
@@ -193,30 +195,40 @@ def predicted_overshoot(problem, steps, bound: float, theta: float, capacity: st
 def warn_if_not_monotone(system, times, theta: float, capacity: str) -> None:
     """Warn (:class:`MonotonicityWarning`, once per run) when the steps taken just after a
     sudden load (:func:`sudden_loads`, within one bound of it: :func:`steps_after`) are
-    below the bound (:func:`line2_bound` for linear elements in 1D, else
+    below the bound *and* the overshoot they let through exceeds :data:`THRESHOLD` of the
+    jump; the message says how large.  Where the model line of linear cells describes the
+    element (linear cells with a finite bound: :func:`line2_bound` in 1D, exact;
     :func:`monotone_step_bound` with the laterally constrained storage S for a consistent
-    capacity, an estimate) *and* the overshoot they let through is predicted above
-    :data:`THRESHOLD` of the jump (:func:`predicted_overshoot`); the message says how large.
-    Runs without a sudden load (smooth data, manufactured solutions) are not warned about:
-    the overshoot the bound excludes needs a layer thinner than a cell."""
+    capacity in 2D, an estimate) the overshoot is predicted for the run's own steps
+    (:func:`predicted_overshoot`); elsewhere (quadratic cells, and cells whose bound is
+    infinite) the bound is :func:`reference_bound`'s and the size the element's measured
+    figure (:attr:`~hydrolab.fem.elements.Element.overshoot`), which was measured after
+    jumps of a prescribed c; after a mechanical jump the undrained start's own spike beside a
+    drained face (README, *When a load starts*) is the largest c, and on the gallery's scenes
+    the steps below the bound that follow added nothing to it (``tests/test_stability.py``),
+    so such a jump is not warned about there.  Runs without a sudden load
+    (smooth data, manufactured solutions) are not warned about: the overshoot the bound
+    excludes needs a layer thinner than a cell."""
     if theta == 0:
         return
     problem = system.problem
-    if problem.mesh.dim == 1 and problem.element.order == 1:
+    el = problem.element
+    if problem.mesh.dim == 1 and el.order == 1:
         x = problem.mesh.nodes[:, 0]
         bound = line2_bound(problem.material, np.diff(np.sort(x)).max(), theta, capacity)
     elif capacity == "consistent":
         bound = monotone_step_bound(system.X, system.K_c, storage(problem.material), theta)
     else:
         return
-    el = problem.element
-    measured = bool(np.isinf(bound)) and el.overshoot is not None   # no bound: the plate's figure
+    measured = el.order > 1 or (problem.mesh.dim > 1 and np.isinf(bound))
     if measured:
-        bound = q4_bound(problem, theta)
+        bound = reference_bound(problem, theta)
     if not np.isfinite(bound) or bound == 0:
         return
     times = np.asarray(times, dtype=float)
-    for when, load in _layer_loads(problem, float(times[0])):
+    for when, load, mechanical in _layer_loads(problem, float(times[0])):
+        if measured and mechanical:       # measured after jumps of c only (see the docstring)
+            continue
         steps = steps_after(times, when, bound)
         if not (steps < bound).any():
             continue
@@ -228,26 +240,30 @@ def warn_if_not_monotone(system, times, theta: float, capacity: str) -> None:
 
 
 def _layer_loads(problem, t0: float) -> list:
-    """(time, name) of the sudden loads that make a boundary layer of c: all but a mechanical
-    load on a closed body (its undrained response is uniform: no boundary held at c)."""
+    """(time, name, mechanical) of the sudden loads that make a boundary layer of c: all but
+    a mechanical load on a closed body (its undrained response is uniform: no boundary held at c)."""
     drained = any(d.field == "c" for d in problem.dirichlet) or bool(problem.membranes)
-    return [(when, load) for when, load, mechanical in sudden_loads(problem, t0)
+    return [(when, load, mechanical) for when, load, mechanical in sudden_loads(problem, t0)
             if drained or not mechanical]
 
 
-def q4_bound(problem, theta: float) -> float:
-    """The bound (s) of square Q4 cells of the mesh's cell size h (the largest extent of a
-    cell along x or y): S h²/(3 θ D), where the edge neighbours' S X_ij = S h²/18 meets
-    θΔt K_ij = −θΔt D/6 (Example 1's plate, h = 1 mm: 923 s, as :func:`monotone_step_bound`)."""
+def reference_bound(problem, theta: float) -> float:
+    """The bound (s) of linear cells of the mesh's cell size h (the largest extent of a cell
+    along an axis), against which an element's measured overshoot is quoted: in 1D
+    :func:`line2_bound` for a consistent capacity; in 2D that of square Q4 cells,
+    S h²/(3 θ D), where the edge neighbours' S X_ij = S h²/18 meets θΔt K_ij = −θΔt D/6
+    (Example 1's plate, h = 1 mm: 923 s, as :func:`monotone_step_bound`)."""
     mesh, m = problem.mesh, problem.material
     h = float(np.ptp(mesh.nodes[mesh.cells], axis=1).max())
+    if mesh.dim == 1:
+        return line2_bound(m, h, theta)
     return storage(m) * h**2 / (3 * theta * m.D)
 
 
 def _warn(dt: float, bound: float, when: float, load: str, capacity: str, dim: int,
           size: float, measured=None) -> None:
-    """Warn of the overshoot ``size``: predicted, or for ``measured`` (an element without a
-    bound, ``bound`` then the Q4 bound of its cells' size) the figure Example 1's plate gave."""
+    """Warn of the overshoot ``size``: predicted, or for ``measured`` (an element the model
+    line does not describe, ``bound`` then :func:`reference_bound`) its measured figure."""
     remedy = ("use capacity='lumped' or steps of at least the bound"
               if capacity == "consistent" else "use steps of at least the bound")
     caveat = ("" if dim == 1 else
@@ -260,11 +276,12 @@ def _warn(dt: float, bound: float, when: float, load: str, capacity: str, dim: i
                       f"jump; {remedy}{caveat}", MonotonicityWarning, stacklevel=4)
         return
     name = measured.name
-    remedy = ("use capacity='lumped'" if measured.lumping
-              else f"{name} admits no lumping: use q4 with capacity='lumped'")
-    warnings.warn(f"dt = {dt:.4g} s is below {bound:.4g} s (the bound of Q4 cells of this size) "
-                  f"near a sudden load (here {load} at t = {when:.4g} s): a consistent capacity "
-                  f"on {name} cells lets c overshoot or go negative by an amount hydrolab does "
-                  f"not predict for {name} (no step size makes its matrix monotone); on Example "
-                  f"1's plate it reached {100 * size:.2g} % of the jump; {remedy}, or compare "
-                  "with a finer run in space and time", MonotonicityWarning, stacklevel=4)
+    why = ("its cells are not described by the model line of linear cells" if measured.order > 1
+           else "no step size makes its matrix monotone on these cells")
+    warnings.warn(f"dt = {dt:.4g} s is below {bound:.4g} s (the bound of linear cells of this "
+                  f"size) near a sudden load (here {load} at t = {when:.4g} s): a consistent "
+                  f"capacity on {name} cells lets c overshoot or go negative by an amount "
+                  f"hydrolab does not predict for them ({why}); measured: up to "
+                  f"{100 * size:.2g} % of the jump, and below 1 % with steps of at least twice "
+                  "the bound; use such steps, or compare with a finer run in space and time",
+                  MonotonicityWarning, stacklevel=4)

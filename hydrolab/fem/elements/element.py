@@ -41,13 +41,15 @@ class Element:
     distortion : the largest amplitude (excluded) of ``hydrolab.mesh.distorted`` for which
         no cell of a rectangle's mesh inverts: 1/(2π c), c a bound of |∂₁f_h + ∂₂f_h| over
         max |∇f| for the element's interpolant f_h (0: not for this element).
-    overshoot : None where :mod:`hydrolab.solve.bounds` predicts the overshoot of c that a
-        consistent capacity lets through near a sudden load (from the element's own step
-        bound); for an element whose bound is infinite (no step makes the matrix monotone),
-        the largest overshoot measured on Example 1's plate (22 × 4 cells, c held on three
-        sides, one to three backward-Euler steps of 0.001 to 0.9 of the Q4 bound of its cell
-        size), a fraction of the jump, which the warning quotes (``tests/test_stability.py``
-        measures it again).
+    overshoot : the largest overshoot of c, a fraction of the jump, that a consistent capacity
+        let through near a sudden load where :mod:`hydrolab.solve.bounds` cannot predict it
+        (its model line is of linear cells: quadratic cells, and cells whose own bound is
+        infinite, no step making the matrix monotone, as T3's right triangles and elongated
+        Q4 cells): measured with one to three backward-Euler steps of 0.001 to 0.9 of the
+        bound of linear cells of the cell size, on Example 1's plate (22 × 4 cells, c held on
+        three sides; Q4: its elongated cells, 44 × 4 and 22 × 8) or in 1D on the layer
+        swelling at its end; the warning quotes it (``tests/test_stability.py`` measures it
+        again).  None for line2 (its prediction is exact).
     """
 
     name: str

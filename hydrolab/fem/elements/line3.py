@@ -10,4 +10,5 @@ ELEMENT = Element(name="line3", dim=1, order=2, reference="line", nodes=NODES,
                   shape=lambda p: g.line3_shape(p[:, 0]),
                   dshape=lambda p: g.line3_dshape(p[:, 0])[..., None],
                   facets=((0,), (1,)), facet="point", meshio="line3", reverse=(1, 0, 2),
-                  lumping=True, rate=3.0, xdmf="Edge_3", stencil=4)
+                  lumping=True, rate=3.0, xdmf="Edge_3", stencil=4,
+                  overshoot=0.030)
