@@ -78,6 +78,9 @@ FORMS = (Form("elastic", "u", "u", _elastic),
 #: the facet forms: a name and its test and trial fields
 FACET_FORMS = {"membrane": ("c", "c")}
 
+#: the terms K_c sums: the diffusion row of every scheme, facet forms on the c rows included
+DIFFUSION_TERMS = ("diffusion", "membrane")
+
 
 @dataclass(frozen=True)
 class Terms:
@@ -165,7 +168,8 @@ def _membranes(problem, plan: Plan) -> np.ndarray:
 class FacetLoad(NamedTuple):
     """A facet linear form: ``weight`` · ∫_Γ N v dS of ``value`` v (a number, a time
     function or a :class:`~hydrolab.problem.timefunctions.Field`) on ``boundary``, into the
-    rows of ``field`` ("u": along ``component``, an index or "normal"; "c": component None)."""
+    rows of ``field`` ("u": along ``component``, an index or "normal"; "c": component None);
+    ``label`` names the condition it comes from in messages ("traction[0]", "membrane[1]")."""
 
     name: str
     value: object
@@ -173,18 +177,22 @@ class FacetLoad(NamedTuple):
     weight: float
     boundary: str
     component: object
+    label: str = ""
 
 
 def facet_loads(problem) -> list[FacetLoad]:
     """The problem's facet loads, each a named linear form: "traction" (per component),
     "flux" (outward, so −), "pressure" (along −n) and "bath" (each membrane's +∫ h N c_bath)."""
-    out = [FacetLoad("traction", value, "u", 1.0, load.boundary, comp)
-           for load in problem.tractions for comp, value in enumerate(load.components())]
-    out += [FacetLoad("flux", load.value, "c", -1.0, load.boundary, None) for load in problem.fluxes]
-    out += [FacetLoad("pressure", load.value, "u", -1.0, load.boundary, "normal")
-            for load in problem.pressures]
-    out += [FacetLoad("bath", m.c_bath, "c", m.h, m.boundary, None) for m in problem.membranes]
+    out = [FacetLoad("traction", value, "u", 1.0, load.boundary, comp, f"traction[{k}]")
+           for k, load in enumerate(problem.tractions)
+           for comp, value in enumerate(load.components())]
+    out += [FacetLoad("flux", load.value, "c", -1.0, load.boundary, None, f"flux[{k}]")
+            for k, load in enumerate(problem.fluxes)]
+    out += [FacetLoad("pressure", load.value, "u", -1.0, load.boundary, "normal", f"pressure[{k}]")
+            for k, load in enumerate(problem.pressures)]
+    out += [FacetLoad("bath", m.c_bath, "c", m.h, m.boundary, None, f"membrane[{k}]")
+            for k, m in enumerate(problem.membranes)]
     return out
 
 
-__all__ = ["FACET_FORMS", "FORMS", "FacetLoad", "Form", "Terms", "assemble_terms", "facet_loads"]
+__all__ = ["DIFFUSION_TERMS", "FACET_FORMS", "FORMS", "FacetLoad", "Form", "Terms", "assemble_terms", "facet_loads"]

@@ -19,7 +19,7 @@ import scipy.sparse as sp
 from ..fem import kernels
 from ..fem.geometry import facet_geometry, geometry, rule_degree
 from ..fem.normals import outward_normals
-from .forms import FacetLoad, Terms, facet_loads
+from .forms import DIFFUSION_TERMS, FacetLoad, Terms, facet_loads
 from .plates import plate_dofs
 from .timefunctions import Field, evaluate
 from ..errors import InputError
@@ -64,8 +64,8 @@ class System:
 
     @cached_property
     def K_c(self) -> sp.csr_matrix:
-        """K_c (n_c × n_c), CSR, the terms "diffusion" and "membrane"."""
-        return self.terms.block("diffusion", "membrane")
+        """K_c (n_c × n_c), CSR, the terms :data:`~hydrolab.problem.forms.DIFFUSION_TERMS`."""
+        return self.terms.block(*DIFFUSION_TERMS)
 
     @cached_property
     def M(self) -> sp.csr_matrix:
@@ -84,12 +84,12 @@ class System:
     def row_values(self) -> dict:
         """The values of the three row blocks every scheme combines, on the rows of the plan
         they live on: "equilibrium" K_s + χRTβ M (the u rows, ``plan.nnz_u`` entries),
-        "capacity" c0β Mᵀ + X and "diffusion" K_c, membranes included (the c rows)."""
+        "capacity" c0β Mᵀ + X and "diffusion" K_c, facet forms included (the c rows)."""
         t = self.terms
         capacity = {("c", "u"): self.storage_coupling * t["storage"], ("c", "c"): self.x_values()}
         return {"equilibrium": t.placed({"elastic": 1.0, "coupling": self.coupling}, "u"),
                 "capacity": t.plan.place(capacity, "c"),
-                "diffusion": t.placed({"diffusion": 1.0, "membrane": 1.0}, "c")}
+                "diffusion": t.placed(dict.fromkeys(DIFFUSION_TERMS, 1.0), "c")}
 
     def x_values(self) -> np.ndarray:
         """X on the plan (nnz,) (:func:`capacity_values`)."""

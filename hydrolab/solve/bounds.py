@@ -25,6 +25,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..fem.geometry import facet_geometry
+from ..problem.forms import facet_loads
 from ..problem.timefunctions import TimeFunction, as_time_function, evaluate
 
 
@@ -112,17 +113,12 @@ def sudden_loads(problem, t0: float = 0.0) -> list[tuple[float, str, bool]]:
         initial = c_init[ids] if d.field == "c" else None
         out += [(t, f"dirichlet[{k}] ({d.field} on {d.boundary!r})", d.field != "c")
                 for t in jumps(d.value, initial, mesh.nodes[ids], t0)]
-    for k, load in enumerate(problem.tractions):
-        for part in load.components():
-            out += [(t, f"traction[{k}] (on {load.boundary!r})", True)
-                    for t in jumps(part, None, on(load.boundary), t0)]
-    for kind, loads, value in (("pressure", problem.pressures, lambda p: p.value),
-                               ("plate", problem.plates, lambda p: as_time_function(p.force)),
-                               ("flux", problem.fluxes, lambda p: as_time_function(p.value)),
-                               ("membrane", problem.membranes, lambda p: p.c_bath)):
-        for k, load in enumerate(loads):
-            out += [(t, f"{kind}[{k}] (on {load.boundary!r})", kind not in ("flux", "membrane"))
-                    for t in jumps(value(load), None, on(load.boundary), t0)]
+    for load in facet_loads(problem):          # tractions (per component), pressures, fluxes, baths
+        out += [(t, f"{load.label} (on {load.boundary!r})", load.field == "u")
+                for t in jumps(as_time_function(load.value), None, on(load.boundary), t0)]
+    for k, plate in enumerate(problem.plates):
+        out += [(t, f"plate[{k}] (on {plate.boundary!r})", True)
+                for t in jumps(as_time_function(plate.force), None, on(plate.boundary), t0)]
     f, inside = problem.body_force, mesh.nodes[mesh.cells].mean(axis=1)   # cell centres
     if f is not None and _differ(np.asarray(f.fn(inside, t0), dtype=float),     # (n, dim)
                                  np.asarray(f.fn(inside, np.nextafter(t0, np.inf)), dtype=float), 1e-9):
@@ -242,7 +238,8 @@ def warn_if_not_monotone(system, times, theta: float, capacity: str) -> None:
 def _layer_loads(problem, t0: float) -> list:
     """(time, name, mechanical) of the sudden loads that make a boundary layer of c: all but
     a mechanical load on a closed body (its undrained response is uniform: no boundary held at c)."""
-    drained = any(d.field == "c" for d in problem.dirichlet) or bool(problem.membranes)
+    drained = (any(d.field == "c" for d in problem.dirichlet)      # a face held at c, or a skin
+               or any(load.name == "bath" for load in facet_loads(problem)))
     return [(when, load, mechanical) for when, load, mechanical in sudden_loads(problem, t0)
             if drained or not mechanical]
 
