@@ -30,6 +30,16 @@ class Geometry:
         return self.points[..., 0]
 
 
+def determinants(element: Element, coords: np.ndarray, pts: np.ndarray) -> tuple:
+    """det J (n_el, nq) of each cell ``coords`` (n_el, nen, dim) at the reference points
+    ``pts`` (nq, dim), and where it is not clearly positive (n_el, nq): at or below 1e-12 of
+    the cell's extent to the power dim (round-off of a flat cell), the one test the mesh
+    checks and the maps of a mesh share."""
+    det = np.linalg.det(np.einsum("eai,qak->eqik", coords, element.dshape(pts)))
+    extent = np.ptp(coords, axis=1).max(axis=1)
+    return det, det <= 1e-12 * extent[:, None] ** element.dim
+
+
 def geometry(element: Element, coords: np.ndarray, degree: int | None = None,
              rule: tuple | None = None, gradients: bool = True,
              axisymmetric: bool = False) -> Geometry:

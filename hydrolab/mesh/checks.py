@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from .mesh import Mesh
+from ..fem.geometry import determinants
 from ..errors import InputError
 
 
@@ -27,11 +28,7 @@ def check_cells(mesh: Mesh, element, source: str = "mesh") -> None:
         bad = int(np.argmax(repeated))
         raise InputError(f"{source}: cell {bad} repeats a node ({cells[bad].tolist()}); allowed "
                          "distinct nodes")
-    pts, _ = element.quadrature()
-    jac = np.einsum("eai,qak->eqik", nodes[cells], element.dshape(pts))
-    det = np.linalg.det(jac)
-    size = np.abs(nodes[cells] - nodes[cells].mean(axis=1, keepdims=True)).max(axis=(1, 2))
-    flat = det <= 1e-12 * size[:, None] ** element.dim
+    det, flat = determinants(element, nodes[cells], element.quadrature()[0])
     if flat.any():
         bad = int(np.argmax(np.any(flat, axis=1)))
         kind = "inverted" if det[bad].min() < 0 else "degenerate"

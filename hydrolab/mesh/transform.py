@@ -12,7 +12,7 @@ from typing import Callable
 import numpy as np
 
 from ..fem.elements import CELLS, ELEMENTS, get
-from ..fem.geometry import geometry
+from ..fem.geometry import determinants
 from .mesh import Mesh
 from ..errors import InputError
 
@@ -70,14 +70,9 @@ def moved(mesh: Mesh, fn: Callable[[np.ndarray], np.ndarray]) -> Mesh:
 
 def _check_orientation(nodes, cells, el, name) -> None:
     """InputError naming the first cell whose det J is not clearly positive at a node or a
-    quadrature point (``geometry`` checks the sign; the size test catches round-off)."""
+    quadrature point (:func:`~hydrolab.fem.geometry.determinants`)."""
     pts = np.vstack([np.asarray(el.nodes, dtype=float), el.quadrature()[0]])
-    coords = nodes[cells]
-    try:
-        det = geometry(el, coords, rule=(pts, np.ones(len(pts))), gradients=False).wdet
-    except InputError:        # geometry refused a cell (det <= 0): find it, with its det
-        det = np.linalg.det(np.einsum("eai,qak->eqik", coords, el.dshape(pts)))
-    flat = det <= 1e-12 * np.ptp(coords, axis=1).max(axis=1)[:, None] ** el.dim
+    det, flat = determinants(el, nodes[cells], pts)
     if flat.any():
         bad = int(np.argmax(flat.any(axis=1)))
         q = int(np.argmin(det[bad]))
