@@ -7,7 +7,7 @@ BASE   := $(VENV)/.installed-base
 COURSE := $(VENV)/.installed-course
 FULL   := $(VENV)/.installed-test
 
-.PHONY: demo test fast course mutate bench derive notebooks lab student book clean
+.PHONY: demo test fast course mutate bench derive notebooks lab student book book-instructor clean
 
 # one virtual environment, filled as far as the target needs: the package alone (demo), the
 # course (lab), everything the test suite runs (test, bench, mutate)
@@ -54,8 +54,11 @@ lab: $(COURSE)            ## the course in JupyterLab
 student: $(FULL)          ## the course's student version (nbgrader: solutions and hidden tests removed)
 	$(PY) tests/grading.py --student out/student
 
-book: $(FULL)             ## the course book from the executed notebooks (out/book/index.html; offline)
-	$(PY) book/build.py out/book
+book: $(FULL)             ## the course book, student edition: no answers (out/book/index.html; offline)
+	$(PY) book/build.py out/book student
+
+book-instructor: $(FULL)  ## the course book, instructor edition: answers, hidden tests, Binder links
+	$(PY) book/build.py out/book-instructor instructor
 
 derive: $(COURSE)         ## regenerate the generated modules from the sympy derivations
 	$(PY) -m hydrolab.derive

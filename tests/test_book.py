@@ -26,12 +26,22 @@ FLAGS = ["--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-backgroun
          "--disable-component-update", "--disable-sync"]
 
 
-@pytest.fixture(scope="module")
-def book(tmp_path_factory):
+def _builder():
     pytest.importorskip("myst_nb", reason="pip install 'hydrolab[book]'")
     sys.path.insert(0, str(ROOT / "book"))
-    from build import build
-    return build(tmp_path_factory.mktemp("book") / "html").parent
+    import build
+    return build
+
+
+@pytest.fixture(scope="module")
+def book(tmp_path_factory):
+    """The student edition (what ``make book`` builds): every browser check runs on it."""
+    return _builder().build(tmp_path_factory.mktemp("book") / "html").parent
+
+
+@pytest.fixture(scope="module")
+def instructor_book(tmp_path_factory):
+    return _builder().build(tmp_path_factory.mktemp("book") / "html", "instructor").parent
 
 
 @pytest.fixture(scope="module")
@@ -142,10 +152,87 @@ def test_no_broken_internal_link(book):
 
 @pytest.mark.parametrize("notebook", NOTEBOOKS, ids=lambda p: p.stem)
 def test_every_figure_is_on_its_page(book, notebook):
-    cells = json.loads(notebook.read_text())["cells"]
+    cells = _builder().student_version(notebook).cells                # what the book shows
     figures = sum("image/png" in o.get("data", {}) for c in cells for o in c.get("outputs", []))
     images = [src for src in _parse(book / f"{notebook.stem}.html").images
               if "_images/" in src]
     assert len(images) >= figures
     for src in images:
         assert (book / unquote(src)).stat().st_size > 1000, src
+
+
+class _Text(HTMLParser):
+    """The text a page shows (tags dropped, entities decoded): highlighted code reads as its
+    source again."""
+
+    def __init__(self):
+        super().__init__(convert_charrefs=True)
+        self.parts = []
+
+    def handle_data(self, data):
+        self.parts.append(data)
+
+
+def _text(path: Path) -> str:
+    p = _Text()
+    p.feed(path.read_text(encoding="utf-8"))
+    return "".join(p.parts)
+
+
+def _between(source: str, begin: str, end: str) -> list[str]:
+    """The lines of ``source`` between the markers ``### BEGIN ...`` and ``### END ...``."""
+    out, inside = [], False
+    for line in source.splitlines():
+        if line.strip() == f"### {begin}":
+            inside = True
+        elif line.strip() == f"### {end}":
+            inside = False
+        elif inside:
+            out.append(line.strip())
+    return out
+
+
+def _answers(notebook: Path) -> list[str]:
+    """The lines only the instructor's notebook has: those of its solutions and hidden tests
+    (at least 12 characters) that no cell of the student version also has."""
+    cells = json.loads(notebook.read_text())["cells"]
+    sources = ["".join(c["source"]) for c in cells if c["cell_type"] == "code"]
+    lines = {line for src in sources for line in _between(src, "BEGIN SOLUTION", "END SOLUTION")
+             + _between(src, "BEGIN HIDDEN TESTS", "END HIDDEN TESTS") if len(line) >= 12}
+    student = "\n".join(c.source for c in _builder().student_version(notebook).cells)
+    return sorted(line for line in lines if line not in student)
+
+
+@pytest.mark.parametrize("notebook", NOTEBOOKS, ids=lambda p: p.stem)
+def test_the_student_book_holds_no_answer_and_the_instructor_book_all(book, instructor_book, notebook):
+    """Every line of a solution or a hidden test is absent from the student page (its text and
+    the notebook its download button gives) and present on the instructor's page; nbgrader's
+    markers and the answers' outputs neither."""
+    answers = _answers(notebook)
+    if not answers:
+        pytest.skip("no exercise")
+    page, source = _text(book / f"{notebook.stem}.html"), (book / "_sources" / notebook.name).read_text()
+    assert [a for a in answers if a in page or a in source] == []
+    assert "BEGIN SOLUTION" not in page + source and "HIDDEN TESTS" not in page + source
+    teacher = _text(instructor_book / f"{notebook.stem}.html")
+    assert [a for a in answers if a not in teacher] == []
+
+
+def test_launch_links_only_in_the_instructor_book_and_on_the_branch_main(book, instructor_book):
+    """Binder opens the repository (the instructor's notebooks): only the instructor edition
+    links to it, on the repository's branch; both editions offer the page's notebook."""
+    page = "04_fe_1d.html"
+    student, teacher = [(b / page).read_text() for b in (book, instructor_book)]
+    assert "mybinder.org" not in student and "master" not in student + teacher
+    links = re.findall(r'href="(https://mybinder\.org/[^"]+)"', teacher)
+    assert links and all("/main?" in link for link in links), links
+    for b in (book, instructor_book):
+        assert 'href="_sources/04_fe_1d.ipynb"' in (b / page).read_text()
+        assert f"{'student' if b == book else 'instructor'} edition" in _text(b / "index.html")
+
+
+def test_the_readme_counts_the_answer_lines_the_book_test_checks():
+    _builder()
+    readme = " ".join((ROOT / "README.md").read_text().split())
+    total = sum(len(_answers(p)) for p in NOTEBOOKS)
+    assert f"no line of any solution or hidden test ({total} lines of at least 12" in readme
