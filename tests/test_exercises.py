@@ -53,6 +53,29 @@ def test_every_notebook_has_at_least_three_exercises(notebook):
     assert len(exercises(notebook)) >= 3
 
 
+@pytest.mark.parametrize("notebook", COURSE, ids=lambda p: p.stem)
+def test_every_exercise_is_stated_before_its_answer_cell(notebook):
+    """The markdown cell just before each answer cell states the exercise (its heading names
+    it), asks for a prediction first and says how it will be checked; the test cell holds
+    checks, not the statement (a student reads the cells in order)."""
+    cells = nbformat.read(notebook, as_version=4).cells
+    for k, cell in enumerate(cells):
+        meta = cell.metadata.get("nbgrader", {})
+        if cell.cell_type != "code" or not (meta.get("solution") or meta.get("grade")):
+            continue
+        number = "{}.{}".format(*map(int, re.match(r"ex-(\d+)-(\d+)-", meta["grade_id"]).groups()))
+        if meta.get("grade"):
+            assert not cell.source.lstrip().startswith("# Exercise"), meta["grade_id"]
+            continue
+        before = cells[k - 1]
+        said = before.source.lower()
+        assert before.cell_type == "markdown", meta["grade_id"]
+        assert re.search(rf"^### Exercise {re.escape(number)}\b", before.source, re.M), meta["grade_id"]
+        assert re.search(r"predict|before you run|before running|guess|by hand first", said), meta["grade_id"]
+        assert re.search(r"how it is checked|the test|tests? (compare|check|ask)|checks?\b", said), \
+            meta["grade_id"]
+
+
 def test_the_course_has_at_least_45_exercises():
     assert sum(len(exercises(nb)) for nb in COURSE) >= 45
 
