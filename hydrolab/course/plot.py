@@ -79,9 +79,19 @@ def contour(ax, nodes, cells, values, label, levels=12, cmap="viridis"):
 
 
 def histories(ax, times, series: dict, ylabel, logx=True):
-    """Time histories {label: (nt,) values} against t (s)."""
+    """Time histories {label: (nt,) values} against t (s).  On a log axis t = 0 has no place:
+    the states after it are drawn as lines, and each initial value as an open marker of the
+    line's colour at a quarter of the first positive time, not joined to it (a line from a
+    clamped t = 0 would draw a kink that is not in the solution)."""
+    t = np.asarray(times, dtype=float)
+    start = logx and t.size > 1 and t[0] <= 0
     for label, v in series.items():
-        ax.plot(times, v, label=label)
+        v = np.asarray(v)
+        line, = ax.plot(t[1:] if start else t, v[1:] if start else v, label=label)
+        if start:
+            ax.plot([t[1] / 4], [v[0]], "o", mfc="none", ms=4, color=line.get_color())
+    if start:
+        ax.plot([], [], "o", mfc="none", ms=4, color="0.4", label="t = 0 (initial state)")
     if logx:
         ax.set_xscale("log")
     ax.set_xlabel("t (s)")
