@@ -190,3 +190,22 @@ def test_the_readme_states_the_exercise_count_and_points():
                 for c in nbformat.read(nb, as_version=4).cells
                 if c.metadata.get("nbgrader", {}).get("grade"))
     assert (n, points) == (sum(counts), total) and set(counts) <= {4, 5}
+
+
+@pytest.mark.parametrize("notebook", COURSE, ids=lambda p: p.stem)
+def test_every_notebook_ends_with_what_was_learned_and_where_to_go_next(notebook):
+    """No section after the Checks, and the closing cell says what the student learned and
+    links to a notebook of the course that comes next (no dead end)."""
+    cells = nbformat.read(notebook, as_version=4).cells
+    marks = [c for c in cells if c.cell_type == "markdown"]
+    at = [k for k, c in enumerate(cells) if c.cell_type == "markdown" and re.search(r"^## Checks", c.source, re.M)]
+    assert len(at) == 1, notebook.stem
+    later = [c.source.splitlines()[0] for c in cells[at[0] + 1:] if c.cell_type == "markdown"
+             and re.search(r"^## ", c.source, re.M)]
+    assert later == [], later
+    closing = next(c.source for c in reversed(marks) if "What you learned" in c.source)
+    nxt = re.search(r"What comes next\**:?(.*)", closing, re.S)
+    assert nxt, notebook.stem
+    links = re.findall(r"\]\(([^)]+\.ipynb)\)", nxt.group(1))
+    names = {p.name for p in COURSE}
+    assert links and set(links) <= names, (notebook.stem, links)
