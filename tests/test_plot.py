@@ -24,3 +24,17 @@ def test_histories_on_a_log_axis_draw_t0_apart_and_unjoined():
     plot.histories(ax, t, {"S1": v}, "c", logx=False)
     assert list(ax.get_lines()[0].get_xdata()) == list(t)
     plt.close(fig)
+
+
+def test_the_course_style_shows_a_warning_without_the_kernels_file():
+    import warnings
+    from hydrolab.course import style
+    from hydrolab.solve import MonotonicityWarning
+    before = warnings.formatwarning
+    try:
+        style.use()
+        shown = warnings.formatwarning("dt = 1 s is below 2 s", MonotonicityWarning,
+                                       "/tmp/ipykernel_1/123.py", 9, "states = run()")
+    finally:
+        warnings.formatwarning = before
+    assert shown == "MonotonicityWarning: dt = 1 s is below 2 s\n"

@@ -1,5 +1,6 @@
-"""One plotting style for the course: figures at 110 dpi, no text under 8 pt, visible
-reference lines.  Notebooks call :func:`use` once, after importing matplotlib."""
+"""One style for the course: figures at 110 dpi, no text under 8 pt, visible reference lines,
+and warnings shown as one line.  Notebooks call :func:`use` once, after importing
+matplotlib."""
 from __future__ import annotations
 
 #: matplotlib rcParams of the course
@@ -11,7 +12,16 @@ SMALLEST_FONT = 8
 
 
 def use() -> dict:
-    """Apply :data:`STYLE` to matplotlib; returns it."""
+    """Apply :data:`STYLE` to matplotlib, and show warnings as "Category: message" (not with
+    the kernel's temporary file name and the source line that raised them); returns STYLE."""
+    import warnings
+
     import matplotlib.pyplot as plt
     plt.rcParams.update(STYLE)
+    warnings.formatwarning = one_line
     return STYLE
+
+
+def one_line(message, category, filename, lineno, line=None) -> str:
+    """A warning as the course shows it: its category and its message, one line."""
+    return f"{category.__name__}: {message}\n"
