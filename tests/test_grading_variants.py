@@ -1,0 +1,250 @@
+"""Fair grading, answer by answer, on notebook 04 (the course's first notebook graded part by
+part with :class:`hydrolab.course.checks.Checks`): for each exercise a correct answer written
+differently from the solution gets full marks, and plausible wrong answers lose points, each
+failed part saying what was checked.  The notebook's cells run in this process, in order; at
+each answer cell every variant replaces the solution region in a copy of the namespace and is
+graded by the instructor's test cell (hidden checks included), before the solution goes on.
+
+Among the wrong answers: 4.2 with M transposed (which passes every visible check), a 4.3 that
+scatters with ``A[rows, cols] += ...`` (repeated indices dropped), and a 4.4 that puts θ on the
+equilibrium row too, as the paper's (38) does (right for loads held from t = 0, wrong when a
+traction jumps); among the
+right ones a 4.4 that solves with ``spsolve`` on a LIL matrix (a SparseEfficiencyWarning, which
+must not cost a point), and a 4.1 answered with sympy numbers.
+"""
+import ast
+import contextlib
+import io
+import re
+import textwrap
+import warnings
+from pathlib import Path
+
+import matplotlib
+import nbformat
+import pytest
+
+matplotlib.use("agg")
+
+NOTEBOOK = Path(__file__).resolve().parent.parent / "notebooks" / "04_fe_1d.ipynb"
+pytestmark = pytest.mark.xdist_group("notebook-04_fe_1d")
+
+ANSWERS = {
+    "ex-04-1": {
+        "right": ['ex4_1_mass_total = sum(integrals["line3"]["mass"]) / h      # a sympy number\n'
+                  "ex4_1_coupling_rows = np.array([-1, 1, 0])\n"],
+        "wrong": ["ex4_1_mass_total = 2.0                     # integrated over ξ: no Jacobian\n"
+                  "ex4_1_coupling_rows = [-1.0, 1.0, 0.0]\n",
+                  "ex4_1_mass_total = 1.0\n"
+                  "ex4_1_coupling_rows = [0.0, 0.0, 0.0]      # sums to zero, but row by row wrong\n"]},
+    "ex-04-2": {
+        "right": ['x_ = sp.Symbol("x_", real=True)                      # integrate in x on [0, h]\n'
+                  "N_ = sp.Matrix([1 - x_ / ex4_2_h, x_ / ex4_2_h])\n"
+                  "B_ = N_.diff(x_)\n"
+                  "I_ = lambda m: m.applyfunc(lambda e: sp.integrate(e, (x_, 0, ex4_2_h)))\n"
+                  'ex4_2_Ke = {"X": I_(N_ * N_.T), "M": I_(B_ * N_.T),\n'
+                  '            "K_s": ex4_2_modulus * I_(B_ * B_.T), "K_c": ex4_2_D * I_(B_ * B_.T)}\n'],
+        "wrong": ["ex4_2_N = sp.Matrix([(1 - ex4_2_xi) / 2, (1 + ex4_2_xi) / 2])\n"
+                  "ex4_2_B = ex4_2_N.diff(ex4_2_xi) * 2 / ex4_2_h\n"
+                  "ex4_2_int = lambda m: m.applyfunc(lambda e: sp.integrate(e * ex4_2_h / 2, (ex4_2_xi, -1, 1)))\n"
+                  'ex4_2_Ke = {"K_s": ex4_2_modulus * ex4_2_int(ex4_2_B * ex4_2_B.T),\n'
+                  '            "K_c": ex4_2_D * ex4_2_int(ex4_2_B * ex4_2_B.T),\n'
+                  '            "M": ex4_2_int(ex4_2_N * ex4_2_B.T),           # transposed\n'
+                  '            "X": ex4_2_int(ex4_2_N * ex4_2_N.T)}\n',
+                  "ex4_2_N = sp.Matrix([(1 - ex4_2_xi) / 2, (1 + ex4_2_xi) / 2])\n"
+                  "ex4_2_B = ex4_2_N.diff(ex4_2_xi) * 2 / ex4_2_h\n"
+                  "ex4_2_int = lambda m: m.applyfunc(lambda e: sp.integrate(e, (ex4_2_xi, -1, 1)))   # no h/2\n"
+                  'ex4_2_Ke = {"K_s": ex4_2_modulus * ex4_2_int(ex4_2_B * ex4_2_B.T),\n'
+                  '            "K_c": ex4_2_D * ex4_2_int(ex4_2_B * ex4_2_B.T),\n'
+                  '            "M": ex4_2_int(ex4_2_B * ex4_2_N.T), "X": ex4_2_int(ex4_2_N * ex4_2_N.T)}\n']},
+    "ex-04-3": {
+        "right": ["import scipy.sparse as sps                           # COO sums repeated entries\n"
+                  "h = length / n_el\n"
+                  "e = np.arange(n_el)\n"
+                  "out = {}\n"
+                  "for name, m in KE_LINE2.items():\n"
+                  "    ke = np.array(sp.lambdify((ex4_2_h, ex4_2_modulus, ex4_2_D), m)(h, material.oedometric, material.D), dtype=float)\n"
+                  "    pairs = ((0, 0), (0, 1), (1, 0), (1, 1))\n"
+                  "    rows = np.concatenate([e + a for a, _ in pairs])\n"
+                  "    cols = np.concatenate([e + b for _, b in pairs])\n"
+                  "    data = np.concatenate([np.full(n_el, ke[a, b]) for a, b in pairs])\n"
+                  "    out[name] = sps.coo_matrix((data, (rows, cols)), shape=(n_el + 1, n_el + 1)).toarray()\n"
+                  "return out\n"],
+        "wrong": ["h = length / n_el\n"
+                  "cells = np.column_stack([np.arange(n_el), np.arange(1, n_el + 1)])\n"
+                  "rows, cols = np.repeat(cells, 2, axis=1), np.tile(cells, 2)\n"
+                  "out = {}\n"
+                  "for name, m in KE_LINE2.items():\n"
+                  "    ke = np.array(sp.lambdify((ex4_2_h, ex4_2_modulus, ex4_2_D), m)(h, material.oedometric, material.D), dtype=float).ravel()\n"
+                  "    out[name] = np.zeros((n_el + 1, n_el + 1))\n"
+                  "    out[name][rows, cols] += np.broadcast_to(ke, (n_el, 4))   # repeated indices dropped\n"
+                  "return out\n",
+                  "h = length / n_el\n"
+                  "cells = np.column_stack([np.arange(n_el), np.arange(1, n_el + 1)])\n"
+                  "rows, cols = np.repeat(cells, 2, axis=1), np.tile(cells, 2)\n"
+                  "out = {}\n"
+                  "for name, m in KE_LINE2.items():\n"
+                  "    ke = np.array(sp.lambdify((ex4_2_h, ex4_2_modulus, ex4_2_D), m)(h, material.oedometric, material.D), dtype=float)\n"
+                  '    ke = (ke.T if name == "M" else ke).ravel()              # each element\'s M transposed\n'
+                  "    out[name] = np.zeros((n_el + 1, n_el + 1))\n"
+                  "    np.add.at(out[name], (rows, cols), np.broadcast_to(ke, (n_el, 4)))\n"
+                  "return out\n"]},
+}
+
+_STEP_START = ("chi_rt, c0 = material.chi * material.RT, material.c0\n"
+               "load = traction if callable(traction) else (lambda t: traction)\n"
+               "fixed = [0, 2 * n - 1]\n"
+               "free = [k for k in range(2 * n) if k not in fixed]\n"
+               "c = np.zeros(n)\n"
+               "c[-1] = c_b\n"
+               "f0 = np.zeros(n)\n"
+               "f0[-1] = load(times[0])\n"
+               "u = np.zeros(n)\n"
+               "u[1:] = np.linalg.solve(K_s[1:, 1:], (f0 - chi_rt * M @ c)[1:])\n"
+               "us, cs = [u], [c]\n"
+               "for k in range(1, len(times)):\n"
+               "    dt = times[k] - times[k - 1]\n"
+               "    f1 = np.zeros(n)\n"
+               "    f1[-1] = load(times[k])\n")
+_STEP_END = ("    y = np.zeros(2 * n)\n"
+             "    y[-1] = c_b\n"
+             "    rhs = rhs - A @ y\n"
+             "    y[free] = np.linalg.solve(A[np.ix_(free, free)], rhs[free])\n"
+             "    u, c = y[:n], y[n:]\n"
+             "    us.append(u)\n"
+             "    cs.append(c)\n"
+             "return np.array(us), np.array(cs)\n")
+ANSWERS["ex-04-4"] = {
+    "right": [_STEP_START.replace("chi_rt, c0", "import scipy.sparse as sps\nimport scipy.sparse.linalg as spla\nchi_rt, c0")
+              + "    A = sps.lil_matrix(np.block([[K_s, chi_rt * M], [c0 * M.T, X + theta * dt * K_c]]))\n"
+              "    rhs = np.concatenate([f1, c0 * M.T @ u + (X - (1 - theta) * dt * K_c) @ c])\n"
+              "    y = np.zeros(2 * n)\n"
+              "    y[-1] = c_b\n"
+              "    rhs = rhs - A @ y\n"
+              "    y[free] = spla.spsolve(A[free][:, free], rhs[free])     # LIL: SparseEfficiencyWarning\n"
+              "    u, c = y[:n], y[n:]\n"
+              "    us.append(u)\n"
+              "    cs.append(c)\n"
+              "return np.array(us), np.array(cs)\n"],
+    "wrong": [_STEP_START
+              + "    A = np.block([[theta * K_s, theta * chi_rt * M], [c0 * M.T, X + theta * dt * K_c]])\n"
+              "    # θ on the equilibrium row too, as (38): θ R_(n+1) + (1 - θ) R_n = F_(n+1)\n"
+              "    rhs = np.concatenate([f1 - (1 - theta) * (K_s @ u + chi_rt * M @ c),\n"
+              "                          c0 * M.T @ u + (X - (1 - theta) * dt * K_c) @ c])\n" + _STEP_END,
+              _STEP_START
+              + "    A = np.block([[K_s, chi_rt * M], [c0 * M.T, X + theta * dt * K_c]])\n"
+              "    rhs = np.concatenate([f1, c0 * M.T @ u + (X - theta * dt * K_c) @ c])   # θ for 1 - θ\n"
+              + _STEP_END]}
+ANSWERS["ex-04-5"] = {
+    "right": ["ex4_5_first = 0.25 / 0.75\n"
+              "ex4_5_ratio = -(1 - 0.75) / 0.75\n"
+              "ex4_5_states = list(integrate(traction16, dt5 * np.arange(7), \"paper-corrected\", theta=0.75, jump=\"smeared\"))\n"
+              "ex4_5_residual = [(sys16.K_s @ s.u + sys16.coupling * (sys16.M @ s.c) - sys16.loads(t)[0])[-1]\n"
+              "                  for t, s in ex4_5_states]\n"],
+    "wrong": ["ex4_5_first = 1 / 3\n"
+              "ex4_5_ratio = 1 / 3                          # the sign of the factor lost\n"
+              "ex4_5_residual = [(sys16.K_s @ s.u + sys16.coupling * (sys16.M @ s.c) - sys16.loads(t)[0])[-1]\n"
+              "                  for t, s in integrate(traction16, dt5 * np.arange(7), \"paper-corrected\", theta=0.75, jump=\"smeared\")]\n",
+              "ex4_5_first = 1 / 3\n"
+              "ex4_5_ratio = -1 / 3\n"
+              "ex4_5_residual = [(sys16.K_s @ s.u - sys16.loads(t)[0])[-1]          # the chemical term left out\n"
+              "                  for t, s in integrate(traction16, dt5 * np.arange(7), \"paper-corrected\", theta=0.75, jump=\"smeared\")]\n"]}
+
+
+def _with_region(source: str, region: str) -> str:
+    """``source`` with the text between its solution markers replaced by ``region`` (indented
+    as the markers are)."""
+    lines = source.splitlines(True)
+    begin = next(k for k, line in enumerate(lines) if line.strip() == "### BEGIN SOLUTION")
+    end = next(k for k, line in enumerate(lines) if line.strip() == "### END SOLUTION")
+    indent = lines[begin][: len(lines[begin]) - len(lines[begin].lstrip())]
+    return "".join(lines[:begin]) + textwrap.indent(region, indent) + "".join(lines[end + 1:])
+
+
+def _run(source: str, namespace: dict):
+    """Execute a cell; returns the value of its last expression (None if it has none)."""
+    tree = ast.parse(source)
+    last = tree.body.pop() if tree.body and isinstance(tree.body[-1], ast.Expr) else None
+    exec(compile(tree, "<cell>", "exec"), namespace)
+    if last is not None:
+        return eval(compile(ast.Expression(last.value), "<cell>", "eval"), namespace)
+    return None
+
+
+@pytest.fixture(scope="module")
+def graded(tmp_path_factory, monkeypatch_module):
+    """{(exercise, "right"/"wrong", k): (score, points, the checks' summary)}, and under
+    (exercise, kind, k, "warned") the warnings the checks recorded."""
+    nb = nbformat.read(NOTEBOOK, as_version=4)
+    cells = [c for c in nb.cells if c.cell_type == "code"]
+    namespace = {"__name__": "__main__", "display": lambda *a, **k: None}
+    out = {}
+    for k, cell in enumerate(cells):
+        meta = cell.metadata.get("nbgrader", {})
+        if meta.get("solution"):
+            key = meta["grade_id"].rsplit("-", 1)[0]
+            test = next(c for c in cells[k + 1:] if c.metadata.get("nbgrader", {}).get("grade"))
+            for kind, regions in ANSWERS[key].items():
+                for j, region in enumerate(regions):
+                    trial = dict(namespace)
+                    shown = io.StringIO()
+                    with contextlib.redirect_stdout(shown):
+                        try:
+                            _run(_with_region(cell.source, region), trial)
+                        except Exception as e:                  # the answer cell itself fails
+                            print(f"answer cell: {type(e).__name__}: {e}")
+                        score = _run(test.source, trial)
+                    out[key, kind, j] = (score, test.metadata["nbgrader"]["points"], shown.getvalue())
+                    out[key, kind, j, "warned"] = trial["checks"].warnings
+        with contextlib.redirect_stdout(io.StringIO()), warnings.catch_warnings():
+            warnings.simplefilter("ignore")                 # the notebook's own, shown where it runs
+            _run(cell.source, namespace)
+    return out
+
+
+@pytest.fixture(scope="module")
+def monkeypatch_module():
+    mp = pytest.MonkeyPatch()
+    mp.setenv("HYDROLAB_HEADLESS", "1")
+    yield mp
+    mp.undo()
+
+
+CASES = [(key, kind, j) for key, kinds in ANSWERS.items() for kind, regions in kinds.items()
+         for j in range(len(regions))]
+
+
+@pytest.mark.parametrize("key, kind, j", CASES, ids=[f"{k}-{kind}{j}" for k, kind, j in CASES])
+def test_a_right_answer_gets_full_marks_and_a_wrong_one_loses_points_saying_why(graded, key, kind, j):
+    score, points, shown = graded[key, kind, j]
+    if kind == "right":
+        assert score == points, shown
+        assert "failed" not in shown, shown
+    else:
+        assert score is not None and 0 <= score < points, shown
+        failed = [line for line in shown.splitlines() if line.strip().startswith("failed")]
+        assert failed and all(re.search(r"\): .+", line) for line in failed), shown
+
+
+def test_every_exercise_has_a_right_variant_and_two_wrong_ones():
+    nb = nbformat.read(NOTEBOOK, as_version=4)
+    ids = {c.metadata["nbgrader"]["grade_id"].rsplit("-", 1)[0] for c in nb.cells
+           if c.metadata.get("nbgrader", {}).get("grade")}
+    assert set(ANSWERS) == ids
+    assert all(len(v["right"]) >= 1 and len(v["wrong"]) >= 2 for v in ANSWERS.values())
+
+
+def test_the_theta_weighted_equilibrium_fails_only_where_a_load_jumps(graded):
+    """θ on both rows is right for loads held from t = 0 (the visible checks pass it): only
+    the sudden traction finds it, and it loses that part alone."""
+    score, points, shown = graded["ex-04-4", "wrong", 0]
+    assert score == points - 0.5, shown
+    assert re.search(r"failed  a traction applied suddenly", shown), shown
+
+
+def test_a_warning_from_a_right_answer_costs_nothing(graded):
+    """spsolve on a LIL matrix warns (SparseEfficiencyWarning): nbgrader would score a cell
+    that prints it on stderr 0; the checks record it and give full marks."""
+    assert any("CSC or CSR" in w for w in graded["ex-04-4", "right", 0, "warned"])
+    score, points, _ = graded["ex-04-4", "right", 0]
+    assert score == points
