@@ -38,3 +38,15 @@ def test_the_course_style_shows_a_warning_without_the_kernels_file():
     finally:
         warnings.formatwarning = before
     assert shown == "MonotonicityWarning: dt = 1 s is below 2 s\n"
+
+
+def test_no_stored_notebook_output_shows_a_kernels_temporary_file():
+    """What the book and a student see in the stored outputs: warnings as one line (the course
+    style), never the path of the kernel's temporary cell file and the line that raised it."""
+    import json
+    from pathlib import Path
+    for path in sorted((Path(__file__).resolve().parent.parent / "notebooks").glob("*.ipynb")):
+        for cell in json.loads(path.read_text())["cells"]:
+            for out in cell.get("outputs", []):
+                if out.get("name") == "stderr":
+                    assert "ipykernel_" not in "".join(out["text"]), path.name
