@@ -1,16 +1,16 @@
-"""Fair grading, answer by answer, on notebook 04 (the course's first notebook graded part by
-part with :class:`hydrolab.course.checks.Checks`): for each exercise a correct answer written
-differently from the solution gets full marks, and plausible wrong answers lose points, each
-failed part saying what was checked.  The notebook's cells run in this process, in order; at
-each answer cell every variant replaces the solution region in a copy of the namespace and is
+"""Fair grading, answer by answer, where the course grades part by part with
+:class:`hydrolab.course.checks.Checks` (notebook 04's five exercises, and 10.4): each right answer
+written differently from the solution gets full marks, and plausible wrong answers lose points,
+each failed part saying what was checked.  A notebook's cells run in this process, in order; at
+each answer cell every variant replaces the solution regions in a copy of the namespace and is
 graded by the instructor's test cell (hidden checks included), before the solution goes on.
 
 Among the wrong answers: 4.2 with M transposed (which passes every visible check), a 4.3 that
 scatters with ``A[rows, cols] += ...`` (repeated indices dropped), and a 4.4 that puts θ on the
 equilibrium row too, as the paper's (38) does (right for loads held from t = 0, wrong when a
-traction jumps); among the
-right ones a 4.4 that solves with ``spsolve`` on a LIL matrix (a SparseEfficiencyWarning, which
-must not cost a point), and a 4.1 answered with sympy numbers.
+traction jumps); among the right ones a 4.4 that solves with ``spsolve`` on a LIL matrix (a
+SparseEfficiencyWarning, which must not cost a point), a 4.1 answered with sympy numbers, and a
+10.4 that builds its own ``Symbol("omega")`` (before, a TypeError in the test).
 """
 import ast
 import contextlib
@@ -26,10 +26,9 @@ import pytest
 
 matplotlib.use("agg")
 
-NOTEBOOK = Path(__file__).resolve().parent.parent / "notebooks" / "04_fe_1d.ipynb"
-pytestmark = pytest.mark.xdist_group("notebook-04_fe_1d")
+NOTEBOOKS = Path(__file__).resolve().parent.parent / "notebooks"
 
-ANSWERS = {
+ANSWERS_04 = {
     "ex-04-1": {
         "right": ['ex4_1_mass_total = sum(integrals["line3"]["mass"]) / h      # a sympy number\n'
                   "ex4_1_coupling_rows = np.array([-1, 1, 0])\n"],
@@ -114,7 +113,7 @@ _STEP_END = ("    y = np.zeros(2 * n)\n"
              "    us.append(u)\n"
              "    cs.append(c)\n"
              "return np.array(us), np.array(cs)\n")
-ANSWERS["ex-04-4"] = {
+ANSWERS_04["ex-04-4"] = {
     "right": [_STEP_START.replace("chi_rt, c0", "import scipy.sparse as sps\nimport scipy.sparse.linalg as spla\nchi_rt, c0")
               + "    A = sps.lil_matrix(np.block([[K_s, chi_rt * M], [c0 * M.T, X + theta * dt * K_c]]))\n"
               "    rhs = np.concatenate([f1, c0 * M.T @ u + (X - (1 - theta) * dt * K_c) @ c])\n"
@@ -135,7 +134,7 @@ ANSWERS["ex-04-4"] = {
               + "    A = np.block([[K_s, chi_rt * M], [c0 * M.T, X + theta * dt * K_c]])\n"
               "    rhs = np.concatenate([f1, c0 * M.T @ u + (X - theta * dt * K_c) @ c])   # θ for 1 - θ\n"
               + _STEP_END]}
-ANSWERS["ex-04-5"] = {
+ANSWERS_04["ex-04-5"] = {
     "right": ["ex4_5_first = 0.25 / 0.75\n"
               "ex4_5_ratio = -(1 - 0.75) / 0.75\n"
               "ex4_5_states = list(integrate(traction16, dt5 * np.arange(7), \"paper-corrected\", theta=0.75, jump=\"smeared\"))\n"
@@ -151,14 +150,48 @@ ANSWERS["ex-04-5"] = {
               "                  for t, s in integrate(traction16, dt5 * np.arange(7), \"paper-corrected\", theta=0.75, jump=\"smeared\")]\n"]}
 
 
-def _with_region(source: str, region: str) -> str:
-    """``source`` with the text between its solution markers replaced by ``region`` (indented
-    as the markers are)."""
-    lines = source.splitlines(True)
-    begin = next(k for k, line in enumerate(lines) if line.strip() == "### BEGIN SOLUTION")
-    end = next(k for k, line in enumerate(lines) if line.strip() == "### END SOLUTION")
-    indent = lines[begin][: len(lines[begin]) - len(lines[begin].lstrip())]
-    return "".join(lines[:begin]) + textwrap.indent(region, indent) + "".join(lines[end + 1:])
+_OWN_SYMBOL = (
+    'om = sym.Symbol("omega")                  # an own symbol (no assumptions); w not used\n'
+    'b = sym.symbols("b0:3")\n'
+    "eqs = [b[0] - b[1] + b[2],                                   # y = 1, dt = 1, t_(n+1) = 0\n"
+    "       b[1] - b[2] * (1 + 1 / om) - 1,                        # y = t\n"
+    "       -b[1] + b[2] * (1 + 1 / om) ** 2]                      # y = t^2\n"
+    "s_ = sym.linsolve(eqs, b)\n"
+    "return tuple(next(iter(s_)))\n")
+_CONSTANT = (
+    "a0, a1, a2 = ex10_4_coefficients(w)\n"
+    "dtn = sym.symbols(\"Delta_t_n\", positive=True)\n"
+    "y = lambda t: t**3 / 6\n"
+    "residual = a0 * y(0) - a1 * y(-dtn) + a2 * y(-dtn - dtn / w)\n"
+    "return sym.simplify(-residual / a0 / dtn**3)\n")
+_CONSTANT_OWN = (
+    'om = sym.Symbol("omega")\n'
+    "a0, a1, a2 = ex10_4_coefficients(om)\n"
+    "r = -a1 * (-1) ** 3 / 6 + a2 * (-1 - 1 / om) ** 3 / 6      # y = t^3/6, dt = 1\n"
+    "return -r / a0\n")
+ANSWERS = {"04_fe_1d": ANSWERS_04,
+           "10_speed_vs_error": {"ex-10-4": {
+               "right": [[_OWN_SYMBOL, _CONSTANT_OWN]],
+               "wrong": [["return (sym.Rational(3, 2), sym.Integer(2), sym.Rational(1, 2))   # the constant-step BDF2\n",
+                          _CONSTANT],
+                         [_OWN_SYMBOL, _CONSTANT.replace("return sym.simplify(-residual", "return sym.simplify(residual")]]}}}
+
+
+def _with_region(source: str, regions) -> str:
+    """``source`` with the text between each pair of its solution markers replaced by the next
+    of ``regions`` (a string for one region), indented as the markers are."""
+    regions = [regions] if isinstance(regions, str) else list(regions)
+    lines, out, k = source.splitlines(True), [], 0
+    while k < len(lines):
+        if lines[k].strip() != "### BEGIN SOLUTION":
+            out.append(lines[k])
+            k += 1
+            continue
+        indent = lines[k][: len(lines[k]) - len(lines[k].lstrip())]
+        out.append(textwrap.indent(regions.pop(0), indent))
+        k = next(j for j in range(k, len(lines)) if lines[j].strip() == "### END SOLUTION") + 1
+    assert not regions, "more regions than the cell has"
+    return "".join(out)
 
 
 def _run(source: str, namespace: dict):
@@ -171,20 +204,20 @@ def _run(source: str, namespace: dict):
     return None
 
 
-@pytest.fixture(scope="module")
-def graded(tmp_path_factory, monkeypatch_module):
-    """{(exercise, "right"/"wrong", k): (score, points, the checks' summary)}, and under
-    (exercise, kind, k, "warned") the warnings the checks recorded."""
-    nb = nbformat.read(NOTEBOOK, as_version=4)
+def _grade(stem: str) -> dict:
+    """{(exercise, "right"/"wrong", k): (score, points, the checks' summary)} for the answers
+    of notebook ``stem``, and under (exercise, kind, k, "warned") the warnings the checks
+    recorded."""
+    nb = nbformat.read(NOTEBOOKS / f"{stem}.ipynb", as_version=4)
     cells = [c for c in nb.cells if c.cell_type == "code"]
     namespace = {"__name__": "__main__", "display": lambda *a, **k: None}
     out = {}
     for k, cell in enumerate(cells):
         meta = cell.metadata.get("nbgrader", {})
-        if meta.get("solution"):
-            key = meta["grade_id"].rsplit("-", 1)[0]
+        key = meta.get("grade_id", "").rsplit("-", 1)[0]
+        if meta.get("solution") and key in ANSWERS[stem]:
             test = next(c for c in cells[k + 1:] if c.metadata.get("nbgrader", {}).get("grade"))
-            for kind, regions in ANSWERS[key].items():
+            for kind, regions in ANSWERS[stem][key].items():
                 for j, region in enumerate(regions):
                     trial = dict(namespace)
                     shown = io.StringIO()
@@ -202,21 +235,30 @@ def graded(tmp_path_factory, monkeypatch_module):
     return out
 
 
-@pytest.fixture(scope="module")
-def monkeypatch_module():
-    mp = pytest.MonkeyPatch()
-    mp.setenv("HYDROLAB_HEADLESS", "1")
-    yield mp
-    mp.undo()
+_GRADED: dict = {}
 
 
-CASES = [(key, kind, j) for key, kinds in ANSWERS.items() for kind, regions in kinds.items()
-         for j in range(len(regions))]
+@pytest.fixture
+def graded(monkeypatch):
+    """The answers of a notebook graded once per test session (``graded(stem)``)."""
+    monkeypatch.setenv("HYDROLAB_HEADLESS", "1")
+
+    def get(stem):
+        if stem not in _GRADED:
+            _GRADED[stem] = _grade(stem)
+        return _GRADED[stem]
+    return get
 
 
-@pytest.mark.parametrize("key, kind, j", CASES, ids=[f"{k}-{kind}{j}" for k, kind, j in CASES])
-def test_a_right_answer_gets_full_marks_and_a_wrong_one_loses_points_saying_why(graded, key, kind, j):
-    score, points, shown = graded[key, kind, j]
+CASES = [(stem, key, kind, j) for stem, answers in ANSWERS.items() for key, kinds in answers.items()
+         for kind, regions in kinds.items() for j in range(len(regions))]
+
+
+@pytest.mark.parametrize("stem, key, kind, j", [
+    pytest.param(*case, id=f"{case[1]}-{case[2]}{case[3]}",
+                 marks=pytest.mark.xdist_group(f"notebook-{case[0]}")) for case in CASES])
+def test_a_right_answer_gets_full_marks_and_a_wrong_one_loses_points_saying_why(graded, stem, key, kind, j):
+    score, points, shown = graded(stem)[key, kind, j]
     if kind == "right":
         assert score == points, shown
         assert "failed" not in shown, shown
@@ -226,25 +268,28 @@ def test_a_right_answer_gets_full_marks_and_a_wrong_one_loses_points_saying_why(
         assert failed and all(re.search(r"\): .+", line) for line in failed), shown
 
 
-def test_every_exercise_has_a_right_variant_and_two_wrong_ones():
-    nb = nbformat.read(NOTEBOOK, as_version=4)
+def test_every_exercise_of_04_has_a_right_variant_and_two_wrong_ones():
+    nb = nbformat.read(NOTEBOOKS / "04_fe_1d.ipynb", as_version=4)
     ids = {c.metadata["nbgrader"]["grade_id"].rsplit("-", 1)[0] for c in nb.cells
            if c.metadata.get("nbgrader", {}).get("grade")}
-    assert set(ANSWERS) == ids
-    assert all(len(v["right"]) >= 1 and len(v["wrong"]) >= 2 for v in ANSWERS.values())
+    assert set(ANSWERS["04_fe_1d"]) == ids
+    assert all(len(v["right"]) >= 1 and len(v["wrong"]) >= 2 for a in ANSWERS.values() for v in a.values())
 
 
+@pytest.mark.xdist_group("notebook-04_fe_1d")
 def test_the_theta_weighted_equilibrium_fails_only_where_a_load_jumps(graded):
     """θ on both rows is right for loads held from t = 0 (the visible checks pass it): only
     the sudden traction finds it, and it loses that part alone."""
-    score, points, shown = graded["ex-04-4", "wrong", 0]
+    score, points, shown = graded("04_fe_1d")["ex-04-4", "wrong", 0]
     assert score == points - 0.5, shown
     assert re.search(r"failed  a traction applied suddenly", shown), shown
 
 
+@pytest.mark.xdist_group("notebook-04_fe_1d")
 def test_a_warning_from_a_right_answer_costs_nothing(graded):
     """spsolve on a LIL matrix warns (SparseEfficiencyWarning): nbgrader would score a cell
     that prints it on stderr 0; the checks record it and give full marks."""
-    assert any("CSC or CSR" in w for w in graded["ex-04-4", "right", 0, "warned"])
-    score, points, _ = graded["ex-04-4", "right", 0]
+    g = graded("04_fe_1d")
+    assert any("CSC or CSR" in w for w in g["ex-04-4", "right", 0, "warned"])
+    score, points, _ = g["ex-04-4", "right", 0]
     assert score == points

@@ -21,6 +21,7 @@ Exercise 0.0: 1 of 2 points
 """
 from __future__ import annotations
 
+import numbers
 import warnings
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -71,3 +72,20 @@ class Checks:
             print(f"  {'passed' if p.passed else 'failed'}  {p.what} ({p.points:g} {unit})"
                   + ("" if p.passed else f": {p.why}"))
         return float(earned)
+
+
+def at(expression, value: float) -> float:
+    """The number an answer's expression takes at ``value``: a plain number as it is, a sympy
+    expression with its one free symbol set to ``value``, whatever that symbol's name and
+    assumptions (an answer may build its own ``Symbol("omega")``).
+
+    >>> import sympy as sp
+    >>> at(sp.Symbol("w") ** 2 + 1, 2.0), at(sp.Symbol("omega", positive=True) / 2, 3.0), at(0.5, 9.0)
+    (5.0, 1.5, 0.5)
+    """
+    if isinstance(expression, numbers.Number):
+        return float(expression)
+    free = sorted(getattr(expression, "free_symbols", ()), key=str)
+    if len(free) > 1:
+        raise AssertionError(f"{expression} has the symbols {free}: allowed one")
+    return float(expression.subs(free[0], value) if free else expression)
