@@ -1,5 +1,5 @@
 """Fair grading, answer by answer, where the course grades part by part with
-:class:`hydrolab.course.checks.Checks` (notebook 04's five exercises, and 10.4): each right answer
+:class:`hydrolab.course.checks.Checks` (notebooks 00 and 04, every exercise; and 10.4): each right answer
 written differently from the solution gets full marks, and plausible wrong answers lose points,
 each failed part saying what was checked.  A notebook's cells run in this process, in order; at
 each answer cell every variant replaces the solution regions in a copy of the namespace and is
@@ -169,7 +169,81 @@ _CONSTANT_OWN = (
     "a0, a1, a2 = ex10_4_coefficients(om)\n"
     "r = -a1 * (-1) ** 3 / 6 + a2 * (-1 - 1 / om) ** 3 / 6      # y = t^3/6, dt = 1\n"
     "return -r / a0\n")
-ANSWERS = {"04_fe_1d": ANSWERS_04,
+ANSWERS_00 = {
+    "ex-00-1": {
+        "right": ["ex0_1_c_bar = 600                            # an int is a number too\n"
+                  "ex0_1_c_increment = 600 - 159\n"
+                  "ex0_1_RT = 8.314 * 298.0\n"
+                  "ex0_1_RT_body = 8.314 * 310.15\n"],
+        "wrong": ["ex0_1_c_bar = 0.6 * 1e3\n"
+                  "ex0_1_c_increment = ex0_1_c_bar - mat.c0\n"
+                  "ex0_1_RT = mat.R * mat.T\n"
+                  "ex0_1_RT_body = mat.R * 37.0                  # degrees Celsius\n",
+                  "ex0_1_c_bar = 0.6 * 1e3\n"
+                  "ex0_1_c_increment = ex0_1_c_bar                # the total, not the increment\n"
+                  "ex0_1_RT = mat.R * mat.T\n"
+                  "ex0_1_RT_body = mat.R * 310.15\n"]},
+    "ex-00-2": {
+        "right": ["ex0_2_ratio_predicted = 4**2\n"
+                  "ex0_2_t_sheet = (2e-3 / 4) ** 2 / mat.D\n"],
+        "wrong": ["ex0_2_ratio_predicted = 4.0                   # linear in the length\n"
+                  "ex0_2_t_sheet = (0.5e-3) ** 2 / mat.D\n",
+                  "ex0_2_ratio_predicted = 16.0\n"
+                  "ex0_2_t_sheet = (0.5e-3) ** 2 / mat.effective_diffusivity()   # D/S, not D\n"]},
+    "ex-00-3": {
+        "right": ["ex0_3_c0_star_kmol = (mat.lam + 2 * mat.mu) / (mat.R * mat.T) * 1e-3\n"
+                  "ex0_3_ok = lambda c0: Material(convention='printed', c0=c0 * 1e3)\n"
+                  "try:\n"
+                  "    ex0_3_ok(0.99 * ex0_3_c0_star_kmol)\n"
+                  "    ex0_3_accepted_below = True\n"
+                  "except ValueError:\n"
+                  "    ex0_3_accepted_below = False\n"
+                  "try:\n"
+                  "    ex0_3_ok(1.01 * ex0_3_c0_star_kmol).effective_diffusivity()\n"
+                  "    ex0_3_refused_above = False\n"
+                  "except ValueError:\n"
+                  "    ex0_3_refused_above = True\n"],
+        "wrong": ["ex0_3_c0_star_kmol = (mat.lam + mat.mu) / mat.RT / 1e3   # the plane-strain modulus\n"
+                  "def ex0_3_accepted(c0_kmol):\n"
+                  "    try:\n"
+                  "        Material(convention='printed', c0=c0_kmol * 1e3).effective_diffusivity()\n"
+                  "        return True\n"
+                  "    except ValueError:\n"
+                  "        return False\n"
+                  "ex0_3_accepted_below = ex0_3_accepted(0.99 * ex0_3_c0_star_kmol)\n"
+                  "ex0_3_refused_above = not ex0_3_accepted(1.01 * ex0_3_c0_star_kmol)\n",
+                  "ex0_3_c0_star_kmol = mat.oedometric / mat.RT               # mol/m³, not kmol/m³\n"
+                  "ex0_3_accepted_below = True\n"
+                  "ex0_3_refused_above = True\n"]},
+    "ex-00-4": {
+        "right": [["tau99 = 4 / np.pi**2 * np.log(800 / np.pi**2)          # the time in units of L²/D_eff\n"
+                   "return tau99 * length**2 / m.effective_diffusivity()\n",
+                   "_, u_inf = analytic.concentration_load([length], [1e12], m, length, 1.0)\n"
+                   "f = lambda t: analytic.concentration_load([length], [t], m, length, 1.0)[1][0, 0] / u_inf[0, 0] - 0.99\n"
+                   "guess = ex0_4_t99(m, length)\n"
+                   "return brentq(f, 0.5 * guess, 2 * guess, xtol=1e-10, rtol=1e-14)\n",
+                   "ex0_4_swelling_slower = bool(Material(convention='swelling').storage(mat.oedometric) > 1)\n"]],
+        "wrong": [["S = m.storage(m.oedometric)\n"
+                   "return 4 * S * length**2 / (np.pi**2 * m.D) * np.log(100)     # the 8/π² dropped\n",
+                   "_, u_inf = analytic.concentration_load([length], [1e12], m, length, 20.0)\n"
+                   "def gap(t):\n"
+                   "    _, u_t = analytic.concentration_load([length], [t], m, length, 20.0)\n"
+                   "    return u_t[0, 0] / u_inf[0, 0] - 0.99\n"
+                   "scale = length**2 / m.D\n"
+                   "return brentq(gap, 1e-3 * scale, 1e2 * scale, xtol=1e-9, rtol=1e-14)\n",
+                   "ex0_4_swelling_slower = True\n"],
+                  ["S = m.storage(m.oedometric)\n"
+                   "return 4 / S * length**2 / (np.pi**2 * m.D) * np.log(800 / np.pi**2)   # 1/S\n",
+                   "_, u_inf = analytic.concentration_load([length], [1e12], m, length, 20.0)\n"
+                   "def gap(t):\n"
+                   "    _, u_t = analytic.concentration_load([length], [t], m, length, 20.0)\n"
+                   "    return u_t[0, 0] / u_inf[0, 0] - 0.99\n"
+                   "scale = length**2 / m.D\n"
+                   "return brentq(gap, 1e-3 * scale, 1e2 * scale, xtol=1e-9, rtol=1e-14)\n",
+                   "ex0_4_swelling_slower = False\n"]]}}
+
+
+ANSWERS = {"00_overview": ANSWERS_00, "04_fe_1d": ANSWERS_04,
            "10_speed_vs_error": {"ex-10-4": {
                "right": [[_OWN_SYMBOL, _CONSTANT_OWN]],
                "wrong": [["return (sym.Rational(3, 2), sym.Integer(2), sym.Rational(1, 2))   # the constant-step BDF2\n",
@@ -268,11 +342,12 @@ def test_a_right_answer_gets_full_marks_and_a_wrong_one_loses_points_saying_why(
         assert failed and all(re.search(r"\): .+", line) for line in failed), shown
 
 
-def test_every_exercise_of_04_has_a_right_variant_and_two_wrong_ones():
-    nb = nbformat.read(NOTEBOOKS / "04_fe_1d.ipynb", as_version=4)
+@pytest.mark.parametrize("stem", ["00_overview", "04_fe_1d"])
+def test_every_exercise_of_a_notebook_graded_by_parts_has_a_right_variant_and_two_wrong_ones(stem):
+    nb = nbformat.read(NOTEBOOKS / f"{stem}.ipynb", as_version=4)
     ids = {c.metadata["nbgrader"]["grade_id"].rsplit("-", 1)[0] for c in nb.cells
            if c.metadata.get("nbgrader", {}).get("grade")}
-    assert set(ANSWERS["04_fe_1d"]) == ids
+    assert set(ANSWERS[stem]) == ids
     assert all(len(v["right"]) >= 1 and len(v["wrong"]) >= 2 for a in ANSWERS.values() for v in a.values())
 
 
