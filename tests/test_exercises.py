@@ -164,9 +164,11 @@ def test_reading_the_student_version_finds_both_faults(tmp_path):
 
 
 def test_a_wrong_answer_loses_its_points_whether_nbgrader_executes_it_or_not(tmp_path):
-    """The grading can fail: 00.1 answered with c in kmol/m³ instead of mol/m³ scores 0 of its
-    point, both when nbgrader executes the notebook and when it grades the executed notebook
-    handed in (as the suite hands in nbval's run), and the other exercises keep theirs."""
+    """The grading can fail, part by part: 00.1 answered with c in kmol/m³ instead of mol/m³
+    loses the two parts that read it (c̄ and the increment) and keeps the two RT parts, 0.5 of
+    its point (nbgrader's partial credit from the cell's numeric output), both when nbgrader
+    executes the notebook and when it grades the executed notebook handed in (as the suite
+    hands in nbval's run), and the other exercises keep theirs."""
     path = NOTEBOOKS / "00_overview.ipynb"
     nb = nbformat.read(path, as_version=4)
     answer = next(c for c in nb.cells if c.metadata.get("nbgrader", {}).get("grade_id") == "ex-00-1-solution")
@@ -178,7 +180,7 @@ def test_a_wrong_answer_loses_its_points_whether_nbgrader_executes_it_or_not(tmp
     graded = course.autograde("solution", {path.stem: done}, execute=False)
     for r in (executed, graded):
         grades = r.grades[path.stem]
-        assert grades["ex-00-1-test"] == (0.0, 1.0)
+        assert grades["ex-00-1-test"] == (0.5, 1.0)
         assert all(s == m > 0 for g, (s, m) in grades.items() if g != "ex-00-1-test")
 
 
