@@ -35,7 +35,7 @@ def voila():
 
 @pytest.fixture(scope="module")
 def moved(voila, tmp_path_factory):
-    """One load of the page (a Voilà page load costs 5-17 s, and a stalled one 40 s more on a
+    """One load of the page (a Voilà page load costs 5-17 s, and a stalled one 25 s more on a
     fresh server) and one slider move, recorded for the tests below: the figure's source
     before and after, the figures on the page, every request (websockets too), failed
     request and console error."""
