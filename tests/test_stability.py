@@ -405,16 +405,27 @@ def test_one_rule_finds_a_sudden_load_of_every_form():
 
 
 def _figure_problems(name: str) -> list:
-    """The problems an element's measured overshoot is measured on (its docstring)."""
+    """The problems an element's measured overshoot is measured on (its docstring): Example
+    1's plate, the same plate distorted (amplitude 0.02, inside every element's limit) and the
+    same section as a body of revolution (c held on its outer face and top); for Q4 the cells
+    on which it takes this path (longer one way than the other, and the body of revolution,
+    whose bound is infinite; the distorted square cells keep a finite bound and the estimate)."""
     from hydrolab.fem.elements import get
     from hydrolab.mesh import rectangle
-    from hydrolab.problem import Problem
+    from hydrolab.mesh.transform import distorted
+    from hydrolab.problem import Dirichlet, Problem
     if name == "line3":
         return [layer(c_b=10.0, n_el=n, element=name) for n in (8, 20)]
-    q4 = _example1_plate()
-    sizes = ((44, 4), (22, 8)) if name == "q4" else ((22, 4),)
-    return [Problem(rectangle(22e-3, 4e-3, nx, ny, name), get(name), Material(),
-                    dirichlet=q4.dirichlet) for nx, ny in sizes]
+    bcs = _example1_plate().dirichlet
+    ring = (Dirichlet("uy", "bottom", 0.0), Dirichlet("ux", "left", 0.0),        # u_r = 0 on the axis
+            *(Dirichlet("c", side, 20.0) for side in ("right", "top")))
+    plate = lambda nx, ny, move=lambda m: m: Problem(move(rectangle(22e-3, 4e-3, nx, ny, name)), get(name),
+                                                     Material(), dirichlet=bcs)
+    body = Problem(rectangle(22e-3, 4e-3, 22, 4, name), get(name), Material(), dirichlet=ring,
+                   plane="axisymmetric")
+    if name == "q4":
+        return [plate(44, 4), plate(22, 8), body]
+    return [plate(22, 4), plate(22, 4, lambda m: distorted(m, 0.02)), body]
 
 
 @pytest.mark.parametrize("name", ["t3", "q8", "t6", "q9", "q4", "line3"])
@@ -423,15 +434,19 @@ def test_an_element_the_model_does_not_describe_quotes_its_measured_overshoot(na
     bound the overshoot (on Q9, whose bound is finite, the estimate said 1.4 % where 4.9 %
     was measured), and on T3's right triangles and elongated Q4 cells no step makes S X +
     θΔt K_c monotone (the bound is infinite: before, silent).  So the warning quotes what was
-    measured: one to three backward-Euler steps of 0.001 to 0.9 of the bound of linear cells
-    of the cell size, the largest overshoot equal to the element's figure to its two digits
-    (above the threshold); steps of 2 and 10 bounds stay below the threshold (as the message
-    says); a run with a sudden load and a smaller step warns once, saying so."""
+    measured: one to three backward-Euler steps of 0.001 to 0.9 of the reference bound (linear
+    cells of the cell size; five times it on a body of revolution, where steps of 2 plane
+    bounds still let 3-4 % through), on the plate, the plate distorted and the body of
+    revolution, the largest overshoot equal to the element's figure to its two digits (above
+    the threshold; on the plate alone it was 4.8, 3.6, 6.1, 5.8 and 3.4 % for T3, Q8, T6, Q9 and
+    Q4); steps of 2 and 10 reference bounds stay below the threshold (as the message says); a
+    run with a sudden load and a smaller step warns once, saying so, on the plate and on the
+    body."""
     from hydrolab.fem.elements import get
     problems = _figure_problems(name)
     load = 10.0 if name == "line3" else 20.0
-    if name in ("t3", "q8", "t6", "q4"):
-        for p in problems:
+    if name in ("t3", "q4"):
+        for p in problems[:2] if name == "t3" else problems:
             s = assemble_system(p)
             assert np.isinf(bounds.monotone_step_bound(s.X, s.K_c, bounds.storage(p.material)))
     measure = lambda fractions: max(_overshoot(p, f * bounds.reference_bound(p, 1.0) * np.arange(n + 1),
@@ -440,14 +455,15 @@ def test_an_element_the_model_does_not_describe_quotes_its_measured_overshoot(na
     figure = get(name).overshoot
     assert float(f"{measure((0.001, 0.01, 0.1, 0.5, 0.9)):.2g}") == figure
     assert figure > bounds.THRESHOLD > measure((2.0, 10.0))
-    p, bound = problems[0], bounds.reference_bound(problems[0], 1.0)
-    with warnings.catch_warnings(record=True) as seen:
-        warnings.simplefilter("always")
-        list(integrate(p, [0.0, 0.1 * bound, 0.2 * bound]))
-        list(integrate(p, [0.0, 2 * bound, 4 * bound]))
-    said = [str(w.message) for w in seen if issubclass(w.category, MonotonicityWarning)]
-    assert len(said) == 1 and f"up to {100 * figure:.2g} % of the jump" in said[0]
-    assert f"on {name} cells" in said[0] and "here dirichlet" in said[0]
+    for p in problems[:1] + problems[-1:] * (name != "line3"):    # a plate and the body of revolution
+        bound = bounds.reference_bound(p, 1.0)
+        with warnings.catch_warnings(record=True) as seen:
+            warnings.simplefilter("always")
+            list(integrate(p, [0.0, 0.1 * bound, 0.2 * bound]))
+            list(integrate(p, [0.0, 2 * bound, 4 * bound]))
+        said = [str(w.message) for w in seen if issubclass(w.category, MonotonicityWarning)]
+        assert len(said) == 1 and f"up to {100 * figure:.2g} % of the jump" in said[0]
+        assert f"on {name} cells" in said[0] and "here dirichlet" in said[0]
     readme = " ".join((Path(__file__).parents[1] / "README.md").read_text().split())
     assert f"{100 * figure:.2g} % ({name.upper()}" in readme
 

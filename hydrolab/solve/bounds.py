@@ -12,7 +12,7 @@ The overshoot needs a layer thinner than a cell, which only a sudden load makes 
 a prescribed concentration, a traction or a flux, or a concentration applied at t = 0 that
 differs from the initial field), so the warning looks at the steps taken within one bound
 of each sudden load only.  The 2D warning uses the S estimate for a consistent X only (a
-limitation: no 2D warning for lumped X).  The model line is of linear cells: for quadratic
+limitation: no warning for a lumped X but on linear cells in 1D).  The model line is of linear cells: for quadratic
 cells, and for cells whose bound is infinite (pairs with X_ij > 0 and K_ij ≥ 0: T3's right
 triangles, Q4 cells longer one way than the other; no Δt makes them monotone), the warning
 quotes the element's measured overshoot against the bound of linear cells of its cell size.
@@ -212,11 +212,13 @@ def warn_if_not_monotone(system, times, theta: float, capacity: str) -> None:
     if problem.mesh.dim == 1 and el.order == 1:
         x = problem.mesh.nodes[:, 0]
         bound = line2_bound(problem.material, np.diff(np.sort(x)).max(), theta, capacity)
-    elif capacity == "consistent":
-        bound = monotone_step_bound(system.X, system.K_c, storage(problem.material), theta)
-    else:
+    elif capacity != "consistent":
         return
-    measured = el.order > 1 or (problem.mesh.dim > 1 and np.isinf(bound))
+    elif el.order > 1:                    # the model line does not describe them: no own bound
+        bound = np.inf
+    else:
+        bound = monotone_step_bound(system.X, system.K_c, storage(problem.material), theta)
+    measured = bool(np.isinf(bound))      # quadratic cells, or linear ones no step makes monotone
     if measured:
         bound = reference_bound(problem, theta)
     if not np.isfinite(bound) or bound == 0:
@@ -244,17 +246,27 @@ def _layer_loads(problem, t0: float) -> list:
             if drained or not mechanical]
 
 
+#: on a body of revolution the overshoot outlasts the bound of plane cells of the same size:
+#: measured on Example 1's section turned about its left side (Q4, Q8, Q9, T3, T6, c held on
+#: the outer face and the top), 1.8-3.3 % at 3 plane bounds, 0-1.6 % at 4, none at 5; so
+#: its reference bound is 5 plane bounds (``tests/test_stability.py`` holds the message's
+#: promise, below 1 % at twice it)
+AXISYMMETRIC_FACTOR = 5.0
+
+
 def reference_bound(problem, theta: float) -> float:
     """The bound (s) of linear cells of the mesh's cell size h (the largest extent of a cell
     along an axis), against which an element's measured overshoot is quoted: in 1D
     :func:`line2_bound` for a consistent capacity; in 2D that of square Q4 cells,
     S h²/(3 θ D), where the edge neighbours' S X_ij = S h²/18 meets θΔt K_ij = −θΔt D/6
-    (Example 1's plate, h = 1 mm: 923 s, as :func:`monotone_step_bound`)."""
+    (Example 1's plate, h = 1 mm: 923 s, as :func:`monotone_step_bound`), times
+    :data:`AXISYMMETRIC_FACTOR` on a body of revolution."""
     mesh, m = problem.mesh, problem.material
     h = float(np.ptp(mesh.nodes[mesh.cells], axis=1).max())
     if mesh.dim == 1:
         return line2_bound(m, h, theta)
-    return storage(m) * h**2 / (3 * theta * m.D)
+    plane = storage(m) * h**2 / (3 * theta * m.D)
+    return plane * (AXISYMMETRIC_FACTOR if problem.case.axisymmetric else 1.0)
 
 
 def _warn(dt: float, bound: float, when: float, load: str, capacity: str, dim: int,

@@ -45,9 +45,11 @@ class Element:
         let through near a sudden load where :mod:`hydrolab.solve.bounds` cannot predict it
         (its model line is of linear cells: quadratic cells, and cells whose own bound is
         infinite, no step making the matrix monotone, as T3's right triangles and elongated
-        Q4 cells): measured with one to three backward-Euler steps of 0.001 to 0.9 of the
-        bound of linear cells of the cell size, on Example 1's plate (22 × 4 cells, c held on
-        three sides; Q4: its elongated cells, 44 × 4 and 22 × 8) or in 1D on the layer
+        Q4 cells): the largest measured with one to three backward-Euler steps of 0.001 to
+        0.9 of the reference bound (:func:`hydrolab.solve.bounds.reference_bound`), on
+        Example 1's plate (22 × 4 cells, c held on three sides), the plate distorted
+        (amplitude 0.02) and its section as a body of revolution (Q4: cells longer one way than
+        the other, 44 × 4 and 22 × 8, and the body of revolution), or in 1D on the layer
         swelling at its end; the warning quotes it (``tests/test_stability.py`` measures it
         again).  None for line2 (its prediction is exact).
     """

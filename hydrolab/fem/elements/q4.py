@@ -18,4 +18,4 @@ ELEMENT = Element(name="q4", dim=2, order=1, reference="quad", nodes=NODES,
                   facets=EDGES, facet="line2", meshio="quad", reverse=(0, 3, 2, 1),
                   lumping=True, rate=2.0,
                   monomials=MONOMIALS, xdmf="Quadrilateral", stencil=9,
-                  distortion=1 / (4 * math.pi), overshoot=0.034)
+                  distortion=1 / (4 * math.pi), overshoot=0.042)

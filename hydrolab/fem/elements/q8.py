@@ -31,4 +31,4 @@ ELEMENT = Element(name="q8", dim=2, order=2, reference="quad", nodes=NODES,
                   monomials=MONOMIALS, xdmf="Quadrilateral_8", stencil=47 / 3,
                   distortion=1 / (10 * math.pi),   # c = 5, as q9 (an LP over nodal values
                                                    # with |∂f| <= 1 bounds both by 4)
-                  overshoot=0.036)
+                  overshoot=0.054)

@@ -20,4 +20,4 @@ ELEMENT = Element(name="q9", dim=2, order=2, reference="quad", nodes=NODES,
                   facets=EDGES, facet="line3", meshio="quad9",
                   reverse=(0, 3, 2, 1, 7, 6, 5, 4, 8), lumping=True, rate=3.0,
                   monomials=MONOMIALS, xdmf="Quadrilateral_9", stencil=16,
-                  distortion=1 / (10 * math.pi), overshoot=0.058)
+                  distortion=1 / (10 * math.pi), overshoot=0.08)

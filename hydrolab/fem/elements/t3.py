@@ -19,4 +19,4 @@ ELEMENT = Element(name="t3", dim=2, order=1, reference="triangle", nodes=NODES,
                   lumping=True, rate=2.0,
                   split=("q4", ((0, 1, 2), (0, 2, 3))),        # a q4 square cut along 0–2
                   monomials=MONOMIALS, xdmf="Triangle", stencil=7,
-                  distortion=1 / (4 * math.pi), overshoot=0.048)
+                  distortion=1 / (4 * math.pi), overshoot=0.05)

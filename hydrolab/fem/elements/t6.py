@@ -21,4 +21,4 @@ ELEMENT = Element(name="t6", dim=2, order=2, reference="triangle", nodes=NODES,
                   lumping=False, rate=3.0,
                   split=("q9", ((0, 1, 2, 4, 5, 8), (0, 2, 3, 8, 6, 7))),   # a q9 square cut 0–2
                   monomials=MONOMIALS, xdmf="Triangle_6", stencil=11.5,
-                  distortion=1 / (12 * math.pi), overshoot=0.061)
+                  distortion=1 / (12 * math.pi), overshoot=0.081)
