@@ -76,10 +76,31 @@ def build(out, edition: str = "student") -> Path:
                            env={**os.environ, "HYDROLAB_BOOK_EDITION": edition})
         if r.returncode != 0:
             raise RuntimeError(f"the book did not build cleanly:\n{r.stderr[-4000:]}")
-        if out.exists():
-            shutil.rmtree(out)
-        shutil.copytree(stage, out)           # the previous book stays until this one is whole
+        _publish(stage, out)
     return out / "index.html"
+
+
+def _publish(stage: Path, out: Path) -> None:
+    """Replace the folder ``out`` by ``stage`` as a whole: the new book is copied beside it
+    under a hidden name, then renamed into place (the previous book renamed aside first and
+    removed after), so an interrupt leaves the previous book or the new one, never half of
+    one (at worst, between the two renames, the previous one under its hidden name).  A
+    symlink at ``out`` is refused, not followed."""
+    if out.is_symlink():
+        raise ValueError(f"out = {str(out)!r} is a symbolic link: allowed a folder or a new path")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    new = Path(tempfile.mkdtemp(prefix=f".{out.name}-new-", dir=out.parent))
+    try:
+        shutil.copytree(stage, new, dirs_exist_ok=True)
+    except BaseException:                 # a full disk, an interrupt: no half book left behind
+        shutil.rmtree(new, ignore_errors=True)
+        raise
+    old = out.parent / f".{out.name}-old-{new.name.rsplit('-', 1)[1]}"
+    if out.exists():
+        os.replace(out, old)
+    os.replace(new, out)
+    if old.exists():
+        shutil.rmtree(old)
 
 
 if __name__ == "__main__":

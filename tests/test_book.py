@@ -236,3 +236,35 @@ def test_the_readme_counts_the_answer_lines_the_book_test_checks():
     readme = " ".join((ROOT / "README.md").read_text().split())
     total = sum(len(_answers(p)) for p in NOTEBOOKS)
     assert f"no line of any solution or hidden test ({total} lines of at least 12" in readme
+
+
+def test_a_book_is_published_whole_or_not_at_all(tmp_path, monkeypatch):
+    """The new book replaces the old one as a whole (no stale page kept), a copy that fails
+    half way leaves the old book and no hidden half copy, and a symlink is refused."""
+    sys.path.insert(0, str(ROOT / "book"))
+    import build
+    stage, out = tmp_path / "stage", tmp_path / "book"
+    stage.mkdir()
+    (stage / "index.html").write_text("new")
+    out.mkdir()
+    (out / "index.html").write_text("old")
+    (out / "stale.html").write_text("old")
+    real = build.shutil.copytree
+
+    def half(src, dst, **kw):
+        (Path(dst) / "index.html").write_text("half")
+        raise OSError(28, "No space left on device")
+    monkeypatch.setattr(build.shutil, "copytree", half)
+    with pytest.raises(OSError):
+        build._publish(stage, out)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["book", "stage"]
+    assert (out / "index.html").read_text() == "old"
+    monkeypatch.setattr(build.shutil, "copytree", real)
+    build._publish(stage, out)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["book", "stage"]
+    assert sorted(p.name for p in out.iterdir()) == ["index.html"] and (out / "index.html").read_text() == "new"
+    (tmp_path / "elsewhere").mkdir()
+    (tmp_path / "link").symlink_to(tmp_path / "elsewhere")
+    with pytest.raises(ValueError, match="is a symbolic link"):
+        build._publish(stage, tmp_path / "link")
+    assert list((tmp_path / "elsewhere").iterdir()) == []
