@@ -169,6 +169,15 @@ _CONSTANT_OWN = (
     "a0, a1, a2 = ex10_4_coefficients(om)\n"
     "r = -a1 * (-1) ** 3 / 6 + a2 * (-1 - 1 / om) ** 3 / 6      # y = t^3/6, dt = 1\n"
     "return -r / a0\n")
+#: 0.4's measured t99, as the solution finds it (shared by the two wrong answers, whose error is
+#: in their formula: this part must keep its points)
+_MEASURED_T99 = ("_, u_inf = analytic.concentration_load([length], [1e12], m, length, 20.0)\n"
+                 "def gap(t):\n"
+                 "    _, u_t = analytic.concentration_load([length], [t], m, length, 20.0)\n"
+                 "    return u_t[0, 0] / u_inf[0, 0] - 0.99\n"
+                 "scale = length**2 / m.D\n"
+                 "return brentq(gap, 1e-3 * scale, 1e2 * scale, xtol=1e-9, rtol=1e-14)\n")
+
 ANSWERS_00 = {
     "ex-00-1": {
         "right": ["ex0_1_c_bar = 600                            # an int is a number too\n"
@@ -225,21 +234,11 @@ ANSWERS_00 = {
                    "ex0_4_swelling_slower = bool(Material(convention='swelling').storage(mat.oedometric) > 1)\n"]],
         "wrong": [["S = m.storage(m.oedometric)\n"
                    "return 4 * S * length**2 / (np.pi**2 * m.D) * np.log(100)     # the 8/π² dropped\n",
-                   "_, u_inf = analytic.concentration_load([length], [1e12], m, length, 20.0)\n"
-                   "def gap(t):\n"
-                   "    _, u_t = analytic.concentration_load([length], [t], m, length, 20.0)\n"
-                   "    return u_t[0, 0] / u_inf[0, 0] - 0.99\n"
-                   "scale = length**2 / m.D\n"
-                   "return brentq(gap, 1e-3 * scale, 1e2 * scale, xtol=1e-9, rtol=1e-14)\n",
+                   _MEASURED_T99,
                    "ex0_4_swelling_slower = True\n"],
                   ["S = m.storage(m.oedometric)\n"
                    "return 4 / S * length**2 / (np.pi**2 * m.D) * np.log(800 / np.pi**2)   # 1/S\n",
-                   "_, u_inf = analytic.concentration_load([length], [1e12], m, length, 20.0)\n"
-                   "def gap(t):\n"
-                   "    _, u_t = analytic.concentration_load([length], [t], m, length, 20.0)\n"
-                   "    return u_t[0, 0] / u_inf[0, 0] - 0.99\n"
-                   "scale = length**2 / m.D\n"
-                   "return brentq(gap, 1e-3 * scale, 1e2 * scale, xtol=1e-9, rtol=1e-14)\n",
+                   _MEASURED_T99,
                    "ex0_4_swelling_slower = False\n"]]}}
 
 

@@ -28,10 +28,15 @@ def test_the_sketch_marks_every_condition_of_the_scene_file_and_nothing_else(nam
         for f in mesh.facets.get(d["boundary"], []))
     assert sorted(tuple(sorted(f)) for f in marks["c"]) == sides("dirichlet", "c")
     assert sorted(tuple(sorted(f)) for f in marks["load"]) == sides("traction")
-    shaded = [c for c in ax.collections if type(c).__name__ == "TriMesh" or hasattr(c, "get_array")
-              and c.get_array() is not None and type(c).__name__ != "LineCollection"]
-    assert bool(shaded) == ("initial" in data)              # Example 4 starts with loaded ends
+    assert marks["shaded"] == ("initial" in data)           # Example 4 starts with loaded ends
     plt.close(fig)
+
+
+def test_a_sketch_of_a_line_is_refused_by_name():
+    from hydrolab.errors import InputError
+    from hydrolab.problem import layer
+    with pytest.raises(InputError, match="mesh dim = 1 is out of range for a scene sketch"):
+        scene_sketch.drawn(layer())
 
 
 def test_the_examples_differ_where_the_paper_says():

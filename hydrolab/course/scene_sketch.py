@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import plot
+from ..errors import InputError
 
 #: how each kind of condition is drawn: (matplotlib style, legend text)
 STYLES = {"c": (dict(color="C0", lw=3.0), "bath: c prescribed"),
@@ -19,6 +20,9 @@ def drawn(problem) -> dict:
     the faces held at a concentration, "ux"/"uy": node indices (sorted) held in that
     direction, "load": facets of the tractions}; a 2D problem."""
     mesh = problem.mesh
+    if mesh.dim != 2:
+        raise InputError(f"mesh dim = {mesh.dim} is out of range for a scene sketch: allowed 2 "
+                         "(a plate or the section of a body of revolution)")
     out = {"c": [], "ux": [], "uy": [], "load": []}
     for d in problem.dirichlet:
         if d.field == "c":
@@ -40,17 +44,18 @@ def _facets(mesh, name: str) -> np.ndarray:
 def sketch(ax, problem, title: str = "") -> dict:
     """Draw ``problem``'s plate (mm) with its initial concentration shaded, the faces held at
     a concentration, the held displacement components and the tractions; returns
-    :func:`drawn`'s dict (what was marked)."""
+    :func:`drawn`'s dict (what was marked) with "shaded": whether an initial field was."""
     from matplotlib.collections import LineCollection
+    marks = drawn(problem)
     mesh = problem.mesh
     xy = mesh.nodes * 1e3
     c0 = problem.initial_concentration()
-    if np.ptp(c0) > 0:
+    marks["shaded"] = bool(np.ptp(c0) > 0)
+    if marks["shaded"]:
         import matplotlib.tri as mtri
         tri = mtri.Triangulation(xy[:, 0], xy[:, 1], plot.cell_corners(mesh.cells)[:, [0, 1, 2]])
         ax.tripcolor(tri, c0, cmap="Blues", shading="gouraud", alpha=0.6)
     plot.outline(ax, mesh.nodes, mesh.cells, boundary_only=True, edgecolor="0.3", linewidth=0.8)
-    marks = drawn(problem)
     style, _ = STYLES["c"]
     if len(marks["c"]):
         ax.add_collection(LineCollection(xy[marks["c"]], **style))
