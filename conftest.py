@@ -9,8 +9,8 @@
   (``pytestmark = pytest.mark.xdist_group(...)``), so the set-up is made once, not once per
   worker; every other test is scheduled on its own.
 * Each worker's NumPy runs one thread: two workers on two cores, not four threads.
-* A whole run (``make test``) prints its 20 slowest tests as the README's table and fails if
-  its wall time is not within 2× of the total the README states (``tests/durations.py``).
+* A whole run (``make test``) prints its 20 slowest tests as the table of
+  ``docs/testing.md`` and fails if its wall time is not within 2× of the total it states (``tests/durations.py``).
 """
 from __future__ import annotations
 
@@ -102,13 +102,13 @@ def pytest_terminal_summary(terminalreporter, exitstatus, config):
     measured, stated, ok = _CLOCK["verdict"]
     durations = _durations_module()
     write = terminalreporter.write_line
-    terminalreporter.section("the slowest tests, as README.md's table")
+    terminalreporter.section("the slowest tests, as the table of docs/testing.md")
     write(durations.table(_CLOCK["tests"], measured, len(_CLOCK["tests"])))
     if not ok:
-        terminalreporter.section("README.md is out of date", red=True)
-        write(f"this whole run took {measured:.0f} s of pytest; README.md states "
+        terminalreporter.section("docs/testing.md is out of date", red=True)
+        write(f"this whole run took {measured:.0f} s of pytest; docs/testing.md states "
               f"{stated:.0f} s: more than 2x apart (allowed {stated / 2:.0f} to {2 * stated:.0f} s). "
-              "Put the table above into README.md's testing section.", red=True)
+              "Put the table above into docs/testing.md.", red=True)
 
 
 def pytest_collection_modifyitems(config, items):

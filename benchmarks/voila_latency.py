@@ -1,5 +1,5 @@
 """Latency of a slider move as a student sees it: the interactive notebook served by Voilà
-(as the README starts it), in headless Chromium, from a key press on a slider to the new
+(as the course page, docs/course.md, starts it), in headless Chromium, from a key press on a slider to the new
 figure in the page (kernel round trip, solve, redraw, PNG, transfer).  Every move is to
 settings not seen before.  Figures are printed; nothing is asserted.
 

@@ -3,7 +3,7 @@ for shipped scenes and variants spanning 1D and 2D, linear and Newton, few and m
 
 Prints measured / estimated per scene: the constants are fitted to these, so the ratios show
 how far the fit is from each (the estimate is an order of magnitude, a refusal's basis; the
-README states the limit, not these numbers).  ``python benchmarks/work_estimate.py``.
+the scenes page states the limit, not these numbers).  ``python benchmarks/work_estimate.py``.
 """
 import copy
 import time

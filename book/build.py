@@ -1,6 +1,6 @@
-"""Build the course book, in one of two editions: the notebooks (with their stored outputs) and
-this folder's ``conf.py`` and ``index.md`` are gathered in one source folder and rendered by
-Sphinx.
+"""Build the course book, in one of two editions: the notebooks (with their stored outputs),
+the reference pages of ``docs/`` and this folder's ``conf.py`` and ``index.md`` are gathered in
+one source folder and rendered by Sphinx.
 
 * ``student`` (what ``make book`` builds): each notebook as nbgrader releases it to a class,
   every solution replaced by its stub, every hidden test and mark scheme removed, the outputs
@@ -26,6 +26,8 @@ import nbformat
 
 HERE = Path(__file__).resolve().parent
 NOTEBOOKS = HERE.parent / "notebooks"
+#: the reference pages (Markdown), the same in both editions
+DOCS = HERE.parent / "docs"
 EDITIONS = ("student", "instructor")
 #: the tag of a cell meant for the teacher alone (dropped from the student edition)
 INSTRUCTOR_TAG = "instructor"
@@ -64,6 +66,7 @@ def build(out, edition: str = "student") -> Path:
         src.mkdir()
         for f in ("conf.py", "index.md"):
             shutil.copy(HERE / f, src)
+        shutil.copytree(DOCS, src / "docs")
         for nb in sorted(NOTEBOOKS.glob("*.ipynb")):
             if edition == "student":
                 nbformat.write(student_version(nb), src / nb.name)

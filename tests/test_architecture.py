@@ -105,7 +105,7 @@ def test_no_module_imports_another_modules_private_names():
     assert bad == []
 
 
-#: the layers, in the order the data flow (the README's tree): a module may import its own
+#: the layers, in the order the data flow (the tree of docs/architecture.md): a module may import its own
 #: layer and the layers before it, never one after
 LAYERS = ["errors", "sizes", "model", "fem", "mesh", "problem", "solve", "post", "io", "verify", "course", "sweep", "derive",
           "cli"]

@@ -6,6 +6,8 @@ import dataclasses
 import numpy as np
 from pathlib import Path
 
+from pages import flat
+
 import pytest
 import sympy as sp
 from scipy.integrate import quad
@@ -124,8 +126,8 @@ def test_manufactured_spatial_rates(element, convention):
                       (4, 8, 16) if quadratic else (8, 16, 32), L, 400 if quadratic else 200)
     assert abs(s["rate_u"] - theory_space(element)) <= 0.15
     assert abs(s["rate_c"] - theory_space(element)) <= 0.15
-    if (element, convention) == ("q8", "swelling"):                       # the README's figures
-        readme = " ".join((Path(__file__).parents[1] / "README.md").read_text().split())
+    if (element, convention) == ("q8", "swelling"):                       # the architecture page's figures
+        readme = flat("architecture")
         assert f"{s['rate_u']:.2f} and {s['rate_c']:.2f} axisymmetric" in readme
 
 

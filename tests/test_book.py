@@ -139,7 +139,7 @@ def _parse(path: Path) -> _Links:
 
 def test_no_broken_internal_link(book):
     broken = []
-    for page in book.glob("*.html"):
+    for page in book.rglob("*.html"):                  # the reference pages in docs/ too
         for href in _parse(page).links:
             target = urlparse(href)
             if target.scheme or href.startswith(("#", "mailto:")):
@@ -231,9 +231,10 @@ def test_launch_links_only_in_the_instructor_book_and_on_the_branch_main(book, i
         assert f"{'student' if b == book else 'instructor'} edition" in _text(b / "index.html")
 
 
-def test_the_readme_counts_the_answer_lines_the_book_test_checks():
+def test_the_course_page_counts_the_answer_lines_the_book_test_checks():
+    from pages import flat
     _builder()
-    readme = " ".join((ROOT / "README.md").read_text().split())
+    readme = flat("course")
     total = sum(len(_answers(p)) for p in NOTEBOOKS)
     assert f"no line of any solution or hidden test ({total} lines of at least 12" in readme
 

@@ -8,6 +8,8 @@ convergence.
 """
 from pathlib import Path
 
+from pages import flat
+
 import pytest
 
 from hydrolab.fem.elements import CELLS
@@ -29,8 +31,8 @@ def test_spatial_rates(element, convention, plane):
     s = plane_spatial_study(element, convention, plane)
     assert abs(s["rate_u"] - theory_space(element)) <= 0.15
     assert abs(s["rate_c"] - theory_space(element)) <= 0.15
-    if (element, convention, plane) == ("q8", "swelling", "strain"):      # the README's figures
-        readme = " ".join((Path(__file__).parents[1] / "README.md").read_text().split())
+    if (element, convention, plane) == ("q8", "swelling", "strain"):      # the architecture page's figures
+        readme = flat("architecture")
         assert f"{s['rate_u']:.2f} for u and {s['rate_c']:.2f} for c in plane strain" in readme
 
 

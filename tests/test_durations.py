@@ -1,4 +1,4 @@
-"""The README's table of the slowest tests is a real table of this suite: 20 tests that exist,
+"""The testing page's table of the slowest tests is a real table of this suite: 20 tests that exist,
 slowest first, adding up to the sum it states, with a whole-run total the check of a whole run
 (conftest.py) can compare with; the 2x rule itself is held here on numbers."""
 import ast
@@ -22,7 +22,7 @@ def test_the_readme_lists_twenty_tests_of_this_suite_slowest_first():
     assert abs(sum(seconds) - doc["sum"]) <= 0.05 * len(rows)          # rounded to 0.1 s each
     assert doc["total"] >= max(seconds)                  # the run outlasts its slowest test
     for _, node in rows:
-        assert _exists(node), f"README.md lists {node!r}, which is not a test of this suite"
+        assert _exists(node), f"docs/testing.md lists {node!r}, which is not a test of this suite"
 
 
 def _exists(node: str) -> bool:

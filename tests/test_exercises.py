@@ -184,9 +184,11 @@ def test_a_wrong_answer_loses_its_points_whether_nbgrader_executes_it_or_not(tmp
         assert all(s == m > 0 for g, (s, m) in grades.items() if g != "ex-00-1-test")
 
 
-def test_the_readme_states_the_exercise_count_and_points():
-    text = (NOTEBOOKS.parent / "README.md").read_text()
-    n, points = map(int, re.search(r"\((\d+) in all, 4 or 5 per notebook, (\d+) points\)", text).groups())
+def test_the_readme_and_the_course_page_state_the_exercise_count_and_points():
+    text = (NOTEBOOKS.parent / "README.md").read_text() + (NOTEBOOKS.parent / "docs" / "course.md").read_text()
+    stated = re.findall(r"\((\d+) in all, 4 or 5 per notebook, (\d+) points\)", " ".join(text.split()))
+    assert len(stated) == 2, stated
+    (n, points), = {tuple(map(int, s)) for s in stated}
     counts = [len(exercises(nb)) for nb in COURSE]
     total = sum(c.metadata["nbgrader"].get("points", 0) for nb in COURSE
                 for c in nbformat.read(nb, as_version=4).cells

@@ -21,7 +21,7 @@ from hydrolab.verify.gallery import benchmarks, terzaghi
 from hydrolab.verify.gallery.measure import SCENES, peak, scene
 
 RATE_TOL = 0.25
-README = Path(__file__).resolve().parent.parent / "README.md"
+PAGE = Path(__file__).resolve().parent.parent / "docs" / "gallery.md"   # its table and sentences
 
 
 def rate(errors, sizes):
@@ -29,25 +29,25 @@ def rate(errors, sizes):
 
 
 def readme_row(scene_name: str) -> dict:
-    """The README gallery table's row of ``scene_name``: the quoted space and time errors
+    """The gallery page's table row of ``scene_name``: the quoted space and time errors
     (texts like "5.4e-3") and rates."""
-    for line in README.read_text().splitlines():
+    for line in PAGE.read_text().splitlines():
         cells = [c.strip() for c in line.strip("|").split("|")]
         if len(cells) == 7 and f"`{scene_name}`" in cells[1]:
             errors = lambda text: [e.strip() for e in text.split("(")[0].split(",")]
             return {"space": errors(cells[3]), "space_rate": cells[4],
                     "time": errors(cells[5]), "time_rate": cells[6]}
-    raise AssertionError(f"no README gallery row names {scene_name}")
+    raise AssertionError(f"no row of the gallery page names {scene_name}")
 
 
 def sci(value: float) -> str:
-    """``value`` with two significant digits as the README writes it: 5.4e-3."""
+    """``value`` with two significant digits as the gallery page writes it: 5.4e-3."""
     mantissa, exponent = f"{value:.1e}".split("e")
     return f"{mantissa}e{int(exponent)}"
 
 
 def assert_quoted(scene_name: str, kind: str, errors, measured_rate) -> None:
-    """The README quotes these errors (two digits) and this rate (two decimals)."""
+    """The gallery page quotes these errors (two digits) and this rate (two decimals)."""
     row = readme_row(scene_name)
     assert [sci(e) for e in errors] == row[kind], (scene_name, kind, errors)
     assert f"{measured_rate:.2f}" == row[f"{kind}_rate"], (scene_name, kind, measured_rate)
@@ -182,10 +182,10 @@ def test_every_gallery_scene_is_shipped_and_loads():
 
 
 def test_the_readme_quotes_the_series_overshoots():
-    """The README's overshoot sentence: each series peak (value, ratio, undrained c, time) as
+    """The gallery page's overshoot sentence: each series peak (value, ratio, undrained c, time) as
     the series computes it, to the digits quoted."""
     from hydrolab.verify.poroelastic import overshoot, pressure_sign
-    text = " ".join(README.read_text().split())
+    text = " ".join(PAGE.read_text().split())
     for case in ("mandel", "cryer", "cylinder"):
         sc = scene(case)
         s, m = benchmarks.series(sc), sc.problem.material

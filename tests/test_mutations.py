@@ -28,19 +28,19 @@ def test_the_mutation_runs_leave_out_this_check():
 
 
 def test_a_copy_holds_what_the_tests_read(tmp_path):
-    """README.md, sweeps/, scenes/, notebooks/ and the root conftest are in a copy; the venv
+    """README.md, docs/, sweeps/, scenes/, notebooks/ and the root conftest are in a copy; the venv
     and the history are not."""
     work = mutate._workspace(tmp_path, 0)
-    for name in ("README.md", "sweeps", "scenes", "notebooks", "conftest.py", "pyproject.toml",
+    for name in ("README.md", "docs", "sweeps", "scenes", "notebooks", "conftest.py", "pyproject.toml",
                  "hydrolab", "tests"):
         assert (work / name).exists(), name
     assert not (work / ".git").exists() and not (work / ".venv").exists()
 
 
-def test_the_readme_and_the_results_count_the_mutations_there_are():
+def test_the_testing_page_and_the_results_count_the_mutations_there_are():
     import re
     n = len(mutate.load())
-    readme = (mutate.ROOT / "README.md").read_text()
+    readme = (mutate.ROOT / "docs" / "testing.md").read_text()
     results = (HERE / "mutation" / "RESULTS.md").read_text()
     assert re.search(rf"one of {n} curated\s+mutations", readme)
     assert re.search(rf"{n} of {n} caught in the last run", readme)
@@ -48,4 +48,4 @@ def test_the_readme_and_the_results_count_the_mutations_there_are():
     assert len(re.findall(r"^\| [a-z0-9-]+ \| .* \| \d+ \|$", results, re.M)) == n
     seconds = float(re.search(r"; (\d+) s wall time", results)[1])
     minutes = float(re.search(r"\((\d+(?:\.\d+)?) minutes on\s+2 cores, \d+ of \d+ caught", readme)[1])
-    assert abs(minutes * 60 - seconds) <= 3            # the README quotes the last run
+    assert abs(minutes * 60 - seconds) <= 3            # the testing page quotes the last run

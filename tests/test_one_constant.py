@@ -5,6 +5,8 @@ import ast
 import inspect
 from pathlib import Path
 
+import pages
+
 import pytest
 
 from hydrolab import sizes
@@ -62,7 +64,7 @@ def test_well_posedness_dense_and_lanczos_agree_at_the_threshold(monkeypatch):
     assert 0 < dense < capacity and abs(dense - lanczos) <= 1e-8 * capacity
 
 
-def test_the_readme_quotes_the_sizes():
-    text = (ROOT.parent / "README.md").read_text()
+def test_the_architecture_page_quotes_the_sizes():
+    text = pages.text("architecture")
     assert f"dense up to {sizes.DENSE_UP_TO} unknowns" in text
     assert f"PARDISO from\n              {sizes.PARDISO_FROM:,}".replace(",", " ") in text

@@ -3,7 +3,7 @@
 All-pairs coverage (``hydrolab.verify.pairs.cover``) gives the configurations; each accepted
 one is run and held to its exact stationary state or an independent recomputation, each
 refused one must be refused before any work with a message naming both parts.  The table in
-the README and ``COMBINATIONS.md`` is what the axes generate: a new axis value without its
+the reference page ``docs/combinations.md`` and ``COMBINATIONS.md`` is what the axes generate: a new axis value without its
 row fails here."""
 import dataclasses
 import re
@@ -11,6 +11,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
+import pages
 
 from hydrolab import post
 from hydrolab.errors import InputError
@@ -85,10 +87,10 @@ def test_the_loads_are_the_condition_classes_and_the_outputs_the_public_function
     assert set(post.__all__) - not_outputs <= named
 
 
-def test_the_table_in_the_readme_and_its_page_are_what_the_axes_generate():
-    readme = (ROOT / "README.md").read_text()
+def test_the_table_on_the_combinations_page_and_the_full_page_are_what_the_axes_generate():
+    readme = pages.text("combinations")
     quoted = float(re.search(r"about (\d+) s of one core", readme).group(1))
-    assert table.readme_block(readme) == table.summary(quoted)
+    assert table.page_block(readme) == table.summary(quoted)
     assert (ROOT / "COMBINATIONS.md").read_text() == table.page()
 
 
@@ -96,23 +98,23 @@ def test_a_new_axis_value_without_its_row_fails(monkeypatch):
     """A scheme added to the registry changes the generated table (the table test fails until
     it is written) and, until the scenario knows it, its configurations fail the judge."""
     monkeypatch.setitem(AXES, "scheme", AXES["scheme"] + ("new-scheme",))
-    readme = (ROOT / "README.md").read_text()
+    readme = pages.text("combinations")
     quoted = float(re.search(r"about (\d+) s of one core", readme).group(1))
-    assert table.readme_block(readme) != table.summary(quoted)
+    assert table.page_block(readme) != table.summary(quoted)
     config = dict(ACCEPTED[0], scheme="new-scheme", sweep="none")
     with pytest.raises(AssertionError, match="refused, though no refusal applies"):
         judge(config)
 
 
 def test_the_quoted_time_is_the_measured_one():
-    """Run last in the module (pytest keeps the file's order on a worker): the README's
-    figure for all the configurations' runs, within a factor 3 of what they took here."""
+    """Run last in the module (pytest keeps the file's order on a worker): the combinations
+    page's figure for all the configurations' runs, within a factor 3 of what they took here."""
     if len(SECONDS) < len(ACCEPTED) + len(REFUSED):
         pytest.skip("the configurations ran on other workers or were deselected")
-    readme = (ROOT / "README.md").read_text()
+    readme = pages.text("combinations")
     quoted = float(re.search(r"about (\d+) s of one core", readme).group(1))
     total = sum(SECONDS.values())
-    print(f"{len(SECONDS)} configurations in {total:.1f} s (README: about {quoted:.0f} s)")
+    print(f"{len(SECONDS)} configurations in {total:.1f} s (quoted: about {quoted:.0f} s)")
     assert quoted / 3 <= total <= 3 * quoted
 
 

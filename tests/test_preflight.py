@@ -1,5 +1,5 @@
 """Pre-flight: the size of the work (runs × steps × unknowns) is estimated before anything is
-built, printed with its time and memory, and work estimated above the limit the README states
+built, printed with its time and memory, and work estimated above the limit the scenes page states
 (one hour of one core) is refused unless forced; a sweep's store too large for the memory is
 refused before it is made."""
 
@@ -34,11 +34,10 @@ def test_the_counts_are_the_built_problems_own(path):
     assert unknowns == p.mesh.n_nodes * (p.mesh.dim + 1)
 
 
-def test_the_limit_is_the_one_the_readme_states():
-    from pathlib import Path
-    readme = " ".join((Path(__file__).parent.parent / "README.md").read_text().split())
-    assert "above **one hour of one core** is refused unless `--force`" in readme
-    assert "sweep estimated above one hour of one core is refused unless `--force`" in readme
+def test_the_limit_is_the_one_the_scenes_and_sweeps_pages_state():
+    from pages import flat
+    assert "above **one hour of one core** is refused unless `--force`" in flat("scenes")
+    assert "sweep estimated above one hour of one core is refused unless `--force`" in flat("sweeps")
     assert workload.LIMIT_SECONDS == 3600.0
     assert workload.duration(workload.LIMIT_SECONDS) == "60 min"
 

@@ -8,6 +8,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from pages import flat
+
 from hydrolab import Material
 from hydrolab.verify import stability as st
 from hydrolab.solve.bounds import MonotonicityWarning, line2_bound
@@ -38,7 +40,7 @@ def test_tr_bdf2_keeps_its_order_after_a_sudden_load_where_crank_nicolson_does_n
     assert e["crank-nicolson"][0] > 30 * e["tr-bdf2"][0]
     # same steps: TR-BDF2's error constant is below BDF2's (two stages per step)
     assert all(a < b for a, b in zip(e["tr-bdf2"], e["bdf2"]))
-    readme = " ".join((Path(__file__).parents[1] / "README.md").read_text().split())
+    readme = flat("conventions")
     quoted = (f"its measured order is {rate['tr-bdf2']:.2f} and its error at 10 steps "
               f"{e['tr-bdf2'][0]:.1e} against BDF2's {e['bdf2'][0]:.1e} and Crank–Nicolson's "
               f"{e['crank-nicolson'][0]:.2g}")
@@ -217,7 +219,7 @@ def test_the_2d_warning_says_the_coupled_solution_can_leave_the_load_range():
 def test_the_2d_estimate_with_its_margin_is_not_below_the_measured_overshoot():
     """The 2D prediction (the 1D model scaled to the bound, × MARGIN_2D) on Example 1's plate,
     one to three backward-Euler steps of 0.001 to 0.9 bounds: never below what the run shows,
-    and the largest measured / model ratio is the one the README and the margin's comment
+    and the largest measured / model ratio is the one the conventions page and the margin's comment
     quote (so the margin is needed and enough)."""
     p = _example1_plate()
     s = assemble_system(p)
@@ -231,7 +233,7 @@ def test_the_2d_estimate_with_its_margin_is_not_below_the_measured_overshoot():
             assert measured <= predicted, (fraction, n)
             ratios.append(bounds.MARGIN_2D * measured / predicted)
     assert 1.0 < max(ratios) <= bounds.MARGIN_2D
-    readme = " ".join((Path(__file__).parents[1] / "README.md").read_text().split())
+    readme = flat("conventions")
     assert f"up to {max(ratios):.1f} times the model's" in readme
     assert f"×{bounds.MARGIN_2D:g} the model" in readme
     assert f"{100 * bounds.THRESHOLD:g} % of the jump" in readme
@@ -239,7 +241,7 @@ def test_the_2d_estimate_with_its_margin_is_not_below_the_measured_overshoot():
 
 
 def test_no_shipped_scene_warns():
-    """The README's promise: every scene in scenes/ is silent (the warning means something)."""
+    """The conventions page's promise: every scene in scenes/ is silent (the warning means something)."""
     from hydrolab.io.scene import Scene
     from hydrolab.solve.stepping import make_scheme
     for path in sorted((Path(__file__).parents[1] / "scenes").glob("*.toml")):
@@ -464,7 +466,7 @@ def test_an_element_the_model_does_not_describe_quotes_its_measured_overshoot(na
         said = [str(w.message) for w in seen if issubclass(w.category, MonotonicityWarning)]
         assert len(said) == 1 and f"up to {100 * figure:.2g} % of the jump" in said[0]
         assert f"on {name} cells" in said[0] and "here dirichlet" in said[0]
-    readme = " ".join((Path(__file__).parents[1] / "README.md").read_text().split())
+    readme = flat("conventions")
     assert f"{100 * figure:.2g} % ({name.upper()}" in readme
 
 
@@ -502,7 +504,7 @@ def test_the_undrained_start_overshoots_beside_a_drained_face_by_a_fixed_fractio
     c_k = c_u (1 − r^k), r the root in (−1, 0) of o r² + d r + o = 0 (o, d the capacity's
     off-diagonal and interior diagonal per h, u eliminated: 1/6 + a/4, 2/3 + a/2 consistent;
     a/4, 1 + a/2 lumped), so the overshoot 1 − r does not shrink with h (16 and 64 cells),
-    and the Q4 column is the line2 layer.  The README quotes the fractions."""
+    and the Q4 column is the line2 layer.  The scenes page quotes the fractions."""
     a = Material().swelling_strain
     o, d = (1 / 6 + a / 4, 2 / 3 + a / 2) if capacity == "consistent" else (a / 4, 1 + a / 2)
     r = (-d + np.sqrt(d * d - 4 * o * o)) / (2 * o)
@@ -510,12 +512,12 @@ def test_the_undrained_start_overshoots_beside_a_drained_face_by_a_fixed_fractio
         for cells in (16, 64):
             top, c_u = _undrained_start(scene, element, cells, capacity)
             assert top / c_u == pytest.approx(1 - r, rel=1e-7)
-    readme = " ".join((Path(__file__).parents[1] / "README.md").read_text().split())
+    readme = flat("scenes")
     assert f"{100 * -r:.0f} % {capacity}" in readme
 
 
-def test_the_undrained_start_overshoot_of_each_plane_element_is_the_readmes():
-    readme = " ".join((Path(__file__).parents[1] / "README.md").read_text().split())
+def test_the_undrained_start_overshoot_of_each_plane_element_is_the_scenes_pages():
+    readme = flat("scenes")
     for element in ("q9", "q8", "t3", "t6"):
         fractions = [(lambda m, c: m / c - 1)(*_undrained_start("gallery_terzaghi_2d", element, n))
                      for n in (16, 64)]

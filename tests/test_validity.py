@@ -3,6 +3,8 @@
 import numpy as np
 import pytest
 
+import pages
+
 from hydrolab import cli
 from hydrolab.course.examples import SCENES, load
 from hydrolab.io import Scene, run
@@ -114,14 +116,14 @@ def test_the_model_that_serves_is_the_lowest_rung_within_five_percent_of_the_ric
     assert serving(p2, before(p2)) == "log-small-strain"
 
 
-def test_the_readme_states_the_maps_crossings():
-    """The README's table of crossing loads is the map's, to the digits it prints; a crossing
+def test_the_models_page_states_the_maps_crossings():
+    """The models page's table of crossing loads is the map's, to the digits it prints; a crossing
     beyond the map is written "not by <largest load> (<difference there>)"."""
     import re
     from pathlib import Path
     names = {"swelling layer": "swelling", "free plate": "plate", "consolidation": "consolidation"}
     pairs = {"linear vs rung 1": ("c", "u"), "linear vs rung 2": ("c2", "u2"), "rung 1 vs rung 2": ("c12", "u12")}
-    text = (Path(__file__).resolve().parent.parent / "README.md").read_text()
+    text = pages.text("models")
     rows = re.findall(r"^\| (swelling layer|free plate|consolidation) \| ([^|]+?) \| [^|]+ \| ([^|]+) \| ([^|]+) \| ([^|]+) \|$",
                       text, flags=re.M)
     assert len(rows) == 7

@@ -1,4 +1,4 @@
-"""The interactive notebook served by Voilà as the README starts it, for the browser test and
+"""The interactive notebook served by Voilà as the course page (docs/course.md) starts it, for the browser test and
 the browser latency benchmark: the project template ``hydrolab``
 (share/jupyter/voila/templates/hydrolab, found through JUPYTER_PATH), no template override,
 and no JupyterLab extensions that only make sense in JupyterLab (installed in the same

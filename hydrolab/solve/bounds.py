@@ -134,7 +134,7 @@ def steps_after(times: np.ndarray, start: float, window: float) -> np.ndarray:
 
 
 #: the predicted overshoot, as a fraction of the jump a sudden load makes, below which no
-#: warning is given (the README states it): 1 % of a load is what a plot starts to show
+#: warning is given (the conventions page states it): 1 % of a load is what a plot starts to show
 THRESHOLD = 0.01
 #: cells of the model line of :func:`model_overshoot` (the layer a bound's steps reach is
 #: about one cell thick: 64 cells hold it with the far end at rest to round-off)
@@ -200,7 +200,7 @@ def warn_if_not_monotone(system, times, theta: float, capacity: str) -> None:
     infinite) the bound is :func:`reference_bound`'s and the size the element's measured
     figure (:attr:`~hydrolab.fem.elements.Element.overshoot`), which was measured after
     jumps of a prescribed c; after a mechanical jump the undrained start's own spike beside a
-    drained face (README, *When a load starts*) is the largest c, and on the gallery's scenes
+    drained face (the scenes page, *When a load starts*) is the largest c, and on the gallery's scenes
     the steps below the bound that follow added nothing to it (``tests/test_stability.py``),
     so such a jump is not warned about there.  Runs without a sudden load
     (smooth data, manufactured solutions) are not warned about: the overshoot the bound

@@ -1,5 +1,5 @@
-"""The combination table, generated from the axes and the refusals: a summary for the README
-(between ``<!-- combinations -->`` markers) and the full page, ``COMBINATIONS.md``, one
+"""The combination table, generated from the axes and the refusals: a summary for the
+reference page ``docs/combinations.md`` (between ``<!-- combinations -->`` markers) and the full page, ``COMBINATIONS.md``, one
 matrix per pair of axes.  ``python -m hydrolab.verify.pairs`` writes both; a test holds them
 to what this module generates (a new axis value without its row fails it)."""
 from __future__ import annotations
@@ -20,7 +20,7 @@ def counts() -> dict:
 
 
 def summary(seconds: float) -> str:
-    """The README's block: the axes, the counts, the refusals; ``seconds`` the measured time
+    """The page's block: the axes, the counts, the refusals; ``seconds`` the measured time
     of all the configurations' runs (one core)."""
     n = counts()
     lines = [BEGIN, "",
@@ -68,9 +68,9 @@ def page() -> str:
     return "\n".join(out)
 
 
-def readme_block(text: str) -> str:
+def page_block(text: str) -> str:
     """The block of ``text`` between the markers (markers included)."""
     return text[text.index(BEGIN):text.index(END) + len(END)]
 
 
-__all__ = ["BEGIN", "END", "counts", "page", "readme_block", "summary"]
+__all__ = ["BEGIN", "END", "counts", "page", "page_block", "summary"]
