@@ -1,5 +1,5 @@
 """Fair grading, answer by answer, where the course grades part by part with
-:class:`hydrolab.course.checks.Checks` (notebooks 00 and 04, every exercise; and 10.4): each right answer
+:class:`hydrolab.course.checks.Checks` (notebooks 00 and 04, every exercise; 10.4 and 15.1): each right answer
 written differently from the solution gets full marks, and plausible wrong answers lose points,
 each failed part saying what was checked.  A notebook's cells run in this process, in order; at
 each answer cell every variant replaces the solution regions in a copy of the namespace and is
@@ -10,7 +10,8 @@ scatters with ``A[rows, cols] += ...`` (repeated indices dropped), and a 4.4 tha
 equilibrium row too, as the paper's (38) does (right for loads held from t = 0, wrong when a
 traction jumps); among the right ones a 4.4 that solves with ``spsolve`` on a LIL matrix (a
 SparseEfficiencyWarning, which must not cost a point), a 4.1 answered with sympy numbers, and a
-10.4 that builds its own ``Symbol("omega")`` (before, a TypeError in the test).
+10.4 that builds its own ``Symbol("omega")`` (before, a TypeError in the test); and a 15.1 whose
+storage takes E for λ + 2μ.  A notebook runs only as far as its last exercise graded here.
 """
 import ast
 import contextlib
@@ -242,7 +243,23 @@ ANSWERS_00 = {
                    "ex0_4_swelling_slower = False\n"]]}}
 
 
-ANSWERS = {"00_overview": ANSWERS_00, "04_fe_1d": ANSWERS_04,
+ANSWERS_15 = {"ex-15-1": {
+    "right": ["import sympy\n"
+              "E_, nu_ = sympy.symbols('E nu', positive=True)\n"
+              "S_ = 1 + mat.RT * mat.c0 * (1 + nu_) * (1 - 2 * nu_) / (E_ * (1 - nu_))   # λ + 2μ by hand\n"
+              "ex15_1_D = sympy.Rational(1, 4)\n"
+              "ex15_1_E = S_.subs({E_: 2.16e6, nu_: 0.1}) / S_.subs({E_: 0.54e6, nu_: 0.1})\n"
+              "ex15_1_balance = sympy.Rational(441 * 275, 11000)\n"],
+    "wrong": ["ex15_1_D = 9.8e-10 / 2.45e-10                 # times taken to grow with D\n"
+              "ex15_1_E = 0.54e6 / 2.16e6                    # times as 1/E, as a consolidation coefficient\n"
+              "ex15_1_balance = 441.0 * 0.275 / 11.0\n",
+              "ex15_1_D = 0.25\n"
+              "S_ = lambda E: 1 + mat.RT * mat.c0 / E        # E in place of λ + 2μ\n"
+              "ex15_1_E = S_(2.16e6) / S_(0.54e6)\n"
+              "ex15_1_balance = 441.0 * 0.275 / 22.0         # spread over the whole plate, both halves\n"]}}
+
+
+ANSWERS = {"00_overview": ANSWERS_00, "04_fe_1d": ANSWERS_04, "15_parameter_sweeps": ANSWERS_15,
            "10_speed_vs_error": {"ex-10-4": {
                "right": [[_OWN_SYMBOL, _CONSTANT_OWN]],
                "wrong": [["return (sym.Rational(3, 2), sym.Integer(2), sym.Rational(1, 2))   # the constant-step BDF2\n",
@@ -268,7 +285,9 @@ def _with_region(source: str, regions) -> str:
 
 
 def _run(source: str, namespace: dict):
-    """Execute a cell; returns the value of its last expression (None if it has none)."""
+    """Execute a cell (its IPython magics, such as ``%matplotlib inline``, left out); returns
+    the value of its last expression (None if it has none)."""
+    source = "".join(line for line in source.splitlines(True) if not line.lstrip().startswith("%"))
     tree = ast.parse(source)
     last = tree.body.pop() if tree.body and isinstance(tree.body[-1], ast.Expr) else None
     exec(compile(tree, "<cell>", "exec"), namespace)
@@ -302,6 +321,8 @@ def _grade(stem: str) -> dict:
                         score = _run(test.source, trial)
                     out[key, kind, j] = (score, test.metadata["nbgrader"]["points"], shown.getvalue())
                     out[key, kind, j, "warned"] = trial["checks"].warnings
+            if {k[0] for k in out} >= set(ANSWERS[stem]):
+                break                                   # every exercise graded: the rest is not needed
         with contextlib.redirect_stdout(io.StringIO()), warnings.catch_warnings():
             warnings.simplefilter("ignore")                 # the notebook's own, shown where it runs
             _run(cell.source, namespace)
