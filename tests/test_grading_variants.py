@@ -10,8 +10,9 @@ scatters with ``A[rows, cols] += ...`` (repeated indices dropped), and a 4.4 tha
 equilibrium row too, as the paper's (38) does (right for loads held from t = 0, wrong when a
 traction jumps); among the right ones a 4.4 that solves with ``spsolve`` on a LIL matrix (a
 SparseEfficiencyWarning, which must not cost a point), a 4.1 answered with sympy numbers, and a
-10.4 that builds its own ``Symbol("omega")`` (before, a TypeError in the test); and a 15.1 whose
-storage takes E for λ + 2μ.  A notebook runs only as far as its last exercise graded here.
+10.4 that builds its own ``Symbol("omega")`` (before, a TypeError in the test); a 13.2 (Newton's method for rung 1)
+whose tangent lacks the excess content's (it converges, linearly: the order check fails it), and
+a 15.1 whose storage takes E for λ + 2μ.  A notebook runs only as far as its last exercise graded here.
 """
 import ast
 import contextlib
@@ -259,7 +260,36 @@ ANSWERS_15 = {"ex-15-1": {
               "ex15_1_balance = 441.0 * 0.275 / 22.0         # spread over the whole plate, both halves\n"]}}
 
 
-ANSWERS = {"00_overview": ANSWERS_00, "04_fe_1d": ANSWERS_04, "15_parameter_sweeps": ANSWERS_15,
+_NEWTON_13 = """y = np.array(y, dtype=float)
+y[ex13_2_fixed] = ex13_2_g
+free = np.setdiff1d(np.arange(y.size), ex13_2_fixed)
+A_ = ex13_2_A.toarray()
+def tangent_(v):
+    J = A_.copy()
+    J[ex13_2_n_u:] += ex13_2_n.jacobian(v).toarray(){tangent}
+    return J[np.ix_(free, free)]
+J_, updates = tangent_(y), []
+while len(updates) < max_iter:
+    if not chord{refactor}:
+        J_ = tangent_(y)
+    r = ex13_2_A @ y - ex13_2_b
+    r[ex13_2_n_u:] {sign}= ex13_2_n(y)
+    delta = np.linalg.solve(J_, -r[free])
+    y[free] = y[free] + delta
+    updates.append(np.linalg.norm(delta) / np.linalg.norm(y))
+    if updates[-1] <= tol:
+        break
+return y, updates
+"""
+ANSWERS_13 = {"ex-13-2": {
+    "right": [_NEWTON_13.format(tangent="", refactor=" and updates", sign="+")],       # dense, its own loop
+    "wrong": [_NEWTON_13.format(tangent=" * 0.0", refactor=" and updates", sign="+"),  # the tangent of A alone
+              _NEWTON_13.format(tangent="", refactor=" and updates", sign="-"),        # the excess with its sign flipped
+              _NEWTON_13.format(tangent="", refactor="", sign="+").replace("if not chord:", "if True:")]}}  # chord refactors
+
+
+ANSWERS = {"00_overview": ANSWERS_00, "04_fe_1d": ANSWERS_04, "13_linear_validity": ANSWERS_13,
+           "15_parameter_sweeps": ANSWERS_15,
            "10_speed_vs_error": {"ex-10-4": {
                "right": [[_OWN_SYMBOL, _CONSTANT_OWN]],
                "wrong": [["return (sym.Rational(3, 2), sym.Integer(2), sym.Rational(1, 2))   # the constant-step BDF2\n",
