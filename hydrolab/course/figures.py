@@ -41,7 +41,7 @@ def write_verification_figures(out) -> list[Path]:
     plot.profiles(ax, x, numeric, exact, keep)
     ax.set_title("concentration load, 16 linear elements, backward Euler")
     paths = [save(fig, out / "profiles_1d.png")]
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.4))
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(8.2, 3.4))
     for el in ("line2", "line3"):
         s = layer_spatial_study(el)
         plot.convergence(a1, s["h"], s["err_c"], s["rate_c"], f"{el} c")

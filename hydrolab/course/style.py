@@ -9,6 +9,21 @@ STYLE = {"figure.dpi": 110, "savefig.dpi": 110, "font.size": 9, "axes.titlesize"
          "lines.linewidth": 1.4, "grid.linewidth": 0.4, "grid.alpha": 0.6}
 #: the smallest font (pt) a course figure may use
 SMALLEST_FONT = 8
+#: the widest a figure is shown in the book (CSS px, 1/96 in): the article column of the book's
+#: theme at a desktop window of 1440 px or more (measured in Chromium; 688 px at 1280)
+BOOK_WIDTH_PX = 790
+
+
+def widest_figure_inches() -> float:
+    """The widest figure (in) whose smallest text still reads at :data:`SMALLEST_FONT` pt in
+    the book: a wider one is scaled down to :data:`BOOK_WIDTH_PX` and its text with it.  A
+    figure of w in is scaled by BOOK_WIDTH_PX / (96 w) whatever its dpi, so w ≤ 790 / 96."""
+    return BOOK_WIDTH_PX / 96
+
+
+def widest_figure_pixels() -> int:
+    """:func:`widest_figure_inches` at the course's dpi: the widest stored PNG (px)."""
+    return int(widest_figure_inches() * STYLE["figure.dpi"])
 
 
 def use() -> dict:
