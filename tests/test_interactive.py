@@ -132,6 +132,7 @@ def _assert_shows(axes, s):
     one, two = ia.layer_run(s), ia.plate_run(s)
     solid, dashed, labels = _shown(axes)
     picks = np.unique(np.searchsorted(one["times"], s.t_end * np.array([0.01, 0.05, 0.2, 1.0])))
+    assert np.array_equal(ia.profile_picks(s, one["times"]), picks)
     assert len(solid) == len(dashed) == len(labels) == picks.size
     exact = ia.exact_layer(s, one["x"], one["times"][picks])
     for j, k in enumerate(picks):
@@ -247,6 +248,36 @@ def test_the_indicator_reads_the_map_and_names_the_rung_above_five_percent(figur
     label = [t for t in fig.texts if t.get_gid() == ia.GID + "indicator"]
     assert len(label) == 1 and "use model = 'finite-strain'" in label[0].get_text()
     assert high["linear_error"] > 0.05
+
+
+@pytest.mark.parametrize("c0", [159.0, 300.0])
+def test_the_indicator_turns_red_at_the_first_notch_above_the_maps_crossing(c0):
+    """Exercise 12.1's claim: once the layer has filled, max|c|/c0 = c_b/c0, so the line turns
+    red at c_b* = r* c0, r* the swelling family's crossing of 5 % (rung 2): grey at the c_b
+    slider's notch below c_b*, red at the one above, whatever E, ν or the convention (c0
+    alone moves it)."""
+    from scipy.optimize import brentq
+    from hydrolab.io.linearisation import WARN_ABOVE
+    from hydrolab.post.validity import estimate
+    r_star = brentq(lambda r: estimate(r, 0.0, 0.0, dim=1, pair="rung2")[0] - WARN_ABOVE, 1e-3, 3.0)
+    above = 5.0 * np.ceil(r_star * c0 / 5.0)
+    assert above - 5.0 < r_star * c0 < above
+    for values in ({}, {"E": 3e6, "nu": 0.3}, {"convention": "printed"}):
+        red = {c_b: ia.layer_run(ia.settings(c0=c0, c_b=c_b, **values))["advice"] is not None
+               for c_b in (above - 5.0, above)}
+        assert red == {above - 5.0: False, above: True}, values
+
+
+def test_the_buttons_share_one_plate_run(figure):
+    """The plate runs lumped backward Euler whatever the scheme and capacity buttons say: a
+    move of a button re-solves the 1D layer only."""
+    fig, axes = figure
+    s = ia.settings(c_b=12.0)
+    ia.draw(fig, axes, s)
+    misses = ia.plate_run.cache_info().misses
+    for values in ({"scheme": "crank-nicolson"}, {"scheme": "bdf2", "capacity": "consistent"}):
+        ia.draw(fig, axes, ia.settings(c_b=12.0, **values))
+    assert ia.plate_run.cache_info().misses == misses
 
 
 @pytest.mark.parametrize("run", ["layer_run", "plate_run"])

@@ -2,8 +2,8 @@
 code cell (a Checks assertion such as ``quoted(value, "0.41")``, a formula) or in a stored
 output, or it is listed in ``tests/prose_numbers.toml`` with where it comes from instead: the
 paper (its Table 1 and text), a closed form derived in the cell beside it, a reference to a
-numbered part of the course, or a stored measurement the notebook describes as such ("at the
-time of writing").  A quoted measurement that nothing computes fails, and so does a listed
+numbered part of the course, a setting the student chooses (a slider's notch), or a stored
+measurement the notebook describes as such ("at the time of writing").  A quoted measurement that nothing computes fails, and so does a listed
 number that the prose no longer quotes (the list cannot go stale)."""
 import json
 import re
@@ -15,7 +15,7 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
 LISTED = tomllib.loads((Path(__file__).parent / "prose_numbers.toml").read_text())
-KINDS = {"paper", "theory", "reference", "at the time of writing"}
+KINDS = {"paper", "theory", "reference", "setting", "at the time of writing"}
 #: a decimal number (an integer says little: counts, equation and figure numbers)
 NUMBER = re.compile(r"(?<![\w.§])(\d+\.\d+)(?![\w.])")
 #: words that make the number after them a reference to a part of the course or of the paper

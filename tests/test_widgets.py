@@ -35,3 +35,61 @@ def test_live_widgets_have_the_described_types_and_ranges(monkeypatch, value):
     assert made["scheme"].options == ("bdf2", "backward-euler") and made["scheme"].value == "bdf2"
     box = widgets.panel(lambda **v: None, CONTROLS, columns=2)
     assert isinstance(box, ipywidgets.VBox) and len(box.children[0].children) == 2
+
+
+def _image(settings: dict):
+    """A 2 × 3 RGBA image whose colour says which settings drew it."""
+    import numpy as np
+    shade = (37 * settings["n"] + int(settings["dt"]) // 1000 + len(settings["scheme"])) % 256
+    return np.full((2, 3, 4), shade, dtype=np.uint8), f"n = {settings['n']}"
+
+
+def test_stills_draw_each_value_once_side_by_side_with_a_caption(monkeypatch):
+    """Headless: one row per control named, each state drawn with the others at their values,
+    the default drawn once for all the rows, the images side by side in one PNG."""
+    import io
+
+    import numpy as np
+    from PIL import Image
+    monkeypatch.setenv(widgets.HEADLESS, "1")
+    calls = []
+
+    def render(**settings):
+        calls.append(settings)
+        return _image(settings)
+    rows = widgets.stills(render, CONTROLS, {"n": (4, 8, 24), "scheme": ("bdf2", "backward-euler")},
+                          gap=2)
+    assert len(rows) == 2 and len(calls) == 4                   # the default (n = 8, bdf2) once
+    assert {"n": 4, "dt": 2000.0, "nu": 0.1, "scheme": "bdf2"} in calls
+    assert {"n": 8, "dt": 2000.0, "nu": 0.1, "scheme": "backward-euler"} in calls
+    (caption, png), (caption2, png2) = rows
+    assert caption.startswith("**n** — 4: n = 4; 8 (default): n = 8; 24: n = 24")
+    assert caption2.startswith("**scheme** — bdf2 (default): n = 8; backward-euler: n = 8")
+    row = np.asarray(Image.open(io.BytesIO(png)).convert("RGB"))
+    assert row.shape == (2, 3 * 3 + 2 * 2, 3)                  # three images, two gaps
+    for k, n in enumerate((4, 8, 24)):
+        want = _image({"n": n, "dt": 2000.0, "scheme": "bdf2"})[0][0, 0, 0]
+        assert np.all(np.abs(row[:, 5 * k:5 * k + 3].astype(int) - want) <= 2)     # the palette's rounding
+    assert np.all(row[:, 3:5] == 255)
+    assert np.asarray(Image.open(io.BytesIO(png2))).shape[1] == 2 * 3 + 2
+
+
+def test_stills_stacked_one_above_the_other_at_their_resolution(monkeypatch):
+    import io
+
+    import numpy as np
+    from PIL import Image
+    monkeypatch.setenv(widgets.HEADLESS, "1")
+    (_, png), = widgets.stills(lambda **s: _image(s), CONTROLS, {"n": (4, 8, 24)}, gap=2,
+                               stacked=True, dpi=110)
+    image = Image.open(io.BytesIO(png))
+    assert np.asarray(image.convert("RGB")).shape == (3 * 2 + 2 * 2, 3, 3)   # three images, two gaps
+    assert [round(v) for v in image.info["dpi"]] == [110, 110]
+
+
+@pytest.mark.parametrize("value", ["", "0"])
+def test_live_there_are_no_stills_and_nothing_is_drawn(monkeypatch, value):
+    monkeypatch.setenv(widgets.HEADLESS, value)
+    drawn = []
+    assert widgets.stills(lambda **v: drawn.append(v), CONTROLS, {"n": (4, 8)}) == []
+    assert drawn == []

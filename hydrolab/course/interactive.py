@@ -121,7 +121,7 @@ def exact_layer(s: Settings, x: np.ndarray, times: np.ndarray) -> np.ndarray:
 def make_figure():
     """The figure the callbacks draw into: c(x, t), u(L, t), the deformed plate."""
     import matplotlib.pyplot as plt
-    fig = plt.figure(figsize=(9, 5.2))
+    fig = plt.figure(figsize=(8.2, 5.2))
     # fixed margins: a tight layout per move would cost more than the solve
     grid = fig.add_gridspec(2, 3, height_ratios=[1, 0.9], width_ratios=[1, 1, 0.35],
                             left=0.08, right=0.98, bottom=0.07, top=0.94, wspace=0.35,
@@ -140,7 +140,8 @@ def draw(fig, axes, s: Settings) -> dict:
     ``fig.canvas.draw_idle()`` with an interactive backend)."""
     start = time.perf_counter()
     try:
-        one, two = layer_run(s), plate_run(s)
+        # the plate runs lumped backward Euler whatever the buttons say: one run serves them all
+        one, two = layer_run(s), plate_run(replace(s, scheme=DEFAULT_SCHEME, capacity="lumped"))
     except InputError as err:
         _refuse(axes, str(err))
         return {"seconds": time.perf_counter() - start, "message": str(err), "u_top": np.nan}
@@ -232,7 +233,7 @@ def _refuse(axes: dict, message: str) -> None:
 def _show_profiles(ax, view: _View, s: Settings, one: dict) -> None:
     """c(x) + c0 (mol/m³) against x (mm) at up to four times of the run (solid) and the
     exact series there (dashed), with a legend of the times."""
-    picks = np.unique(np.searchsorted(one["times"], s.t_end * np.array([0.01, 0.05, 0.2, 1.0])))
+    picks = profile_picks(s, one["times"])
     exact = exact_layer(s, one["x"], one["times"][picks])
     resized = _resize_pairs(ax, view.pairs, picks.size)
     for (solid, dashed), k, ex in zip(view.pairs, picks, exact.T):
@@ -245,6 +246,12 @@ def _show_profiles(ax, view: _View, s: Settings, one: dict) -> None:
         text.set_text(solid.get_label())
     ax.set_title(f"1D layer, {s.scheme}, {s.capacity} (dashed: exact series)", fontsize=8)
     _rescale(ax)
+
+
+def profile_picks(s: Settings, times: np.ndarray) -> np.ndarray:
+    """Indices into the run's ``times`` of the profiles drawn: the first times at or after
+    1, 5, 20 and 100 % of t_end (fewer where two coincide)."""
+    return np.unique(np.searchsorted(times, s.t_end * np.array([0.01, 0.05, 0.2, 1.0])))
 
 
 def _resize_pairs(ax, pairs: list, count: int) -> bool:

@@ -1,4 +1,5 @@
-"""Sliders described as data, made into ipywidgets only where someone can move them.
+"""Sliders described as data, made into ipywidgets only where someone can move them, and
+drawn at a few values each (:func:`stills`) where no one can.
 
 A notebook executed without a front end (nbgrader's autograder, ``jupyter nbconvert
 --execute``) gains nothing from live widgets, and the Jupyter execution client can stall on a
@@ -78,3 +79,46 @@ def panel(fn, controls: dict, columns: int = 2):
     per = -(-len(items) // columns)
     boxes = [w.VBox(items[i:i + per]) for i in range(0, len(items), per)]
     return w.VBox([w.HBox(boxes), w.interactive_output(fn, made)])
+
+
+def _shown(value) -> str:
+    return f"{value:.3g}" if isinstance(value, float) else str(value)
+
+
+def stills(render, controls: dict, values: dict, gap: int = 6, stacked: bool = False,
+           dpi: float = 110) -> list:
+    """A few states per control for a reader who cannot move them: headless, for each control
+    named in ``values``, one row of what ``render`` draws at each of ``values[name]`` (the other
+    controls at their values); live, [] (the sliders show every state) and ``render`` is not
+    called.  ``render(**settings)`` returns an RGBA image (h, w, 4), the same shape each time,
+    and a note; a setting drawn once is not drawn again.  Returns [(caption, PNG bytes)], the
+    caption in Markdown (the control, each value with its note), the images side by side (one
+    above the other if ``stacked``), ``gap`` white pixels apart, in a palette of 128 colours (a
+    third of the bytes of RGB), the PNG saying its resolution, ``dpi``."""
+    if not headless():
+        return []
+    import io
+
+    import numpy as np
+    from PIL import Image
+    base = {k: c.value for k, c in controls.items()}
+    drawn: dict = {}
+    rows = []
+    for name, picks in values.items():
+        shots = []
+        for v in picks:
+            key = tuple(sorted({**base, name: v}.items()))
+            if key not in drawn:
+                drawn[key] = render(**dict(key))
+            shots.append(drawn[key])
+        h, w = shots[0][0].shape[:2]
+        white = np.full((gap, w, 4) if stacked else (h, gap, 4), 255, dtype=np.uint8)
+        row = (np.vstack if stacked else np.hstack)(
+            [part for image, _ in shots for part in (image, white)][:-1])
+        png = io.BytesIO()
+        palette = Image.fromarray(row[..., :3]).quantize(128, method=Image.Quantize.FASTOCTREE)
+        palette.save(png, format="png", dpi=(dpi, dpi))
+        notes = "; ".join(f"{_shown(v)}{' (default)' if v == base[name] else ''}: {note}"
+                          for v, (_, note) in zip(picks, shots))
+        rows.append((f"**{controls[name].description}** — {notes}", png.getvalue()))
+    return rows
