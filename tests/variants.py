@@ -26,7 +26,8 @@ import nbformat
 
 NOTEBOOKS = Path(__file__).resolve().parent.parent / "notebooks"
 BEGIN, END = "### BEGIN SOLUTION", "### END SOLUTION"
-SECTION = re.compile(r"^## (\d+)[a-z]?\.")
+#: a numbered section's heading: "## 2. ...", "## 2 · ...", "## 2 The ..."
+SECTION = re.compile(r"^## (\d+)[a-z]?(?:\.|\s)")
 
 
 def cells(stem: str, sections=None) -> list:
