@@ -186,14 +186,14 @@ def test_a_wrong_answer_loses_its_points_whether_nbgrader_executes_it_or_not(tmp
 
 def test_the_readme_and_the_course_page_state_the_exercise_count_and_points():
     text = (NOTEBOOKS.parent / "README.md").read_text() + (NOTEBOOKS.parent / "docs" / "course.md").read_text()
-    stated = re.findall(r"\((\d+) in all, 4 or 5 per notebook, (\d+) points\)", " ".join(text.split()))
+    stated = re.findall(r"\((\d+) in all, 4 to 6 per notebook, (\d+) points\)", " ".join(text.split()))
     assert len(stated) == 2, stated
     (n, points), = {tuple(map(int, s)) for s in stated}
     counts = [len(exercises(nb)) for nb in COURSE]
     total = sum(c.metadata["nbgrader"].get("points", 0) for nb in COURSE
                 for c in nbformat.read(nb, as_version=4).cells
                 if c.metadata.get("nbgrader", {}).get("grade"))
-    assert (n, points) == (sum(counts), total) and set(counts) <= {4, 5}
+    assert (n, points) == (sum(counts), total) and set(counts) <= {4, 5, 6}
 
 
 @pytest.mark.parametrize("notebook", COURSE, ids=lambda p: p.stem)
@@ -213,3 +213,30 @@ def test_every_notebook_ends_with_what_was_learned_and_where_to_go_next(notebook
     links = re.findall(r"\]\(([^)]+\.ipynb)\)", nxt.group(1))
     names = {p.name for p in COURSE}
     assert links and set(links) <= names, (notebook.stem, links)
+
+
+def _by_parts(text: str) -> set[str]:
+    """The exercises the course page says are graded part by part: every exercise of the
+    notebooks it names ("00–04, 06"), and the single exercises it names ("5.6, 7.3")."""
+    said = re.search(r"The test cells of notebooks (.*?), and of\s+exercises (.*?), grade each part",
+                     " ".join(text.split()))
+    notebooks, singles = said.groups()
+    stems = set()
+    for item in re.split(r",\s*|\s+and\s+", notebooks):
+        a, _, b = item.partition("–")
+        stems |= {f"{k:02d}" for k in range(int(a), int(b or a) + 1)}
+    found = {f"{int(nb.stem[:2])}.{k}" for nb in COURSE if nb.stem[:2] in stems
+             for k in range(1, len(exercises(nb)) + 1)}
+    return found | set(re.split(r",\s*|\s+and\s+", singles))
+
+
+def test_the_course_page_names_the_exercises_graded_by_parts():
+    """Exactly the exercises whose test cells grade with Checks, as the course page says."""
+    graded = set()
+    for nb in COURSE:
+        for cell in nbformat.read(nb, as_version=4).cells:
+            meta = cell.metadata.get("nbgrader", {})
+            if meta.get("grade") and "Checks(" in cell.source:
+                n, k = re.match(r"ex-(\d+)-(\d+)-test", meta["grade_id"]).groups()
+                graded.add(f"{int(n)}.{int(k)}")
+    assert graded == _by_parts((NOTEBOOKS.parent / "docs" / "course.md").read_text())
