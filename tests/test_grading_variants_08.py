@@ -10,7 +10,6 @@ for 8.3, an actual march of the steps and a symmetric standard eigenproblem for 
 answers (most of them the notebook's own solution with one mistake, so that they follow it) lose
 points, each failed part saying what was checked.
 """
-import os
 import re
 
 import pytest
@@ -163,9 +162,9 @@ _GRADED: dict = {}
 def graded():
     """Every variant graded once per session."""
     if not _GRADED:
-        os.environ.setdefault("HYDROLAB_HEADLESS", "1")
-        with threadpool_limits(1):          # one BLAS thread: the cores are shared
-            _GRADED.update(grade(STEM, ANSWERS))
+        with pytest.MonkeyPatch.context() as mp, threadpool_limits(1):   # one BLAS thread: shared cores
+            mp.setenv("HYDROLAB_HEADLESS", "1")     # set for the grading only: a Voila server started
+            _GRADED.update(grade(STEM, ANSWERS))    # later on this worker must open its widgets
     return _GRADED
 
 

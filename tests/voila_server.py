@@ -52,6 +52,7 @@ class Server:
         self.stop()
         port = _free_port()
         env = dict(os.environ)
+        env.pop("HYDROLAB_HEADLESS", None)            # a student's page: the sliders open their widgets
         env["JUPYTER_PATH"] = os.pathsep.join(filter(None, [str(TEMPLATES), env.get("JUPYTER_PATH")]))
         self.proc = subprocess.Popen([str(VOILA), str(self.notebook), f"--port={port}",
                                       "--no-browser", "--Voila.ip=127.0.0.1", *VOILA_ARGS],
@@ -90,16 +91,15 @@ def served(notebook: Path = NOTEBOOK, timeout: float = 60.0):
         server.stop()
 
 
-def open_page(browser, server: Server, setup=None, attempts: int = 6, timeout: float = 35_000):
+def open_page(browser, server: Server, setup=None, attempts: int = 6, timeout: float = 25_000):
     """A new page of ``server`` loaded up to its first figure.  Voilà's page load stalls now
     and then for good: the kernel and the server both idle, the page on "Executing 10 of 29".
     Measured here with two processes spinning on the two cores: 8 stalls in 10 fresh servers
     (7 in 10 with ipykernel 6, 5 in 10 with progressive rendering, 6 in 8 with a preheated
     kernel); beside the test suite, 5 in the first 9; idle, none in 7.  A load that
-    completes shows its figure in 5 s idle, 8-17 s busy (the notebook has grown since: two
-    graded exercises and the slider states drawn for the book).  A load that has not shown it
-    within ``timeout`` ms (35 s: twice the slowest completed load measured; at 25 s a whole
-    run of the suite, its variant grading beside it, met six in a row) is abandoned and tried again
+    completes shows its figure in 5 s idle, 8-17 s busy.  A load that has not shown it
+    within ``timeout`` ms (25 s: 1.5 times the slowest completed load measured; a stall cost
+    40 s before, and a whole run of the suite met two or three) is abandoned and tried again
     on a fresh server (a new page on the
     same server stalled again); at the suite's rate of stalls (5 in 9), six attempts all stall
     about once in 36 runs, four about once in 11.  ``setup(page)`` runs on each new page
