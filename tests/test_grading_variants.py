@@ -14,21 +14,17 @@ SparseEfficiencyWarning, which must not cost a point), a 4.1 answered with sympy
 whose tangent lacks the excess content's (it converges, linearly: the order check fails it), and
 a 15.1 whose storage takes E for λ + 2μ.  A notebook runs only as far as its last exercise graded here.
 """
-import ast
-import contextlib
-import io
 import re
-import textwrap
-import warnings
-from pathlib import Path
 
 import matplotlib
 import nbformat
 import pytest
 
+from variants import NOTEBOOKS, assert_fair, grade
+from variants import run as _run, with_regions as _with_region     # noqa: F401 (05, 07, 14 use them)
+
 matplotlib.use("agg")
 
-NOTEBOOKS = Path(__file__).resolve().parent.parent / "notebooks"
 
 ANSWERS_04 = {
     "ex-04-1": {
@@ -297,68 +293,6 @@ ANSWERS = {"00_overview": ANSWERS_00, "04_fe_1d": ANSWERS_04, "13_linear_validit
                          [_OWN_SYMBOL, _CONSTANT.replace("return sym.simplify(-residual", "return sym.simplify(residual")]]}}}
 
 
-def _with_region(source: str, regions) -> str:
-    """``source`` with the text between each pair of its solution markers replaced by the next
-    of ``regions`` (a string for one region), indented as the markers are."""
-    regions = [regions] if isinstance(regions, str) else list(regions)
-    lines, out, k = source.splitlines(True), [], 0
-    while k < len(lines):
-        if lines[k].strip() != "### BEGIN SOLUTION":
-            out.append(lines[k])
-            k += 1
-            continue
-        indent = lines[k][: len(lines[k]) - len(lines[k].lstrip())]
-        out.append(textwrap.indent(regions.pop(0), indent))
-        k = next(j for j in range(k, len(lines)) if lines[j].strip() == "### END SOLUTION") + 1
-    assert not regions, "more regions than the cell has"
-    return "".join(out)
-
-
-def _run(source: str, namespace: dict):
-    """Execute a cell (its IPython magics, such as ``%matplotlib inline``, left out); returns
-    the value of its last expression (None if it has none)."""
-    source = "".join(line for line in source.splitlines(True) if not line.lstrip().startswith("%"))
-    tree = ast.parse(source)
-    last = tree.body.pop() if tree.body and isinstance(tree.body[-1], ast.Expr) else None
-    exec(compile(tree, "<cell>", "exec"), namespace)
-    if last is not None:
-        return eval(compile(ast.Expression(last.value), "<cell>", "eval"), namespace)
-    return None
-
-
-def _grade(stem: str) -> dict:
-    """{(exercise, "right"/"wrong", k): (score, points, the checks' summary)} for the answers
-    of notebook ``stem``, and under (exercise, kind, k, "warned") the warnings the checks
-    recorded."""
-    nb = nbformat.read(NOTEBOOKS / f"{stem}.ipynb", as_version=4)
-    cells = [c for c in nb.cells if c.cell_type == "code"]
-    namespace = {"__name__": "__main__", "display": lambda *a, **k: None}
-    out = {}
-    for k, cell in enumerate(cells):
-        meta = cell.metadata.get("nbgrader", {})
-        key = meta.get("grade_id", "").rsplit("-", 1)[0]
-        if meta.get("solution") and key in ANSWERS[stem]:
-            test = next(c for c in cells[k + 1:] if c.metadata.get("nbgrader", {}).get("grade"))
-            for kind, regions in ANSWERS[stem][key].items():
-                for j, region in enumerate(regions):
-                    trial = dict(namespace)
-                    shown = io.StringIO()
-                    with contextlib.redirect_stdout(shown):
-                        try:
-                            _run(_with_region(cell.source, region), trial)
-                        except Exception as e:                  # the answer cell itself fails
-                            print(f"answer cell: {type(e).__name__}: {e}")
-                        score = _run(test.source, trial)
-                    out[key, kind, j] = (score, test.metadata["nbgrader"]["points"], shown.getvalue())
-                    out[key, kind, j, "warned"] = trial["checks"].warnings
-            if {k[0] for k in out} >= set(ANSWERS[stem]):
-                break                                   # every exercise graded: the rest is not needed
-        with contextlib.redirect_stdout(io.StringIO()), warnings.catch_warnings():
-            warnings.simplefilter("ignore")                 # the notebook's own, shown where it runs
-            _run(cell.source, namespace)
-    return out
-
-
 _GRADED: dict = {}
 
 
@@ -369,7 +303,7 @@ def graded(monkeypatch):
 
     def get(stem):
         if stem not in _GRADED:
-            _GRADED[stem] = _grade(stem)
+            _GRADED[stem] = grade(stem, ANSWERS[stem])
         return _GRADED[stem]
     return get
 
@@ -382,14 +316,7 @@ CASES = [(stem, key, kind, j) for stem, answers in ANSWERS.items() for key, kind
     pytest.param(*case, id=f"{case[1]}-{case[2]}{case[3]}",
                  marks=pytest.mark.xdist_group(f"notebook-{case[0]}")) for case in CASES])
 def test_a_right_answer_gets_full_marks_and_a_wrong_one_loses_points_saying_why(graded, stem, key, kind, j):
-    score, points, shown = graded(stem)[key, kind, j]
-    if kind == "right":
-        assert score == points, shown
-        assert "failed" not in shown, shown
-    else:
-        assert score is not None and 0 <= score < points, shown
-        failed = [line for line in shown.splitlines() if line.strip().startswith("failed")]
-        assert failed and all(re.search(r"\): .+", line) for line in failed), shown
+    assert_fair(graded(stem)[key, kind, j], kind)
 
 
 @pytest.mark.parametrize("stem", ["00_overview", "04_fe_1d"])
