@@ -17,15 +17,12 @@ effectivity is graded on the student's own estimate.  nbgrader's stub scores not
 saying why.
 """
 import ast
-import contextlib
-import io
 import re
-import warnings
 
-import nbformat
 import pytest
 
-from test_grading_variants import NOTEBOOKS, _run, _with_region
+import variants
+from variants import grade
 from unanswered import statements
 
 STEM = "14_poroelastic_benchmarks"
@@ -34,17 +31,8 @@ EXERCISE = "ex-14-5"
 pytestmark = pytest.mark.xdist_group(f"notebook-{STEM}")
 
 
-def _cells(needed_only: bool = False):
-    """The notebook's code cells; with ``needed_only``, those 14.5 needs: the set-up before
-    section 1 and section 7, where its runs are made (the gallery runs of sections 1-6 are the
-    notebook's most expensive cells, and the exercise reads none of them)."""
-    cells, keep, out = nbformat.read(NOTEBOOKS / f"{STEM}.ipynb", as_version=4).cells, True, []
-    for c in cells:
-        if c.cell_type == "markdown" and c.source.startswith("## "):
-            keep = c.source.startswith("## 7.") or not needed_only
-        elif c.cell_type == "code" and keep:
-            out.append(c)
-    return out
+def _cells():
+    return variants.cells(STEM)
 
 
 def _grade_id(cell) -> str:
@@ -115,41 +103,17 @@ WRONG = {
 STUB = "raise NotImplementedError()\n"           # nbgrader's student version of the answer
 
 
-def _trial(namespace, answer, test, region):
-    """(score, the checks' summary) of one variant of 14.5."""
-    trial = dict(namespace)
-    shown = io.StringIO()
-    with contextlib.redirect_stdout(shown):
-        try:
-            _run(_with_region(answer.source, region), trial)
-        except Exception as e:                          # the answer cell itself fails
-            print(f"answer cell: {type(e).__name__}: {e}")
-        score = _run(test.source, trial)
-    return score, shown.getvalue()
-
-
 def _grade() -> dict:
     """{(kind, name): (score, points, summary)} for the variants of 14.5; kind "right", "wrong",
-    "stub" (nbgrader's student version) or "solution" (the notebook's own)."""
-    cells = _cells(needed_only=True)
-    namespace = {"__name__": "__main__", "display": lambda *a, **k: None}
-    variants = {("solution", "the notebook's"): SOLUTION, ("stub", "unanswered"): STUB}
-    variants |= {("right", name): region for name, region in RIGHT.items()}
-    variants |= {("wrong", name): region for name, (region, _) in WRONG.items()}
-    for k, cell in enumerate(cells):
-        if _grade_id(cell) == f"{EXERCISE}-solution":
-            test = cells[k + 1]
-            assert _grade_id(test) == f"{EXERCISE}-test"
-            points = test.metadata["nbgrader"]["points"]
-            out = {}
-            for key, region in variants.items():
-                score, shown = _trial(namespace, cell, test, region)
-                out[key] = (score, points, shown)
-            return out
-        with contextlib.redirect_stdout(io.StringIO()), warnings.catch_warnings():
-            warnings.simplefilter("ignore")                 # the notebook's own, shown where it runs
-            _run(cell.source, namespace)
-    raise AssertionError(f"no answer cell {EXERCISE}-solution in {STEM}")
+    "stub" (nbgrader's student version) or "solution" (the notebook's own); graded on the
+    set-up and section 7, where its runs are made (the gallery runs of sections 1-6 are the
+    notebook's most expensive cells, and the exercise reads none of them)."""
+    names = {"solution": ["the notebook's"], "stub": ["unanswered"], "right": list(RIGHT),
+             "wrong": list(WRONG)}
+    regions = {"solution": [SOLUTION], "stub": [STUB], "right": list(RIGHT.values()),
+               "wrong": [region for region, _ in WRONG.values()]}
+    out = grade(STEM, {EXERCISE: regions}, sections={7})
+    return {(kind, names[kind][j]): v for (_, kind, j, *warned), v in out.items() if not warned}
 
 
 _GRADED: dict = {}
