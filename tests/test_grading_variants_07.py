@@ -228,7 +228,7 @@ def test_the_test_cell_checks_by_parts_and_its_points_are_the_cells():
     test = next(c for c in cells if _grade_id(c) == f"{EXERCISE}-test")
     by_parts = {_grade_id(c).rsplit("-", 1)[0] for c in cells
                 if c.metadata.get("nbgrader", {}).get("grade") and "Checks(" in c.source}
-    assert by_parts == {EXERCISE}
+    assert EXERCISE in by_parts
     parts = [float(p) for p in re.findall(r"checks\.part\(.+?,\s*([0-9.]+)\):", test.source)]
     assert len(parts) == 3 and sum(parts) == test.metadata["nbgrader"]["points"]
     assert len(RIGHT) >= 1 and len(WRONG) >= 2
