@@ -218,16 +218,16 @@ def test_every_notebook_ends_with_what_was_learned_and_where_to_go_next(notebook
 def _by_parts(text: str) -> set[str]:
     """The exercises the course page says are graded part by part: every exercise of the
     notebooks it names ("00–04, 06"), and the single exercises it names ("5.6, 7.3")."""
-    said = re.search(r"The test cells of notebooks (.*?), and of\s+exercises (.*?), grade each part",
-                     " ".join(text.split()))
-    notebooks, singles = said.groups()
+    said = re.search(r"The test cells of notebooks (.*?)(?: \(every exercise\))?(?:, and of exercises (.*?))?,? "
+                     r"grade each part", " ".join(text.split()))
+    notebooks, singles = said[1], said[2] or ""
     stems = set()
     for item in re.split(r",\s*|\s+and\s+", notebooks):
         a, _, b = item.partition("–")
         stems |= {f"{k:02d}" for k in range(int(a), int(b or a) + 1)}
     found = {f"{int(nb.stem[:2])}.{k}" for nb in COURSE if nb.stem[:2] in stems
              for k in range(1, len(exercises(nb)) + 1)}
-    return found | set(re.split(r",\s*|\s+and\s+", singles))
+    return found | set(filter(None, re.split(r",\s*|\s+and\s+", singles)))
 
 
 def test_the_course_page_names_the_exercises_graded_by_parts():

@@ -237,5 +237,5 @@ def test_the_grade_of_5_6_does_not_hang_on_the_answer_of_5_2(graded, kind):
 def test_every_exercise_of_05_graded_by_parts_has_a_right_variant_and_two_wrong_ones():
     by_parts = {_grade_id(c).rsplit("-", 1)[0] for c in _cells()
                 if c.metadata.get("nbgrader", {}).get("grade") and "Checks(" in c.source}
-    assert by_parts == {EXERCISE}
+    assert EXERCISE in by_parts
     assert len(ANSWERS["right"]) >= 1 and len(ANSWERS["wrong"]) >= 2

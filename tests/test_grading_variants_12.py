@@ -101,7 +101,7 @@ def test_every_exercise_of_12_graded_by_parts_has_a_right_variant_and_two_wrong_
     nb = nbformat.read(variants.NOTEBOOKS / f"{STEM}.ipynb", as_version=4)
     by_parts = {c.metadata["nbgrader"]["grade_id"].rsplit("-", 1)[0] for c in nb.cells
                 if c.metadata.get("nbgrader", {}).get("grade") and "Checks(" in c.source}
-    assert by_parts == set(ANSWERS_12)
+    assert set(ANSWERS_12) <= by_parts            # 12.2 and 12.3: tests/test_grading_variants_12_others.py
     assert all(len(v["right"]) >= 1 and len(v["wrong"]) >= 2 for v in ANSWERS_12.values())
 
 
