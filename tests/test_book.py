@@ -203,6 +203,16 @@ def _answers(notebook: Path) -> list[str]:
     return sorted(line for line in lines if line not in student)
 
 
+def _notebook_text(path: Path) -> str:
+    """What a downloaded notebook holds, decoded: every cell's source and its outputs' text (not
+    the JSON file's text, whose escaped quotes would make a visible line look like another)."""
+    cells = json.loads(path.read_text())["cells"]
+    return "\n".join("".join(c["source"]) + "".join(
+        "".join(o.get("text", "")) + "".join("".join(v) for k, v in o.get("data", {}).items()
+                                            if k.startswith("text/"))
+        for o in c.get("outputs", [])) for c in cells)
+
+
 @pytest.mark.parametrize("notebook", NOTEBOOKS, ids=lambda p: p.stem)
 def test_the_student_book_holds_no_answer_and_the_instructor_book_all(book, instructor_book, notebook):
     """Every line of a solution or a hidden test is absent from the student page (its text and
@@ -211,7 +221,7 @@ def test_the_student_book_holds_no_answer_and_the_instructor_book_all(book, inst
     answers = _answers(notebook)
     if not answers:
         pytest.skip("no exercise")
-    page, source = _text(book / f"{notebook.stem}.html"), (book / "_sources" / notebook.name).read_text()
+    page, source = _text(book / f"{notebook.stem}.html"), _notebook_text(book / "_sources" / notebook.name)
     assert [a for a in answers if a in page or a in source] == []
     assert "BEGIN SOLUTION" not in page + source and "HIDDEN TESTS" not in page + source
     teacher = _text(instructor_book / f"{notebook.stem}.html")
