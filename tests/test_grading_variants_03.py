@@ -137,8 +137,7 @@ def graded(monkeypatch):
     monkeypatch.setenv("HYDROLAB_HEADLESS", "1")
     if not _GRADED:
         cells_needed = needed()
-        monkeypatch.setattr(variants, "cells", lambda stem, sections=None: cells_needed)
-        _GRADED.update(grade(STEM, ANSWERS_03))
+        _GRADED.update(grade(STEM, ANSWERS_03, code=cells_needed))
     return _GRADED
 
 

@@ -156,9 +156,8 @@ def graded(monkeypatch):
     monkeypatch.setenv("HYDROLAB_HEADLESS", "1")
     if not _GRADED:
         cells_needed = needed()
-        monkeypatch.setattr(variants, "cells", lambda stem, sections=None: cells_needed)
         with threadpool_limits(1):                      # one BLAS thread: the cores are shared
-            _GRADED.update(grade(STEM, ANSWERS))
+            _GRADED.update(grade(STEM, ANSWERS, code=cells_needed))
     return _GRADED
 
 

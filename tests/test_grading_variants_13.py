@@ -101,13 +101,11 @@ def on_rung1(name):
 ladder_runs = {"example4_symmetric_load": on_rung1("example4_symmetric_load")}
 '''
 
-_CELLS = variants.cells
-
 
 def _exercise_cells(stem, sections=None):
     """The set-up and the exercises' own cells (Section 5's runs standing in before 13.5)."""
     out = []
-    for c in _CELLS(stem, sections):
+    for c in variants.cells(stem, sections):
         gid = variants.grade_id(c)
         if gid == "ex-13-5-solution":
             out.append(nbformat.v4.new_code_cell(_LADDER))
@@ -133,16 +131,15 @@ _GRADED: dict = {}
 
 def _graded() -> dict:
     if not _GRADED:
-        setup = _CELLS(STEM, sections=set())            # the cells before Section 1
+        setup = variants.cells(STEM, sections=set())            # the cells before Section 1
         scene, difference = validity.scene, validity.difference
         try:
-            variants.cells = lambda stem, sections=None: setup + _exercise_cells(stem)
             # 13.3's runs, each load run once however many variants and checks ask for it
             validity.scene = _once(scene, lambda family, load, material=None: (family, float(load), id(material)))
             validity.difference = _once(difference, lambda problem, grid: (id(problem), tuple(grid)))
-            _GRADED.update(grade(STEM, ANSWERS_13))
+            _GRADED.update(grade(STEM, ANSWERS_13, code=setup + _exercise_cells(STEM)))
         finally:
-            variants.cells, validity.scene, validity.difference = _CELLS, scene, difference
+            validity.scene, validity.difference = scene, difference
     return _GRADED
 
 

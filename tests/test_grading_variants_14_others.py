@@ -104,8 +104,7 @@ def graded(monkeypatch):
     monkeypatch.setenv("HYDROLAB_HEADLESS", "1")
     if not _GRADED:
         cells_needed = needed()
-        monkeypatch.setattr(variants, "cells", lambda stem, sections=None: cells_needed)
-        _GRADED.update(grade(STEM, ANSWERS))
+        _GRADED.update(grade(STEM, ANSWERS, code=cells_needed))
     return _GRADED
 
 

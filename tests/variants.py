@@ -17,12 +17,15 @@ from __future__ import annotations
 import ast
 import contextlib
 import io
+import os
 import re
 import textwrap
 import warnings
 from pathlib import Path
 
 import nbformat
+
+from hydrolab.course.widgets import HEADLESS      # what the course's slider cells read
 
 NOTEBOOKS = Path(__file__).resolve().parent.parent / "notebooks"
 BEGIN, END = "### BEGIN SOLUTION", "### END SOLUTION"
@@ -101,11 +104,26 @@ def run(source: str, namespace: dict):
     return None
 
 
-def grade(stem: str, answers: dict, sections=None) -> dict:
+def grade(stem: str, answers: dict, sections=None, code=None) -> dict:
     """{(exercise, kind, j): (score, points, summary)} for ``answers`` {exercise: {kind: [the
     regions of variant j, ...]}} (kinds "right" and "wrong"), graded by the notebook's test
-    cells; (exercise, kind, j, "warned") holds the warnings the checks recorded."""
-    code = cells(stem, sections)
+    cells; (exercise, kind, j, "warned") holds the warnings the checks recorded.  ``code``, if
+    given, is the list of cells to run instead of :func:`cells` ``(stem, sections)`` (the cells
+    an exercise needs, picked by the caller).  The cells run headless (``HYDROLAB_HEADLESS=1``,
+    as nbgrader runs them); the environment is restored after, so that a Voila server started
+    later in the process opens its widgets."""
+    saved = os.environ.get(HEADLESS)
+    os.environ[HEADLESS] = "1"
+    try:
+        return _grade(stem, answers, cells(stem, sections) if code is None else list(code))
+    finally:
+        if saved is None:
+            os.environ.pop(HEADLESS, None)
+        else:
+            os.environ[HEADLESS] = saved
+
+
+def _grade(stem: str, answers: dict, code: list) -> dict:
     namespace = {"__name__": "__main__", "display": lambda *a, **k: None}
     out: dict = {}
     for k, cell in enumerate(code):
