@@ -151,9 +151,9 @@ def test_the_difference_from_the_linear_model_scales_as_the_load_squared():
     assert abs(fit_rate(loads, diffs) - 2.0) <= 0.05, diffs
 
 
-def test_finite_strain_is_refused_on_a_plate_by_name():
-    with pytest.raises(ValueError, match=r"model = 'finite-strain' is out of range for a 2D mesh: allowed"):
-        Problem(rectangle(1e-3, 1e-3, 2, 2, "q4"), get("q4", dim=2), MAT,
+def test_finite_strain_is_refused_in_plane_stress_by_name():
+    with pytest.raises(ValueError, match=r"model = 'finite-strain' is out of range for plane = 'stress': allowed"):
+        Problem(rectangle(1e-3, 1e-3, 2, 2, "q4"), get("q4", dim=2), MAT, plane="stress",
                 dirichlet=(Dirichlet("ux", "left", 0.0), Dirichlet("uy", "left", 0.0)), model=RUNG2)
 
 

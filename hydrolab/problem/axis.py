@@ -17,7 +17,7 @@ from ..errors import InputError
 
 def check_axis(problem) -> None:
     """Refuse, for plane = "axisymmetric": nodes at r < 0; nodes on the axis r = 0 whose
-    u_r ("ux") no condition holds at zero; a model other than "linear"."""
+    u_r ("ux") no condition holds at zero."""
     if not problem.case.axisymmetric:
         return
     nodes = problem.mesh.nodes
@@ -27,9 +27,6 @@ def check_axis(problem) -> None:
         k = int(np.argmin(r))
         raise InputError(f"plane = 'axisymmetric': node {k} lies at r = x = {r[k]:.6g} m; "
                          "allowed: the body of revolution at r >= 0 (x is the radius)")
-    if problem.model != "linear":
-        raise InputError(f"model = {problem.model!r} is out of range for plane = "
-                         "'axisymmetric': allowed 'linear'")
     on_axis = np.flatnonzero(r <= 1e-12 * size)
     held = [problem.mesh.boundaries[d.boundary] for d in problem.all_dirichlet
             if d.field == "ux" and bounds(d.value) == (0.0, 0.0)]

@@ -6,7 +6,7 @@ model               the content conserved, per reference volume (mol/m³)
 =================== ===========================================================================
 "linear"            c + c0 ε_v (Eq. (20)): the linearised logarithm, the paper's model
 "log-small-strain"  (c0 + c)(1 + ε_v) − c0: the logarithmic potential kept, small strain
-"finite-strain"     (c0 + c) λ − c0, λ = 1 + ∂u/∂X: rung 2, a 1D layer at finite strain
+"finite-strain"     (c0 + c) J − c0, J = det F: rung 2, finite strain (in 1D J = λ = 1 + ∂u/∂X)
 =================== ===========================================================================
 
 Both have the same equilibrium row (the osmotic pressure RT c is linear in c) and the same
@@ -14,9 +14,11 @@ Fickian flux, so the discrete content of rung 1 is the linear one, ``capacity @ 
 c0 β Mᵀ u), plus n(y)_i = ∫ φ_i e(c_h, ε_v,h) dV with e = c ε_v.  ε_v is the 3D volume strain:
 β m·ε + (capacity factor − 1) c / c0 (the second term is plane stress's ε_zz; zero otherwise).
 
-Rung 2 (1D only) keeps that content, exact in 1D (J = λ), and adds to the equilibrium row the
+Rung 2 on a 1D layer keeps that content, exact in 1D (J = λ), and adds to the equilibrium row the
 neo-Hookean stress's excess over Hooke's, ∫ φ' (P_el(λ) − (λ+2μ) ε), and to the diffusion row
-the pull-back of Fick's flux to the reference layer, ∫ φ' D (1/λ − 1) ∂c/∂X.
+the pull-back of Fick's flux to the reference layer, ∫ φ' D (1/λ − 1) ∂c/∂X.  Rung 2 in
+plane strain and on a body of revolution: :mod:`hydrolab.problem.finite_plane` (plane stress
+is refused there, naming the plane).
 """
 from __future__ import annotations
 
@@ -27,24 +29,35 @@ from ..fem import kernels
 from ..fem.geometry import geometry, rule_degree
 from ..model import generated_content as law
 from ..errors import InputError
+from .finite_plane import FiniteStrain2D
 
 MODELS = ("linear", "log-small-strain", "finite-strain")
-MODELS_2D = ("linear", "log-small-strain")
+#: the models of a 2D mesh: every rung (rung 2 in plane strain and axisymmetry only,
+#: :func:`check_model`)
+MODELS_2D = MODELS
 
 
-def check_model(model, dim: int = 1) -> str:
-    """``model`` if it is one of :data:`MODELS` (of :data:`MODELS_2D` on a 2D mesh), else a
-    InputError naming it."""
+def check_model(model, dim: int = 1, plane: str | None = None) -> str:
+    """``model`` if it is one of :data:`MODELS` (of :data:`MODELS_2D` on a 2D mesh) and, for
+    rung 2, ``plane`` is not "stress", else a InputError naming it."""
     allowed = MODELS if dim == 1 else MODELS_2D
     if model not in allowed:
         where = "" if model not in MODELS else f" for a {dim}D mesh"
         raise InputError(f"model = {model!r} is out of range{where}: allowed one of {allowed}")
+    if model == "finite-strain" and plane == "stress":
+        raise InputError("model = 'finite-strain' is out of range for plane = 'stress': allowed "
+                         "plane = 'strain' or 'axisymmetric' (in plane stress the thickness "
+                         "stretch would be a local unknown at every point, not built)")
     return model
 
 
 def excess_for(problem):
     """The nonlinear part of ``problem``'s model (None for the linear model)."""
-    return None if problem.model == "linear" else EXCESS[problem.model](problem)
+    if problem.model == "linear":
+        return None
+    if problem.model == "finite-strain" and problem.mesh.dim == 2:
+        return FiniteStrain2D(problem)
+    return EXCESS[problem.model](problem)
 
 
 class ExcessContent:

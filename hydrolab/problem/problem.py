@@ -77,7 +77,8 @@ class Problem:
         ``plates`` may likewise be a mapping {side: force} of frictionless plates along each
         side's normal.
     model : "linear" (the paper's, default), "log-small-strain" (the logarithmic chemical
-        potential kept, rung 1 of the model ladder) or, in 1D, "finite-strain" (rung 2); the
+        potential kept, rung 1 of the model ladder) or "finite-strain" (rung 2: a 1D layer, plane
+        strain or a body of revolution); the
         nonlinear rungs are solved by Newton's method: see :mod:`hydrolab.problem.ladder`.
 
     The problem is validated when built: cells that do not fit the element, unknown fields
@@ -120,6 +121,7 @@ class Problem:
         object.__setattr__(self, "plates", as_plates(self.mesh, self.plates))
         object.__setattr__(self, "pressures", tuple(self.pressures))
         case_for(self.mesh.dim, self.plane)
+        check_model(self.model, self.mesh.dim, self.plane)
         self._check_integration()
         self._check_conditions()
         check_axis(self)

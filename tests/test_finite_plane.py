@@ -1,0 +1,219 @@
+"""Rung 2 of the model ladder in 2D (plane strain, body of revolution): the derivation, the
+consistent tangent, homogeneous free swelling against its algebraic equilibrium, the rollers
+column against the 1D layer, objectivity, the small-load limit, the content a closed body keeps
+and Newton's quadratic convergence.  (The manufactured solutions: test_finite_plane_mms.py.)"""
+import dataclasses
+import warnings
+
+import numpy as np
+import pytest
+import sympy as sp
+from scipy.optimize import brentq
+
+from hydrolab.derive import finite
+from hydrolab.fem.elements import get
+from hydrolab.mesh import line, rectangle
+from hydrolab.model import Material
+from hydrolab.post import ion_content
+from hydrolab.post.conserved import internal_forces
+from hydrolab.post import fit_rate
+from hydrolab.problem import Dirichlet, Problem, Traction, layer, ramp
+from hydrolab.problem.finite_plane import FiniteStrain2D
+from hydrolab.problem.system import assemble_system
+from hydrolab.solve import MonotonicityWarning, integrate
+
+RUNG2 = "finite-strain"
+MAT = Material()
+A = 1e-3
+TAU = A**2 / MAT.D
+ELEMENTS = ["q4", "q8", "q9", "t3", "t6"]
+PLANES = ["strain", "axisymmetric"]
+ROLLERS = (Dirichlet("ux", "left", 0.0), Dirichlet("uy", "bottom", 0.0))
+
+
+def _square(element, plane, model=RUNG2, n=2, **kw):
+    return Problem(rectangle(A, A, n, n, element), get(element), MAT, plane=plane, model=model, **kw)
+
+
+def _run(p, times, **kw):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", MonotonicityWarning)
+        return list(integrate(p, times, **kw))
+
+
+def test_the_derivation_has_hookes_limit_van_t_hoff_and_frame_indifference():
+    """The excesses are of second order in (H, c); the Cauchy stress of the osmotic part is
+    χ RT c I exactly; P(QF) = Q P(F) for an in-plane rotation Q (numbers at a random F)."""
+    s = sp.Symbol("s")
+    small = {v: s * v for v in finite.H + (finite.c, finite.g1, finite.g2)}
+    ex = finite.excesses()
+    for e in ex["stress"] + [ex["content"]] + ex["flux"]:
+        assert sp.expand(sp.series(e.subs(small), s, 0, 2).removeO()) == 0
+    f = finite.deformation_gradient()
+    osm = sp.Matrix(3, 3, lambda i, j: 0)
+    for k, (i, j) in enumerate([(0, 0), (0, 1), (1, 0), (1, 1), (2, 2)]):
+        osm[i, j] = finite.osmotic_stress()[k]
+    assert sp.simplify(osm * f.T / f.det() - finite.chirt * finite.c * sp.eye(3)) == sp.zeros(3, 3)
+    rng = np.random.default_rng(3)
+    values = dict(zip(finite.H, 0.2 * rng.standard_normal(5))) | {finite.lam: 1.2e5, finite.mu: 4.9e5}
+    p_el = sp.Matrix([[finite.nominal_stress()[0], finite.nominal_stress()[1]],
+                      [finite.nominal_stress()[2], finite.nominal_stress()[3]]])
+    th = 0.7
+    q = sp.Matrix([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
+    fr = q * f[:2, :2].subs(values)
+    rotated = {finite.h11: fr[0, 0] - 1, finite.h12: fr[0, 1], finite.h21: fr[1, 0],
+               finite.h22: fr[1, 1] - 1, finite.h33: values[finite.h33]}
+    rotated |= {finite.lam: values[finite.lam], finite.mu: values[finite.mu]}
+    gap = p_el.subs(rotated) - q * p_el.subs(values)
+    assert max(abs(float(v)) for v in gap) <= 1e-9 * 4.9e5
+
+
+def _random_state(ex, rng, strain=0.02):
+    """Random nodal u (gradients of some 0.1) and c in [0, 100) mol/m³."""
+    return np.concatenate([strain * A * rng.standard_normal(ex.n_u), 100 * rng.random(ex.n_c)])
+
+
+@pytest.mark.parametrize("plane", PLANES)
+@pytest.mark.parametrize("element", ELEMENTS)
+def test_the_tangents_are_the_derivatives_of_the_excess_rows(element, plane):
+    """Central differences with steps of 1e-6 of each field's size: truncation ~1e-12 and
+    round-off ~1e-9 of a row's size, so 1e-6 is far above both and far below a wrong term."""
+    p = _square(element, plane, dirichlet=ROLLERS)
+    ex = FiniteStrain2D(p)
+    y = _random_state(ex, np.random.default_rng(11))
+    jac = {"equilibrium": ex.equilibrium_jacobian(y).toarray(), "diffusion": ex.diffusion_jacobian(y).toarray(),
+           "content": ex.jacobian(y).toarray()}
+    rows = {"equilibrium": ex.equilibrium, "diffusion": ex.diffusion, "content": ex}
+    h = np.concatenate([np.full(ex.n_u, 1e-6 * 0.02 * A), np.full(ex.n_c, 1e-4)])
+    for name, f in rows.items():
+        fd = np.column_stack([(f(y + h[j] * e) - f(y - h[j] * e)) / (2 * h[j])
+                              for j, e in enumerate(np.eye(y.size))])
+        assert np.abs(fd - jac[name]).max() <= 1e-6 * np.abs(jac[name]).max(), name
+
+
+def _free_stretch(c_b, n):
+    """The stretch λ of free swelling in a bath c_b, from the principal Cauchy stress of the
+    neo-Hookean solid (Holzapfel §6.5), σ = (μ(λ² − 1) + Λ ln J)/J − RT c_b = 0 with J = λⁿ
+    (n = 2: plane strain, λ_z = 1; n = 3: a body free in every direction), on the branch that
+    starts at λ = 1 (the stress has a largest value: a bath beyond it has no equilibrium)."""
+    f = lambda s: (MAT.mu * (s * s - 1) + MAT.lam * np.log(s**n)) / s**n + MAT.chi * MAT.RT * c_b
+    peak = max(np.linspace(1.0, 3.0, 2001), key=lambda s: f(s) - MAT.chi * MAT.RT * c_b)
+    return brentq(f, 1.0, peak)
+
+
+@pytest.mark.parametrize("plane,c_b", [("strain", 100.0), ("axisymmetric", 60.0)])
+@pytest.mark.parametrize("element", ELEMENTS)
+def test_free_swelling_reaches_the_algebraic_equilibrium_stretch(element, plane, c_b):
+    """A square (plane strain: λ_x = λ_y = λ, λ_z = 1) or a cylinder (axisymmetric: free in r, z
+    and the hoop: λ_r = λ_z = λ_θ = λ, a piece of a freely swelling sphere's state) on
+    rollers in a bath c_b on its far sides: u = (λ − 1) X everywhere after 300 diffusion times.
+    The linear model's strain is 20 % or more off."""
+    p = _square(element, plane, dirichlet=ROLLERS + (Dirichlet("c", "right", c_b), Dirichlet("c", "top", c_b)))
+    times = np.concatenate([[0.0], np.geomspace(1.0, 300 * TAU, 40)])
+    (_, s), = _run(p, times)[-1:]
+    stretch = _free_stretch(c_b, 2 if plane == "strain" else 3)
+    u = s.u.reshape(-1, 2)
+    assert np.abs(u - (stretch - 1) * p.mesh.nodes).max() <= 1e-9 * (stretch - 1) * A
+    assert np.abs(s.c - c_b).max() <= 1e-9 * c_b
+    (_, lin), = _run(dataclasses.replace(p, model="linear"), times)[-1:]
+    assert np.abs(lin.u.reshape(-1, 2)[:, 0]).max() / A <= 0.8 * (stretch - 1)
+
+
+@pytest.mark.parametrize("element,line_element", [("q4", "line2"), ("q9", "line3")])
+def test_the_rollers_column_is_the_1d_layer_at_finite_strain(element, line_element):
+    """A column on rollers at both sides (u_x = 0), fixed below, in a bath on top: uniaxial
+    strain along y, F = diag(1, λ, 1), so J = λ and J C⁻¹ = 1/λ along y: the 1D layer's rung 2,
+    to round-off, at every step (a traction on top as well)."""
+    n = 6
+    col = Problem(rectangle(0.2 * A, A, 1, n, element), get(element), MAT, model=RUNG2,
+                  dirichlet=(Dirichlet("ux", "left", 0.0), Dirichlet("ux", "right", 0.0),
+                             Dirichlet("uy", "bottom", 0.0), Dirichlet("c", "top", 200.0)),
+                  tractions=(Traction("top", (0.0, ramp(-5e4, duration=TAU))),))
+    lay = dataclasses.replace(layer(MAT, A, n, line_element, c_b=200.0, traction=ramp(-5e4, duration=TAU)),
+                              model=RUNG2)
+    times = np.concatenate([[0.0], np.geomspace(0.01 * TAU, 10 * TAU, 30)])
+    y = col.mesh.nodes[:, 1]
+    left = np.isclose(col.mesh.nodes[:, 0], 0.0)
+    order = np.argsort(y[left])
+    for (_, s2), (_, s1) in zip(_run(col, times), _run(lay, times)):
+        u2 = s2.u.reshape(-1, 2)[left, 1][order]
+        assert np.abs(u2 - s1.u).max() <= 1e-10 * np.abs(s1.u).max()
+        assert np.abs(s2.c[left][order] - s1.c).max() <= 1e-10 * 200.0
+
+
+def _transient(element="q9", n=3, c_b=150.0, model=RUNG2, steps=6):
+    """A square on rollers half way to swelling in a bath on its far sides: a state with
+    every gradient non-uniform."""
+    p = _square(element, "strain", model=model, n=n,
+                dirichlet=ROLLERS + (Dirichlet("c", "right", c_b), Dirichlet("c", "top", c_b)))
+    (_, s), = _run(p, np.linspace(0.0, 0.05 * TAU, steps + 1))[-1:]
+    return p, s
+
+
+def test_a_rigid_rotation_changes_no_content_and_rotates_the_forces():
+    """u' = Q(X + u) − X, c' = c for an in-plane rotation Q by 0.6 rad: rung 2's content and
+    diffusion row are unchanged and its internal forces rotate (P(QF) = Q P(F)), to
+    round-off; the linear model's do not (its strain is not objective)."""
+    p, s = _transient()
+    x = p.mesh.nodes
+    q = np.array([[np.cos(0.6), -np.sin(0.6)], [np.sin(0.6), np.cos(0.6)]])
+    u = s.u.reshape(-1, 2)
+    u_rot = (x + u) @ q.T - x
+    system = assemble_system(p)
+    ex = FiniteStrain2D(p)
+    total = ion_content(p, u, s.c)
+    assert abs(ion_content(p, u_rot, s.c) - total) <= 1e-12 * MAT.c0 * A**2
+    f, f_rot = (internal_forces(system, v, s.c).reshape(-1, 2) for v in (u, u_rot))
+    assert np.abs(f_rot - f @ q.T).max() <= 1e-9 * np.abs(f).max()
+    diffusion = lambda v: system.K_c @ s.c + ex.diffusion(np.concatenate([np.ravel(v), s.c]))
+    assert np.abs(diffusion(u_rot) - diffusion(u)).max() <= 1e-9 * np.abs(diffusion(u)).max()
+    lin = dataclasses.replace(p, model="linear")
+    lin_system = assemble_system(lin)
+    g, g_rot = (internal_forces(lin_system, v, s.c).reshape(-1, 2) for v in (u, u_rot))
+    assert np.abs(g_rot - g @ q.T).max() >= 0.1 * np.abs(g).max()
+
+
+@pytest.mark.parametrize("other", ["linear", "log-small-strain"])
+def test_at_small_loads_rung_2_tends_to_the_lower_rungs_as_the_load_squared(other):
+    """The bath concentration halved three times: the largest difference of u and of c between
+    rung 2 and the linear model (rung 1) falls like the load squared (the excesses are of
+    second order), the fitted exponent within 0.1 of 2."""
+    loads, du, dc = [8.0, 4.0, 2.0, 1.0], [], []
+    for c_b in loads:
+        _, s2 = _transient(c_b=c_b, steps=3)
+        _, s1 = _transient(c_b=c_b, steps=3, model=other)
+        du.append(np.abs(s2.u - s1.u).max())
+        dc.append(np.abs(s2.c - s1.c).max())
+    assert abs(fit_rate(loads, du) - 2.0) <= 0.1, du
+    assert abs(fit_rate(loads, dc) - 2.0) <= 0.1, dc
+
+
+@pytest.mark.parametrize("plane", PLANES)
+def test_a_closed_body_under_load_keeps_its_content(plane):
+    """No flux anywhere, a Gaussian of ions inside, a traction ramped on top: ∫ ((c0 + c) J − c0)
+    stays its first value to round-off at every step (the diffusion row sums to zero over the
+    nodes, and Newton's last residual is quadratically small)."""
+    centre = np.array([0.5 * A, 0.5 * A])
+    p = _square("q9", plane, n=3, dirichlet=ROLLERS,
+                tractions=(Traction("top", (0.0, ramp(-1e5, duration=TAU))),),
+                initial_c=lambda xy: 150.0 * np.exp(-np.sum((xy - centre) ** 2, axis=1) / (0.3 * A) ** 2))
+    states = _run(p, np.linspace(0.0, 2 * TAU, 9))
+    amounts = [ion_content(p, s.u, s.c) for _, s in states]
+    reference = MAT.c0 * (A**2 if plane == "strain" else np.pi * A**3)
+    assert np.ptp(amounts) <= 1e-12 * reference
+    assert np.abs(states[-1][1].u).max() > 0.01 * A                    # a finite deformation
+
+
+def test_full_newton_converges_quadratically_and_chord_linearly():
+    """The logged relative updates δ_k of two steps at finite strain, wherever 1e-9 < δ_k < 1e-2
+    (near the root, above round-off): full Newton squares them, δ_{k+1} ≤ 10 δ_k² (measured:
+    0.2–0.3 δ_k²); the chord method (its tangent of the step's first iterate) only shrinks
+    them by a factor, δ_{k+1} > 10 δ_k² (measured 0.01–0.1 δ_k)."""
+    for method, quadratic in [("full", True), ("chord", False)]:
+        p = _square("q4", "strain", n=3,
+                    dirichlet=ROLLERS + (Dirichlet("c", "right", 120.0), Dirichlet("c", "top", 120.0)))
+        log = []
+        _run(p, [0.0, 2 * TAU, 4 * TAU], newton=method, log=log)
+        pairs = [(a, b) for r in log for a, b in zip(r["updates"], r["updates"][1:]) if 1e-9 < a < 1e-2]
+        assert len(pairs) >= 3, log
+        assert [b <= 10 * a * a for a, b in pairs] == [quadratic] * len(pairs), (method, pairs)
