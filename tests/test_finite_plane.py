@@ -217,3 +217,59 @@ def test_full_newton_converges_quadratically_and_chord_linearly():
         pairs = [(a, b) for r in log for a, b in zip(r["updates"], r["updates"][1:]) if 1e-9 < a < 1e-2]
         assert len(pairs) >= 3, log
         assert [b <= 10 * a * a for a, b in pairs] == [quadratic] * len(pairs), (method, pairs)
+
+
+def _strips(model, start):
+    """A free plate (pinned against rigid motion on its symmetry lines) whose left and right
+    quarters start at c = 300 mol/m³: RT c = 0.74 MPa, above μ = 0.49 MPa."""
+    rich = lambda xy: np.where(np.abs(xy[:, 0] - 0.5 * A) >= 0.25 * A, 300.0, 0.0)
+    return Problem(rectangle(A, 0.5 * A, 8, 4, "q4"), get("q4"), MAT, model=model,
+                   initial_c=rich, initial_equilibrium=start,
+                   dirichlet=(Dirichlet("ux", "left", 0.0), Dirichlet("uy", "bottom", 0.0)))
+
+
+def test_a_drained_start_beyond_the_networks_strength_is_refused_by_newton_naming_the_bound():
+    """The drained start holds c = 300 on free surfaces: no rung-2 equilibrium exists (the
+    biaxial Cauchy stress of the neo-Hookean solid in plane strain, μ(1 − x) − Λ x ln x with
+    x = 1/λ², peaks at μ + Λ e^−(1 + μ/Λ) = 1.002 μ = RT · 198.4 mol/m³); Newton says so and
+    names the undrained start."""
+    from hydrolab.solve import NewtonError
+    with pytest.raises(NewtonError, match=r"initial state .*μ/RT = 198\.1 mol/m³.*initial_equilibrium = 'undrained'"):
+        _run(_strips(RUNG2, "drained"), [0.0, TAU])
+
+
+@pytest.mark.parametrize("model", ["linear", "log-small-strain", RUNG2])
+def test_the_undrained_start_keeps_each_points_content_and_is_in_equilibrium(model):
+    """initial_equilibrium = 'undrained': the body starts undeformed with the given c and takes
+    its equilibrium at once with the content kept: ∫ content equals ∫ c_initial (J = 1 at the
+    start) to round-off, the internal forces vanish at the free dofs, and c falls where the
+    strips swell (the drained start keeps c = 300 there)."""
+    p = _strips(model, "undrained")
+    (_, s0), = _run(p, [0.0, 1.0])[:1]
+    system = assemble_system(p)
+    c_given = system.initial_c()
+    assert abs(ion_content(p, s0.u, s0.c) - ion_content(p, 0 * s0.u, c_given)) <= 1e-12 * MAT.c0 * A**2
+    f = internal_forces(system, s0.u, s0.c)
+    free = np.setdiff1d(np.arange(f.size), system.fixed()[system.fixed() < f.size])
+    assert np.abs(f[free]).max() <= 1e-9 * MAT.RT * 300.0 * A
+    assert s0.c.max() < 0.9 * 300.0 and np.abs(s0.u).max() > 0.01 * A
+
+
+def test_a_bad_initial_equilibrium_is_refused_by_name():
+    with pytest.raises(ValueError, match=r"initial_equilibrium = 'wet' is out of range: allowed one of \('drained', 'undrained'\)"):
+        _strips("linear", "wet")
+
+
+def test_a_scene_says_its_initial_equilibrium_and_a_bad_one_is_refused_by_key(tmp_path):
+    from hydrolab.course.examples import SCENES
+    from hydrolab.io import Scene
+    text = (SCENES / "example4_symmetric_load.toml").read_text()
+    assert "[initial]\n" in text
+    for value, ok in [("undrained", True), ("soaked", False)]:
+        path = tmp_path / f"{value}.toml"
+        path.write_text(text.replace("[initial]\n", f'[initial]\nequilibrium = "{value}"\n'))
+        if ok:
+            assert Scene.from_toml(path).problem.initial_equilibrium == "undrained"
+        else:
+            with pytest.raises(ValueError, match=r"initial.equilibrium: 'soaked' is out of range: allowed one of \['drained', 'undrained'\]"):
+                Scene.from_toml(path)

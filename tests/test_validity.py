@@ -1,5 +1,7 @@
 """The validity map of the linear model against rung 1, its reading for a scene, and what
 ``hydrolab run`` reports."""
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -31,7 +33,7 @@ def test_the_relative_difference_grows_linearly_with_small_loads(family):
     linear fields grows as the load to the first power (first three points)."""
     pts = MAP[family][:3]
     for keys in (("c", "u"), ("c2", "u2"), ("c12", "u12")):
-        if keys[0] in pts[0]:                            # rung 2: the 1D families only
+        if keys[0] in pts[0]:                            # every family has rung 2
             slope = fit_rate([p["load"] for p in pts], [max(p[keys[0]], p[keys[1]]) for p in pts])
             assert abs(slope - 1.0) <= 0.05, (keys, slope)
 
@@ -100,8 +102,10 @@ def test_a_bad_model_is_refused_by_key(tmp_path, capsys):
 
 def test_the_model_that_serves_is_the_lowest_rung_within_five_percent_of_the_richest():
     """A 1D layer: below the 5 % crossing of linear against rung 2 the linear model serves;
-    between it and rung 1's own 5 % crossing against rung 2, rung 1; above, rung 2.  In 2D,
-    rung 1 is the richest."""
+    between it and rung 1's own 5 % crossing against rung 2, rung 1; above, rung 2.  A plate in
+    plane strain reads rung 2 from the plate family (Example 1, c/c0 = 0.63, is past rung 1's
+    5 % crossing there, 0.088); in plane stress, where rung 2 is refused, rung 1 is the
+    richest."""
     from hydrolab.io.linearisation import measured, serving
     p1 = layer(c_b=1.0, n_el=4)
     pts = MAP["swelling"]
@@ -113,7 +117,14 @@ def test_the_model_that_serves_is_the_lowest_rung_within_five_percent_of_the_ric
     assert serving(p1, m(0.5 * (lin2 + r12))) == "log-small-strain"
     assert serving(p1, m(2 * r12)) == "finite-strain"
     p2 = load("example1_free_swelling").problem
-    assert serving(p2, before(p2)) == "log-small-strain"
+    m2 = before(p2)
+    plate = MAP["plate"]
+    r12_plate = validity.crossing([q["load"] for q in plate if "c12" in q],
+                                  [max(q["c12"], q["u12"]) for q in plate if "c12" in q], 0.05)
+    assert m2.c_ratio > r12_plate and serving(p2, m2) == "finite-strain"
+    stress = dataclasses.replace(p2, plane="stress")
+    m_stress = before(stress)
+    assert m_stress.error2 is None and serving(stress, m_stress) == "log-small-strain"
 
 
 def test_the_models_page_states_the_maps_crossings():
@@ -126,9 +137,9 @@ def test_the_models_page_states_the_maps_crossings():
     text = pages.text("models")
     rows = re.findall(r"^\| (swelling layer|free plate|consolidation) \| ([^|]+?) \| [^|]+ \| ([^|]+) \| ([^|]+) \| ([^|]+) \|$",
                       text, flags=re.M)
-    assert len(rows) == 7
+    assert len(rows) == 9
     for family, pair, *cells in rows:
-        pts = MAP[names[family]]
+        pts = [p for p in MAP[names[family]] if pairs[pair][0] in p]
         loads, diffs = [p["load"] for p in pts], [max(p[k] for k in pairs[pair]) for p in pts]
         for level, cell in zip(validity.LEVELS, cells):
             value = validity.crossing(loads, diffs, level)

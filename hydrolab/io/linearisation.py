@@ -25,8 +25,9 @@ NAMES = {RUNG1: "rung 1, the logarithmic potential at small strain", RUNG2: "run
 class Measures:
     """max|c|/c0, max|ε_v|, how they were found ("before": from the data; "after": from the
     states), and the estimates read from the map with the family each came from: the linear
-    model against rung 1 (``error``) and, for 1D scenes, against rung 2 (``error2``) and rung 1
-    against rung 2 (``error12``; None in 2D, where rung 2 does not exist)."""
+    model against rung 1 (``error``) and, where rung 2 exists (1D, plane strain, a body of
+    revolution), against rung 2 (``error2``) and rung 1 against rung 2 (``error12``; None in
+    plane stress, where rung 2 is refused)."""
 
     c_ratio: float
     ev: float
@@ -54,7 +55,7 @@ def measured(problem, c_ratio: float, ev: float, when: str) -> Measures:
     modulus, _ = problem.case.continuum_modulus(m)
     args = (c_ratio, ev, m.RT * c_ratio * m.c0 / modulus, problem.mesh.dim)
     error, family = estimate(*args)
-    if problem.mesh.dim != 1:
+    if problem.case.plane_stress:
         return Measures(float(c_ratio), float(ev), when, error, family)
     return Measures(float(c_ratio), float(ev), when, error, family,
                     estimate(*args, pair="rung2")[0], estimate(*args, pair="rung1-rung2")[0])
@@ -92,8 +93,8 @@ class Tracker:
 
 
 def _ladder(measures: Measures) -> tuple[list, dict]:
-    """The rungs a scene can run, lowest first (rung 2 where the map has it: 1D), and each
-    rung's estimated difference from the richest of them."""
+    """The rungs a scene can run, lowest first (rung 2 but in plane stress), and each rung's
+    estimated difference from the richest of them."""
     if measures.error2 is None:
         return ["linear", RUNG1], {"linear": measures.error, RUNG1: 0.0}
     return ["linear", RUNG1, RUNG2], {"linear": measures.error2, RUNG1: measures.error12, RUNG2: 0.0}

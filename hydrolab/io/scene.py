@@ -19,6 +19,7 @@ from ..mesh import distorted, quarter_disc, rectangle, with_facet_set, with_node
 from ..model import Material
 from ..post.probes import locate
 from ..problem import CAPACITIES, Boxes, Problem, Projected
+from ..problem.problem import INITIAL_EQUILIBRIA
 from ..problem.ladder import MODELS
 from ..solve import SCHEMES, make_scheme, time_grid
 from ..solve.stepping import DEFAULT_SCHEME
@@ -220,7 +221,7 @@ def _initial(data, where, mesh):
     ...]}: values per cell region (see :meth:`Problem.initial_concentration`)."""
     ini = data.get("initial", {})
     w = f"{where}: initial"
-    check_keys(ini, w, set(), {"c", "regions", "boxes"})
+    check_keys(ini, w, set(), {"c", "regions", "boxes", "equilibrium"})
     given = [k for k in ("c", "regions", "boxes") if k in ini]
     if len(given) > 1:
         fail(w, f"{' and '.join(given)} given; allowed one of c, regions, boxes")
@@ -272,8 +273,11 @@ def _build_problem(data, where):
         plane = choice(data["material"], "plane", f"{where}: material",
                        {"strain", "stress", "axisymmetric"}, "strain")
     model = choice(data, "model", where, set(MODELS), "linear")
+    start = choice(data.get("initial", {}), "equilibrium", f"{where}: initial",
+                   set(INITIAL_EQUILIBRIA), "drained")
     try:
         return Problem(mesh, el, mat, dirichlet, tractions, fluxes, initial, plane, model=model,
+                       initial_equilibrium=start,
                        plates=plates(data, where, mesh.dim),
                        pressures=pressures(data, where, mesh.dim),
                        membranes=membranes(data, where))

@@ -13,7 +13,8 @@ PAIRS = {"rung1": ("c", "u"), "rung2": ("c2", "u2"), "rung1-rung2": ("c12", "u12
 def _read(points: list[dict], key: str, value: float, fields=("c", "u")) -> float:
     """The points' difference (the larger of ``fields``) interpolated (log-log) at ``value``
     of measure ``key``, extrapolated linearly in the measure below the first point, held above
-    the last."""
+    the last (of the points that have ``fields``)."""
+    points = [p for p in points if fields[0] in p]      # rung 2 may lack the last loads
     xs = np.array([p[key] for p in points])
     ds = np.array([max(p[fields[0]], p[fields[1]]) for p in points])
     if value <= 0:
@@ -26,7 +27,7 @@ def _read(points: list[dict], key: str, value: float, fields=("c", "u")) -> floa
 def estimate(c_ratio: float, ev: float, ev_chemical: float = 0.0, dim: int = 2,
              table: dict | None = None, pair: str = "rung1") -> tuple[float, str]:
     """The estimated difference of ``pair`` ("rung1": the linear model against rung 1;
-    "rung2": against rung 2; "rung1-rung2": rung 1 against rung 2, 1D families only) for a
+    "rung2": against rung 2; "rung1-rung2": rung 1 against rung 2) for a
     scene with measures max|c|/c0 = ``c_ratio`` and max|ε_v| = ``ev``, of which
     ``ev_chemical`` is what the concentration alone would cause: the largest of the map's
     families read at the matching measure (the swelling families at c_ratio, consolidation
@@ -39,6 +40,7 @@ def estimate(c_ratio: float, ev: float, ev_chemical: float = 0.0, dim: int = 2,
             "consolidation": ("ev", max(ev - ev_chemical, 0.0))}
     if dim == 1:
         del keys["plate"]
-    reads = {f: _read(table[f], k, v, fields) for f, (k, v) in keys.items() if fields[0] in table[f][0]}
+    reads = {f: _read(table[f], k, v, fields) for f, (k, v) in keys.items()
+             if any(fields[0] in p for p in table[f])}
     family = max(reads, key=reads.get)
     return reads[family], family

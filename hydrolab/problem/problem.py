@@ -39,6 +39,10 @@ def _given_values(initial) -> list:
     return [] if callable(initial) else [initial]
 
 
+#: the initial states a problem can start from (:class:`Problem`'s ``initial_equilibrium``)
+INITIAL_EQUILIBRIA = ("drained", "undrained")
+
+
 @dataclass(frozen=True)
 class Problem:
     """A coupled problem, Eqs. (19)-(20), on a 1D or 2D mesh.
@@ -56,8 +60,13 @@ class Problem:
         callable (e.g. of :class:`Boxes`), projected so that ∫c does not depend on the mesh;
         or {region name: value} (cells in no region start at 0; a node takes the
         measure-weighted mean of its cells' values, so with linear elements ∫c is exactly
-        that of the piecewise-constant field).  The initial
-        displacement is the one in equilibrium with it.
+        that of the piecewise-constant field).
+    initial_equilibrium : how the initial state meets the initial c: "drained" (default: c is
+        the state's, the displacement the one in equilibrium with it) or "undrained" (c is the
+        ions placed in the undeformed body, which takes its equilibrium at once with each
+        point's content kept: the undrained response from the reference state, so c changes
+        where the body swells; at finite strain the one start a free surface beyond
+        RT c ≈ μ allows, see :mod:`hydrolab.problem.finite_plane`).
     plane : None in 1D (uniaxial strain); "strain" (default), "stress" or "axisymmetric"
         in 2D (x the radius r ≥ 0, y the axis z; see :mod:`hydrolab.problem.axis`).
     body_force : :class:`Field` of the body force f of Eq. (19), ``fn(points, t)`` ->
@@ -98,6 +107,7 @@ class Problem:
     source: Field | None = None
     integration: str = "full"
     model: str = "linear"
+    initial_equilibrium: str = "drained"
     plates: tuple = ()
     pressures: tuple = ()
     membranes: tuple = ()
@@ -110,6 +120,9 @@ class Problem:
         if self.material is None:
             object.__setattr__(self, "material", Material())
         check_model(self.model, self.mesh.dim)
+        if self.initial_equilibrium not in INITIAL_EQUILIBRIA:
+            raise InputError(f"initial_equilibrium = {self.initial_equilibrium!r} is out of range: "
+                             f"allowed one of {INITIAL_EQUILIBRIA}")
         if self.mesh.dim == 1 and self.plane is not None:
             raise InputError(f"plane = {self.plane!r} is out of range for a 1D mesh (a line "
                              "mesh is a laterally confined layer: uniaxial strain): allowed "

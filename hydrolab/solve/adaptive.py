@@ -18,9 +18,9 @@ import numpy as np
 
 from ..problem.system import assemble_system
 from .bounds import sudden_loads
-from .integrate import (JUMPS, State, check_finite, initial_state, mechanical_jump,
-                        operators_for, state_of, undrained_jump)
-from .newton import NonlinearOperators, as_newton, equilibrate
+from .integrate import (JUMPS, State, check_finite, mechanical_jump, operators_for,
+                        start_state, state_of, undrained_jump)
+from .newton import as_newton
 from .stepping import BACKWARD_EULER, BDF2
 from ..errors import InputError
 
@@ -83,10 +83,7 @@ def integrate_adaptive(problem, t_end: float, tol: float = 1e-4, dt0: float | No
     system = assemble_system(problem, capacity)
     ops = operators_for(system, solver, as_newton(newton), log)     # Newton for a nonlinear rung
     n_u = system.n_u
-    state = initial_state(system, 0.0)
-    if isinstance(ops, NonlinearOperators):               # a nonlinear equilibrium row
-        state = State(equilibrate(ops, state.y, 0.0).reshape(system.u_shape), state.c)
-    y = state.y
+    y = start_state(system, ops, 0.0).y
     if jump == "undrained" and mechanical_jump(system, 0.0):
         ops.step_index = 0
         y = undrained_jump(ops, y, 0.0)

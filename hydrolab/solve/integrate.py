@@ -125,16 +125,35 @@ def mechanical_jump(system, t0: float) -> bool:
     return any(mech and t == t0 for t, _, mech in sudden_loads(system.problem, t0))
 
 
-def undrained_jump(ops: Operators, y0: np.ndarray, t0: float) -> np.ndarray:
+def undrained_jump(ops: Operators, y0: np.ndarray, t0: float, at: float | None = None) -> np.ndarray:
     """The state at t0+ after a sudden load: equilibrium (31) under the loads and prescribed
-    values of t0+, and the ion content of every free node kept (no time to diffuse), i.e.
-    the step of any scheme as Δt → 0: [K_s, χRTβM; c0βMᵀ, X] y⁺ = [F_s(0+); m(y0)]."""
-    t_plus = np.nextafter(t0, np.inf)
+    values of t0+ (of ``at``, if given), and the ion content of every free node kept (no time
+    to diffuse), i.e. the step of any scheme as Δt → 0: [K_s, χRTβM; c0βMᵀ, X] y⁺ = [F_s(0+); m(y0)]."""
+    t_plus = np.nextafter(t0, np.inf) if at is None else at
     f_s, _ = ops.loads(t_plus)
     build = lambda: ops.step_matrix(1.0, 1.0, 0.0)
     y = ops.solve(("undrained",), build, f_s, ops.content((1.0, y0)), t_plus, guess=y0)
     ops.linear.release(("undrained",))                # used once
     return y
+
+
+def start_state(system, ops: Operators, t0: float) -> State:
+    """The initial state (:meth:`~hydrolab.problem.Problem`'s ``initial_equilibrium``):
+    "drained", the initial c with the displacement in equilibrium with it (Newton's for a
+    nonlinear equilibrium row); "undrained", the undrained response at t0 of the undeformed
+    body holding the initial c (each free node's content kept, the loads of t0)."""
+    state = initial_state(system, t0)
+    if system.problem.initial_equilibrium == "undrained":
+        y0 = state.y
+        y0[:system.n_u] = 0.0
+        ops.step_index = 0
+        with np.errstate(over="ignore", invalid="ignore"):      # check_finite reports it
+            y = undrained_jump(ops, y0, t0, at=t0)
+        check_finite(y, system.n_u, 0, t0)
+        return state_of(system, y)
+    if isinstance(ops, NonlinearOperators):               # a nonlinear equilibrium row
+        return State(equilibrate(ops, state.y, t0).reshape(system.u_shape), state.c)
+    return state
 
 
 def operators_for(system, solver: str, newton: Newton, log) -> Operators:
@@ -185,11 +204,7 @@ def integrate(problem, times=None, scheme=DEFAULT_SCHEME, theta: float | None = 
     system = assemble_system(problem, capacity)
     warn_if_not_monotone(system, t, method.theta, capacity)
     ops = operators_for(system, solver, newton, log)
-    state = initial_state(system, t[0])
-    if isinstance(ops, NonlinearOperators):               # a nonlinear equilibrium row
-        u = equilibrate(ops, state.y, t[0])
-        state = State(u.reshape(system.u_shape), state.c)
-    y = state.y
+    y = start_state(system, ops, t[0]).y
     if jump == "undrained" and mechanical_jump(system, t[0]):
         ops.step_index = 0
         with np.errstate(over="ignore", invalid="ignore"):      # check_finite reports it

@@ -241,7 +241,10 @@ def equilibrate(ops: NonlinearOperators, y: np.ndarray, t0: float) -> np.ndarray
     f_s, _ = s.loads(t0)
     y = y.copy()
     for it in range(ops.newton.max_iter):
-        r = (s.K_s @ y[:n_u] + s.coupling * (s.M @ y[n_u:]) + ex.equilibrium(y) - f_s)[free]
+        with np.errstate(invalid="ignore", divide="ignore"):    # J <= 0: judged just below
+            r = (s.K_s @ y[:n_u] + s.coupling * (s.M @ y[n_u:]) + ex.equilibrium(y) - f_s)[free]
+        if not np.all(np.isfinite(r)):
+            break
         jac = (s.K_s + ex.equilibrium_jacobian(y)[:, :n_u]).tocsc()[:, free].tocsr()[free]
         delta = -Factorized(jac, "lu").solve(r)
         y[free] += delta
@@ -250,6 +253,10 @@ def equilibrate(ops: NonlinearOperators, y: np.ndarray, t0: float) -> np.ndarray
             break
         if np.abs(delta).max() <= ops.newton.tol * max(u_max, 1e-300):
             return y[:n_u]
+    m = s.problem.material
     raise NewtonError(f"initial state (t = {t0:.6g} s): Newton did not find the equilibrium "
                       f"in {ops.newton.max_iter} iteration(s) (a stretch at or below zero, or a load "
-                      "beyond what the material can carry)")
+                      "beyond what the material can carry: at finite strain a free surface holding "
+                      f"c above about μ/RT = {m.mu / m.RT:.4g} mol/m³ in plane strain has no "
+                      "equilibrium, the neo-Hookean network's biaxial stress being bounded by μ; "
+                      "initial_equilibrium = 'undrained' starts from the undeformed body instead)")

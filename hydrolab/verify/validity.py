@@ -9,7 +9,11 @@ same mesh and time grid (lumped capacity, backward Euler on a geometric grid to 
 * ``plate``: a quarter of a free square plate (1 mm, 8 × 8 Q4, plane strain; rollers on the
   two symmetry edges) swelling to c_b on its two outer edges, load c_b/c0.
 
-The 1D families also run rung 2 (finite strain).
+Every family also runs rung 2 (finite strain; the plate in plane strain).  The plate at rung
+2 has no free-swelling equilibrium above RT c_b ≈ μ (c_b/c0 ≈ 1.25 with Table 1: the
+biaxial Cauchy stress of the neo-Hookean solid is bounded by μ): its points past that measure
+a plate still swelling at 2 L²/D, and where the bath's edge itself has no equilibrium at the
+start, the point has no rung-2 keys (the map holds rung 2's last value above it).
 
 The *difference* of a field is max_t,x |f₁ − f_lin| / max_t,x |f_lin|; a point's difference is
 the larger of those of u and c.  Each point also records the linearisation measures of the
@@ -33,7 +37,7 @@ from ..mesh import rectangle
 from ..model import Material
 from ..problem import Dirichlet, Problem, layer, step
 from ..io.linearisation import Tracker
-from ..solve import MonotonicityWarning, integrate
+from ..solve import MonotonicityWarning, NewtonError, integrate
 from ..errors import InputError
 
 LENGTH = 1e-3                                 # m
@@ -66,17 +70,23 @@ def times(material: Material | None = None) -> np.ndarray:
 
 
 def difference(problem, grid) -> dict:
-    """Run ``problem`` with the linear model, rung 1 and (1D) rung 2; the differences of c and
+    """Run ``problem`` with the linear model, rung 1 and rung 2 (not in plane stress, where it
+    is refused); the differences of c and
     u, linear against rung 1 (``c``, ``u``), against rung 2 (``c2``, ``u2``) and rung 1 against
     rung 2 (``c12``, ``u12``), each relative to the first model's largest value, and the
-    linear run's measures."""
-    models = ("linear", "log-small-strain") + (("finite-strain",) if problem.mesh.dim == 1 else ())
+    linear run's measures; without rung 2's keys where rung 2 finds no equilibrium (a free
+    plate in plane strain above RT c_b ≈ μ)."""
+    models = ("linear", "log-small-strain") + (() if problem.case.plane_stress else ("finite-strain",))
     runs = {}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", MonotonicityWarning)      # lumped: it does not fire
         for model in models:
             p = dataclasses.replace(problem, model=model)
-            runs[model] = [s for _, s in integrate(p, grid, capacity="lumped")]
+            try:
+                runs[model] = [s for _, s in integrate(p, grid, capacity="lumped")]
+            except NewtonError:                 # rung 2 without an equilibrium: no point
+                if model != "finite-strain":
+                    raise
 
     def rel(first, second, f):
         a_, b_ = runs[first], runs[second]
