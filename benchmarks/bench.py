@@ -197,6 +197,7 @@ def markdown(r: dict) -> str:
     for name, case in r["work_precision"].items():
         lines += _wp_section(name, case)
     lines += _scaling_section(r["scaling"])
+    lines += _ladder_section(r.get("ladder", {"skipped": "not in this run"}))
     lines += ["## Targets", "", "Every target of the project with what this run measured "
               "(ratios peer / hydrolab unless the row says otherwise; scenes: scikit-fem "
               "SuperLU / scikit-fem with hydrolab's solver / NGSolve; 2D plate: scikit-fem / "
@@ -227,6 +228,33 @@ def _scenes(args, env) -> dict:
                        lambda: json.loads((Path(args.out) / f"{stem}.json").read_text()))
 
 
+def _ladder(args, env) -> dict:
+    """What the model ladder's rungs cost against the linear run (``ladder_cost.py``: two
+    rounds, or its quick mode), 1D layers and the paper's plates, rung 2 included."""
+    cmd = [str(HERE / "ladder_cost.py"), "--json", "--out", str(args.out)]
+    cmd += ["--quick"] if args.quick else ["--repeat", "2"]
+    return _child_json(cmd, env, 1800)
+
+
+def _ladder_section(r: dict) -> list[str]:
+    if "rows" not in r:
+        return ["## The model ladder's cost", "", f"Not measured: {r.get('skipped')}", ""]
+    rows = []
+    for x in r["rows"]:
+        if x["failed"]:
+            rows.append(f"| {x['scene']} | {x['variant']} | no solution: {x['failed'].split(';')[0][:90]} | — | — | — |")
+            continue
+        its = "—" if x["variant"] == "linear" else f"{x['iters_mean']:.1f}, {x['iters_max']}"
+        rows.append(f"| {x['scene']} | {x['variant']} | {its} | {1e3 * x['per_step']:.2f} | "
+                    f"{x['ratio']:.2f} | {x['diff_c']:.1%}, {x['diff_u']:.1%} |")
+    return _table(f"## The model ladder's cost\n\nEach rung against the linear run on the same mesh, "
+                  f"time grid and solver (`ladder_cost.py`, medians of {r['repeat']} interleaved "
+                  "rounds, end to end); the last column is the linear model's largest difference "
+                  "from the variant (c, u; on the linear row, from rung 1).",
+                  ("scene", "variant", "Newton its/step (mean, max)", "time/step (ms)",
+                   "/ linear", "linear vs variant: c, u"), rows)
+
+
 def _voila(args, env) -> dict:
     """A slider move in Voilà served to headless Chromium (``voila_latency.py``): full runs
     only, and only where Chromium is installed."""
@@ -255,6 +283,7 @@ def main(argv=None) -> int:
     env = {**os.environ, **{v: str(args.threads) for v in THREAD_VARS}}
     results["scaling"] = scaling.study(args.quick, results["machine"], __file__, env)
     results["scenes"] = _scenes(args, env)
+    results["ladder"] = _ladder(args, env)
     results["voila"] = _voila(args, env)
     results["wall_time_s"] = time.perf_counter() - t0
     results["targets"] = targets.summary(results)

@@ -1,21 +1,24 @@
-"""What rung 1 of the model ladder costs against the linear model, on the same mesh and time grid.
+"""What the rungs of the model ladder cost against the linear model, on the same mesh and time grid.
 
-For each scene, the linear model, rung 1 with full, chord and modified Newton and, on 1D
-layers, rung 2 with full Newton run
-interleaved (``--repeat`` rounds, medians reported), each timed end to end: assembly, the initial
-state, every step and every factorisation.  Reported: Newton iterations per step (mean and
-largest), time per step, the total and its ratio to the linear run, and what the extra cost buys,
-the linear model's largest difference from rung 1 (of c relative to max|c|, of u relative to
-max|u|; on the linear row, against rung 1).  Results are printed and written to
-``benchmarks/results/ladder.md``.
+For each scene, the linear model, rung 1 with full, chord and modified Newton and rung 2 with
+full and chord Newton (on 1D layers, plates in plane strain and bodies of revolution; refused
+in plane stress) run interleaved (``--repeat`` rounds, medians reported), each timed end to
+end: assembly, the initial state, every step and every factorisation.  Reported: Newton
+iterations per step (mean and largest), time per step, the total and its ratio to the linear
+run, and what the extra cost buys, the linear model's largest difference from the variant (of c
+relative to max|c|, of u relative to max|u|; on the linear row, against rung 1).  A variant
+without a solution says so in its row (Example 1's drained free surfaces at c = 200 mol/m³
+are past rung 2's plane-strain bound, RT c ≈ μ).  Results are printed and written to
+``benchmarks/results/ladder.md`` (``ladder_quick.md`` with ``--quick``) and, with ``--json``,
+as the last line of the output.
 
-    .venv/bin/python benchmarks/ladder_cost.py [--repeat 3]
+    .venv/bin/python benchmarks/ladder_cost.py [--repeat 3] [--quick] [--json]
 """
 from __future__ import annotations
 
 import argparse
-import copy
 import dataclasses
+import json
 import statistics
 import time
 import warnings
@@ -24,34 +27,46 @@ from pathlib import Path
 import numpy as np
 
 from hydrolab.course.examples import load
+from hydrolab.io import write_atomic
 from hydrolab.problem import layer
 from hydrolab.solve import MonotonicityWarning, Newton, NewtonError, integrate
 
 OUT = Path(__file__).resolve().parent / "results" / "ladder.md"
 
 
-def scenes() -> dict:
-    """name -> (problem, times, integrator options) at the scene's own settings."""
+def scenes(quick: bool = False) -> dict:
+    """name -> (problem, times, integrator options) at the scene's own settings (``quick``:
+    one 1D layer and Example 3); Example 4 also with the undrained start, the one a free end
+    at c/c0 = 2.8 allows on rung 2."""
     out = {}
-    for c_ratio in (0.63, 2.8):
+    for c_ratio in (0.63,) if quick else (0.63, 2.8):
         p = layer(c_b=c_ratio * 159.0, n_el=64, element="line3")
         t = np.concatenate([[0.0], np.geomspace(1.0, 4e3, 80)])
         out[f"1D layer, c_b/c0 = {c_ratio}"] = (p, t, {"scheme": "bdf2", "capacity": "lumped"})
-    for name in ("example1_free_swelling", "example4_symmetric_load"):
+    names = ("example3_traction",) if quick else ("example1_free_swelling", "example3_traction",
+                                                  "example4_symmetric_load")
+    for name in names:
         sc = load(name)
         out[name] = (sc.problem, sc.times(), sc.integrator_options())
+    if not quick:
+        sc = load("example4_symmetric_load")
+        out["example4, undrained start"] = (dataclasses.replace(sc.problem, initial_equilibrium="undrained"),
+                                            sc.times(), sc.integrator_options())
     return out
 
 
 VARIANTS = {"linear": ("linear", None), "rung 1, full Newton": ("log-small-strain", "full"),
             "rung 1, chord Newton": ("log-small-strain", "chord"),
             "rung 1, modified Newton": ("log-small-strain", "modified"),
-            "rung 2, full Newton": ("finite-strain", "full")}
+            "rung 2, full Newton": ("finite-strain", "full"),
+            "rung 2, chord Newton": ("finite-strain", "chord")}
 
 
-def variants(problem) -> dict:
-    """The variants a problem can run: rung 2 on 1D layers only."""
-    return {k: v for k, v in VARIANTS.items() if v[0] != "finite-strain" or problem.mesh.dim == 1}
+def variants(problem, quick: bool = False) -> dict:
+    """The variants a problem can run: rung 2 but in plane stress (``quick``: the linear model
+    and full Newton on each rung)."""
+    return {k: v for k, v in VARIANTS.items() if (v[0] != "finite-strain" or not problem.case.plane_stress)
+            and not (quick and v[1] in ("chord", "modified"))}
 
 
 def one_run(problem, times, options, model, newton):
@@ -68,10 +83,10 @@ def one_run(problem, times, options, model, newton):
     return time.perf_counter() - start, states, log
 
 
-def measure(repeat: int) -> list[dict]:
+def measure(repeat: int, quick: bool = False) -> list[dict]:
     rows = []
-    for name, (problem, times, options) in scenes().items():
-        runs_of = variants(problem)
+    for name, (problem, times, options) in scenes(quick).items():
+        runs_of = variants(problem, quick)
         walls, failures, logs, states_of = {v: [] for v in runs_of}, {}, {}, {}
         for _ in range(repeat):                                   # interleaved rounds
             for v, (model, newton) in runs_of.items():
@@ -120,14 +135,23 @@ def table(rows) -> str:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--quick", action="store_true",
+                    help="one 1D layer and Example 3, full Newton only, one round")
+    ap.add_argument("--json", action="store_true", help="print the rows as JSON, last line")
+    ap.add_argument("--out", default=str(OUT.parent), help="results folder")
     args = ap.parse_args(argv)
-    text = table(measure(args.repeat))
+    repeat = 1 if args.quick else args.repeat
+    rows = measure(repeat, args.quick)
+    text = table(rows)
     print(text)
-    OUT.parent.mkdir(exist_ok=True)
-    OUT.write_text("# Rung 1 against the linear model (benchmarks/ladder_cost.py)\n\n"
-                   f"Medians of {args.repeat} interleaved rounds, end to end, on this machine's 2 "
-                   "cores; the same mesh, time grid and linear solver for every variant.\n\n" + text + "\n")
-    print(f"wrote {OUT}")
+    out = Path(args.out) / ("ladder_quick.md" if args.quick else OUT.name)
+    page = ("# The model ladder against the linear model (benchmarks/ladder_cost.py)\n\n"
+            f"Medians of {repeat} interleaved rounds, end to end, on this machine's 2 cores; the "
+            "same mesh, time grid and linear solver for every variant.\n\n" + text + "\n")
+    write_atomic(out, lambda tmp: Path(tmp).write_text(page))
+    print(f"wrote {out}")
+    if args.json:
+        print(json.dumps({"repeat": repeat, "rows": rows}))
     return 0
 
 

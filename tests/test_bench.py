@@ -17,7 +17,8 @@ def test_quick_benchmark_writes_json_and_markdown(tmp_path):
                          capture_output=True, text=True, timeout=600)
     assert out.returncode == 0, out.stderr[-2000:]
     assert sorted(p.name for p in tmp_path.iterdir()) == [
-        "bench_quick.json", "bench_quick.md", "scene_cost_quick.json", "scene_cost_quick.md"]
+        "bench_quick.json", "bench_quick.md", "ladder_quick.md", "scene_cost_quick.json",
+        "scene_cost_quick.md"]
     r = json.loads((tmp_path / "bench_quick.json").read_text())
     m = r["machine"]
     assert m["probe_MiB"] >= 8 * m["cache_MiB"] and m["read_GBps"] > 0
@@ -48,10 +49,17 @@ def test_quick_benchmark_writes_json_and_markdown(tmp_path):
     for run in r["scenes"]["runs"].values():
         assert all(max(g.values()) <= 1e-10 for g in run["agreement"].values()), run["agreement"]
     assert r["voila"] == {"skipped": "not measured in a quick run"}
+    # the ladder's cost: every rung on the 1D layer and on Example 3's plate, rung 2 in 2D
+    # with its Newton iterations (each step iterates at least once) and a time per step
+    ladder = {(x["scene"], x["variant"]): x for x in r["ladder"]["rows"]}
+    rung2 = ladder["example3_traction", "rung 2, full Newton"]
+    assert not rung2["failed"] and rung2["iters_mean"] >= 1 and rung2["per_step"] > 0
+    assert ladder["example3_traction", "linear"]["ratio"] == 1.0
     text = (tmp_path / "bench_quick.md").read_text()
     assert "## Targets" in text and "| 1D layer, error ≤ 1e-03 |" in text
     assert "## Scaling" in text and "Best against best" in text and "Same discretisation" in text
     assert "### Second peer: ngsolve" in text and "NGSolve / hydrolab, end to end" in text
+    assert "## The model ladder's cost" in text and "| example3_traction | rung 2, full Newton |" in text
 
 
 def _check_peer(part, agree):
