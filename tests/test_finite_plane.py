@@ -273,3 +273,33 @@ def test_a_scene_says_its_initial_equilibrium_and_a_bad_one_is_refused_by_key(tm
         else:
             with pytest.raises(ValueError, match=r"initial.equilibrium: 'soaked' is out of range: allowed one of \['drained', 'undrained'\]"):
                 Scene.from_toml(path)
+
+
+@pytest.mark.parametrize("element", ["q4", "q9"])
+def test_a_free_sphere_swells_to_the_algebraic_stretch(element):
+    """A sphere (a quarter disc in (r, z), axisymmetric) in a bath c_b = 60 mol/m³ on its
+    surface, u_r = 0 on the axis and u_z = 0 on the equator: after 300 diffusion times
+    u = (λ − 1) X with λ the root of the principal Cauchy stress, J = λ³ (on the curved cells
+    the state is still linear in X, so every element holds it up to Newton's tolerance)."""
+    from hydrolab.mesh import quarter_disc
+    mesh = quarter_disc(A, 3, element)
+    p = Problem(mesh, get(element), MAT, plane="axisymmetric", model=RUNG2,
+                dirichlet=(Dirichlet("ux", "axis", 0.0), Dirichlet("uy", "equator", 0.0),
+                           Dirichlet("c", "surface", 60.0)))
+    (_, s), = _run(p, np.concatenate([[0.0], np.geomspace(1.0, 300 * TAU, 40)]))[-1:]
+    stretch = _free_stretch(60.0, 3)
+    assert np.abs(s.u.reshape(-1, 2) - (stretch - 1) * mesh.nodes).max() <= 1e-9 * (stretch - 1) * A
+    assert np.abs(s.c - 60.0).max() <= 1e-9 * 60.0
+
+
+def test_hydrolab_run_on_rung_2_names_its_model_and_does_not_warn(tmp_path, capsys):
+    """Example 3 (a small traction: every rung within 0.3 % of rung 2) on rung 2: the run says
+    its model and the linearisation measures, and warns of nothing."""
+    from hydrolab import cli
+    from hydrolab.course.examples import SCENES
+    path = tmp_path / "ex3.toml"
+    path.write_text('model = "finite-strain"\n' + (SCENES / "example3_traction.toml").read_text())
+    assert cli.main(["run", str(path), "--out", str(tmp_path / "out"), "--quiet"]) == 0
+    out, err = capsys.readouterr()
+    assert "model = 'finite-strain'" in out and "from rung 2 (finite-strain)" in out
+    assert "warning" not in out + err
