@@ -8,7 +8,9 @@ from hydrolab.derive import codegen
 
 GENERATED = {"kernels": ("TARGET", "render"), "plane": ("TARGET_PLANE", "render_plane"),
              "mms": ("TARGET_MMS", "render_mms"), "mms_line": ("TARGET_MMS_LINE", "render_mms_line"),
-             "content": ("TARGET_CONTENT", "render_content"), "mms_axi": ("TARGET_MMS_AXI", "render_mms_axi")}
+             "content": ("TARGET_CONTENT", "render_content"), "mms_axi": ("TARGET_MMS_AXI", "render_mms_axi"),
+             "mms_finite": ("TARGET_MMS_FINITE", "render_mms_finite"),
+             "finite": ("TARGET_FINITE", "render_finite")}
 
 
 @pytest.mark.parametrize("name", GENERATED)
