@@ -229,9 +229,9 @@ def _strips(model, start):
 
 
 def test_a_drained_start_beyond_the_networks_strength_is_refused_by_newton_naming_the_bound():
-    """The drained start holds c = 300 on free surfaces: no rung-2 equilibrium exists (the
+    """The drained start holds c = 300 on free corners: no rung-2 equilibrium exists (the
     biaxial Cauchy stress of the neo-Hookean solid in plane strain, μ(1 − x) − Λ x ln x with
-    x = 1/λ², peaks at μ + Λ e^−(1 + μ/Λ) = 1.002 μ = RT · 198.4 mol/m³); Newton says so and
+    x = 1/λ², peaks at μ + Λ e^−(1 + μ/Λ) = 1.002 μ = RT · 198.5 mol/m³); Newton says so and
     names the undrained start."""
     from hydrolab.solve import NewtonError
     with pytest.raises(NewtonError, match=r"initial state .*μ/RT = 198\.1 mol/m³.*initial_equilibrium = 'undrained'"):

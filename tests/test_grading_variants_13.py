@@ -1,4 +1,4 @@
-"""Fair grading of notebook 13's exercises 13.1, 13.3, 13.4 and 13.5, part by part, with the
+"""Fair grading of notebook 13's exercises 13.1, 13.3, 13.4, 13.5 and 13.6, part by part, with the
 course's grader of answer variants (``tests/variants.py``; 13.2 is graded in
 ``tests/test_grading_variants.py``): each right answer written differently from the solution gets
 full marks, and plausible wrong answers lose points, each failed part saying what was checked.
@@ -7,7 +7,10 @@ The notebook's set-up runs, then only the exercises' own cells: none of them rea
 verification, the rung-2 swelling or the map's figure.  13.5 reads the runs of Section 5
 (``ladder_runs``), which take about 20 s; here they stand in as Example 4's run on rung 1 with
 fewer, longer steps: a closed plate keeps its content on any grid, and the test cell's reference
-is computed from the same runs.  13.3's consolidation runs are remembered by load, so a load the
+is computed from the same runs.  13.6 reads Section 5b's undrained runs of Example 4
+(``undrained4``, about 12 s); they stand in as the linear and rung-2 runs on 8 geometric steps:
+the start, where the answer lies, is the same on any grid, and the test cell's reference is
+computed from the same runs.  13.3's consolidation runs are remembered by load, so a load the
 answers and the hidden check share runs once.
 
 13.1 (the linearised potential's error): right is the error written with ``sp.Rational`` over a
@@ -19,7 +22,12 @@ difference's exponent (the relative one times s), a load above 0.02, and the dif
 bool; wrong are the 5 % crossing, c's difference alone, the 1D estimate, and the 10 % rule.
 13.5 (the content kept): right is the content summed by hand, (c0 + c)(1 + ε_v) over the lumped
 capacity; wrong are the two drifts swapped, the linear run in place of rung 1's, and the drift of
-the first step only.
+the first step only.  13.6 (where the linear plate errs most): right is the same found from the
+probes' arrays, the node of the largest gap first and its time after, the place as a list; wrong
+are the absolute difference of c (mol/m³, not a fraction), the difference at the last time only,
+the difference relative to rung 2's largest |c|, the probe of the smallest difference, the
+difference of the displacements' lengths in place of the length of their difference, and the
+node's own coordinates in place of its distances from the end and the mid-height line.
 """
 
 import nbformat
@@ -32,7 +40,7 @@ from variants import assert_fair, cases, grade, one_mistake, solution
 STEM = "13_linear_validity"
 pytestmark = pytest.mark.xdist_group(f"notebook-{STEM}")
 
-_S1, _S3, _S4, _S5 = (solution(STEM, f"ex-13-{k}")[0] for k in (1, 3, 4, 5))
+_S1, _S3, _S4, _S5, _S6 = (solution(STEM, f"ex-13-{k}")[0] for k in (1, 3, 4, 5, 6))
 
 ANSWERS_13 = {
     "ex-13-1": {
@@ -85,6 +93,29 @@ ANSWERS_13 = {
                   one_mistake(_S5, ('_, non4_, _, _ = ladder_runs', 'non4_, _, _, _ = ladder_runs')),   # the linear run
                   one_mistake(_S5, ("y_end = np.concatenate([non4_.u[-1].ravel(), non4_.c[-1]])",    # one step only
                                     "y_end = np.concatenate([non4_.u[1].ravel(), non4_.c[1]])"))]},
+    "ex-13-6": {
+        "right": ["a, b = undrained4['linear'], undrained4['finite-strain']\n"
+                  "ex13_6_probe = {}\n"
+                  "for k, name in enumerate(a.probe_names):\n"
+                  "    ex13_6_probe[name] = np.max(np.abs(b.probe_c[:, k] - a.probe_c[:, k])) / np.max(np.abs(a.probe_c[:, k]))\n"
+                  "ex13_6_worst = sorted(ex13_6_probe, key=lambda n: -ex13_6_probe[n])[0]\n"
+                  "g = np.sqrt(((b.u - a.u) ** 2).sum(axis=2))\n"
+                  "node = int(np.argmax(g.max(axis=0)))\n"
+                  "length, height = a.nodes[:, 0].max(), a.nodes[:, 1].max()\n"
+                  "x, y = a.nodes[node]\n"
+                  "ex13_6_where = [min(x, length - x), abs(y - height / 2)]\n"
+                  "ex13_6_when = a.times[int(np.argmax(g[:, node]))]\n"
+                  "ex13_6_gap = g.max() / np.sqrt((a.u ** 2).sum(axis=2)).max()\n"],
+        "wrong": [one_mistake(_S6, ("- lin6_.probe(p_)).max() / np.abs(lin6_.probe(p_)).max())",   # mol/m³
+                                    "- lin6_.probe(p_)).max())")),
+                  one_mistake(_S6, ("float(np.abs(fin6_.probe(p_) - lin6_.probe(p_)).max() / np.abs(lin6_.probe(p_)).max())",
+                                    "float(abs(fin6_.probe(p_)[-1] - lin6_.probe(p_)[-1]) / abs(lin6_.probe(p_)[-1]))")),  # the end
+                  one_mistake(_S6, ("/ np.abs(lin6_.probe(p_)).max())", "/ np.abs(fin6_.probe(p_)).max())")),  # rung 2's
+                  one_mistake(_S6, ("gap6_ = np.linalg.norm(fin6_.u - lin6_.u, axis=-1)",           # |u_2| - |u_lin|
+                                    "gap6_ = np.abs(np.linalg.norm(fin6_.u, axis=-1) - np.linalg.norm(lin6_.u, axis=-1))")),
+                  one_mistake(_S6, ("ex13_6_worst = max(", "ex13_6_worst = min(")),                # the closest
+                  one_mistake(_S6, ("ex13_6_where = (x_mid6_ - abs(x6_ - x_mid6_), abs(y6_ - y_mid6_))",
+                                    "ex13_6_where = (x6_, y6_)"))]},                              # the coordinates
 }
 
 #: Section 5's runs, standing in: Example 4 on rung 1 (and linear) with 4 geometric steps
@@ -101,15 +132,25 @@ def on_rung1(name):
 ladder_runs = {"example4_symmetric_load": on_rung1("example4_symmetric_load")}
 '''
 
+#: Section 5b's undrained runs of Example 4, standing in: the linear model and rung 2 on 8 geometric steps
+_PLATES = '''
+from hydrolab.course.finite_plate import scene_on
+
+undrained4 = {m: run(scene_on("example4_symmetric_load", m, "undrained", n_steps=8)) for m in ("linear", "finite-strain")}
+'''
+
 
 def _exercise_cells(stem, sections=None):
-    """The set-up and the exercises' own cells (Section 5's runs standing in before 13.5)."""
+    """The set-up and the exercises' own cells (Section 5's runs standing in before 13.5, Section
+    5b's before 13.6)."""
     out = []
     for c in variants.cells(stem, sections):
         gid = variants.grade_id(c)
         if gid == "ex-13-5-solution":
             out.append(nbformat.v4.new_code_cell(_LADDER))
-        if gid.startswith(tuple(f"ex-13-{k}-" for k in (1, 3, 4, 5))):
+        if gid == "ex-13-6-solution":
+            out.append(nbformat.v4.new_code_cell(_PLATES))
+        if gid.startswith(tuple(f"ex-13-{k}-" for k in (1, 3, 4, 5, 6))):
             out.append(c)
     return out
 

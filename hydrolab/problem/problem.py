@@ -65,8 +65,8 @@ class Problem:
         the state's, the displacement the one in equilibrium with it) or "undrained" (c is the
         ions placed in the undeformed body, which takes its equilibrium at once with each
         point's content kept: the undrained response from the reference state, so c changes
-        where the body swells; at finite strain the one start a free surface beyond
-        RT c ≈ μ allows, see :mod:`hydrolab.problem.finite_plane`).
+        where the body swells; at finite strain in plane strain the one start a free corner
+        beyond RT c ≈ μ allows, see :mod:`hydrolab.problem.finite_plane`).
     plane : None in 1D (uniaxial strain); "strain" (default), "stress" or "axisymmetric"
         in 2D (x the radius r ≥ 0, y the axis z; see :mod:`hydrolab.problem.axis`).
     body_force : :class:`Field` of the body force f of Eq. (19), ``fn(points, t)`` ->

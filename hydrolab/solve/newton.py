@@ -256,7 +256,8 @@ def equilibrate(ops: NonlinearOperators, y: np.ndarray, t0: float) -> np.ndarray
     m = s.problem.material
     raise NewtonError(f"initial state (t = {t0:.6g} s): Newton did not find the equilibrium "
                       f"in {ops.newton.max_iter} iteration(s) (a stretch at or below zero, or a load "
-                      "beyond what the material can carry: at finite strain a free surface holding "
-                      f"c above about μ/RT = {m.mu / m.RT:.4g} mol/m³ in plane strain has no "
-                      "equilibrium, the neo-Hookean network's biaxial stress being bounded by μ; "
+                      "beyond what the material can carry: at finite strain in plane strain a free "
+                      f"corner holding c above about μ/RT = {m.mu / m.RT:.4g} mol/m³ has no "
+                      "equilibrium, the neo-Hookean network's biaxial stress being bounded by "
+                      "about μ (a coarse mesh may still find one a little above it); "
                       "initial_equilibrium = 'undrained' starts from the undeformed body instead)")
