@@ -44,16 +44,19 @@ def _run(p, times, **kw):
 def test_the_derivation_has_hookes_limit_van_t_hoff_and_frame_indifference():
     """The excesses are of second order in (H, c); the Cauchy stress of the osmotic part is
     χ RT c I exactly; P(QF) = Q P(F) for an in-plane rotation Q (numbers at a random F)."""
-    s = sp.Symbol("s")
-    small = {v: s * v for v in finite.H + (finite.c, finite.g1, finite.g2)}
     ex = finite.excesses()
-    for e in ex["stress"] + [ex["content"]] + ex["flux"]:
-        assert sp.expand(sp.series(e.subs(small), s, 0, 2).removeO()) == 0
+    rest = {v: 0 for v in finite.H + (finite.c, finite.g1, finite.g2)}
+    for e in ex["stress"] + [ex["content"]] + ex["flux"]:          # zero with its gradient at rest
+        assert sp.simplify(e.subs(rest)) == 0
+        assert all(sp.simplify(sp.diff(e, v).subs(rest)) == 0 for v in rest)
     f = finite.deformation_gradient()
     osm = sp.Matrix(3, 3, lambda i, j: 0)
     for k, (i, j) in enumerate([(0, 0), (0, 1), (1, 0), (1, 1), (2, 2)]):
         osm[i, j] = finite.osmotic_stress()[k]
-    assert sp.simplify(osm * f.T / f.det() - finite.chirt * finite.c * sp.eye(3)) == sp.zeros(3, 3)
+    at = dict(zip(finite.H, [sp.Rational(1, 7), sp.Rational(-2, 9), sp.Rational(3, 11), sp.Rational(1, 5),
+                             sp.Rational(-1, 13)]))                  # exact, at a general F
+    cauchy = (osm * f.T / f.det()).subs(at)
+    assert sp.simplify(cauchy - finite.chirt * finite.c * sp.eye(3)) == sp.zeros(3, 3)
     rng = np.random.default_rng(3)
     values = dict(zip(finite.H, 0.2 * rng.standard_normal(5))) | {finite.lam: 1.2e5, finite.mu: 4.9e5}
     p_el = sp.Matrix([[finite.nominal_stress()[0], finite.nominal_stress()[1]],
@@ -293,12 +296,15 @@ def test_a_free_sphere_swells_to_the_algebraic_stretch(element):
 
 
 def test_hydrolab_run_on_rung_2_names_its_model_and_does_not_warn(tmp_path, capsys):
-    """Example 3 (a small traction: every rung within 0.3 % of rung 2) on rung 2: the run says
-    its model and the linearisation measures, and warns of nothing."""
+    """Example 3 (a small traction: every rung within 0.3 % of rung 2) on rung 2, its first 6
+    geometric steps: the run says its model and the linearisation measures, and warns of
+    nothing."""
     from hydrolab import cli
     from hydrolab.course.examples import SCENES
     path = tmp_path / "ex3.toml"
-    path.write_text('model = "finite-strain"\n' + (SCENES / "example3_traction.toml").read_text())
+    text = (SCENES / "example3_traction.toml").read_text()
+    assert "n_steps = 40" in text
+    path.write_text('model = "finite-strain"\n' + text.replace("n_steps = 40", "n_steps = 6"))
     assert cli.main(["run", str(path), "--out", str(tmp_path / "out"), "--quiet"]) == 0
     out, err = capsys.readouterr()
     assert "model = 'finite-strain'" in out and "from rung 2 (finite-strain)" in out

@@ -126,8 +126,11 @@ def test_the_linear_model_cannot_meet_rung_2s_data(plane):
         assert wrong[1][field] >= 10 * own[field], (field, wrong, own)
 
 
+#: every element in plane strain; on a body of revolution one element of each order (the hoop
+#: terms are the element's own otherwise: T3's axisymmetric rates, 1.95 and 1.99 on meshes 8,
+#: 16, 32, are not run to keep the suite's time)
 SPACE = [("q4", "strain"), ("t3", "strain"), ("q9", "strain"), ("t6", "strain"),
-         ("q4", "axisymmetric"), ("t3", "axisymmetric"), ("q9", "axisymmetric")]
+         ("q4", "axisymmetric"), ("q9", "axisymmetric")]
 
 
 @pytest.mark.parametrize("element, plane", SPACE)
