@@ -309,3 +309,15 @@ def test_hydrolab_run_on_rung_2_names_its_model_and_does_not_warn(tmp_path, caps
     out, err = capsys.readouterr()
     assert "model = 'finite-strain'" in out and "from rung 2 (finite-strain)" in out
     assert "warning" not in out + err
+
+
+@pytest.mark.parametrize("model", ["linear", RUNG2])
+def test_adaptive_bdf2_starts_from_the_same_undrained_state(model):
+    """integrate_adaptive shares the start: its first state equals integrate's, bit for bit."""
+    from hydrolab.solve import integrate_adaptive
+    p = _strips(model, "undrained")
+    (_, fixed), = _run(p, [0.0, 1.0])[:1]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", MonotonicityWarning)
+        _, adaptive = next(iter(integrate_adaptive(p, TAU, tol=1e-4)))
+    assert np.array_equal(adaptive.u, fixed.u) and np.array_equal(adaptive.c, fixed.c)
