@@ -153,14 +153,13 @@ def test_closed_cylinder_keeps_its_ion_content():
     assert np.ptp(contents) <= 4 * 3 * n * EPS * np.abs(contents).max()
 
 
-def test_axis_and_model_refusals():
+def test_axis_refusals_and_every_rung_accepted():
     mesh = rectangle(1e-3, 1e-3, 2, 2, "q4")
     kw = dict(plane="axisymmetric")
     with pytest.raises(ValueError, match="on the axis r = 0 .* u_r free"):
         Problem(mesh, get("q4"), Material(), dirichlet=rollers("bottom"), **kw)
-    with pytest.raises(ValueError, match="model = 'log-small-strain' is out of range"):
-        Problem(mesh, get("q4"), Material(), dirichlet=rollers("left", "bottom"),
-                model="log-small-strain", **kw)
+    for model in ("log-small-strain", "finite-strain"):          # every rung of the ladder
+        Problem(mesh, get("q4"), Material(), dirichlet=rollers("left", "bottom"), model=model, **kw)
     shifted = dataclasses.replace(mesh, nodes=mesh.nodes - [0.5e-3, 0.0])
     with pytest.raises(ValueError, match="r = x = -0.0005"):
         Problem(shifted, get("q4"), Material(), dirichlet=rollers("left", "bottom"), **kw)
@@ -176,3 +175,22 @@ def test_guard_judges_the_body_of_revolution():
     Problem(mesh, get("q4"), m, dirichlet=rollers("left", "bottom"))
     with pytest.raises(ValueError, match="ill-posed"):
         Problem(mesh, get("q4"), m, dirichlet=rollers("left", "bottom"), plane="axisymmetric")
+
+
+def test_rung_1_on_a_body_of_revolution_keeps_its_content():
+    """A closed cylinder with a Gaussian of ions and a pressure ramped on its top, rung 1:
+    ∫ ((c0 + c)(1 + ε_v) − c0) 2πr dA, ε_v with the hoop strain, stays its first value to
+    round-off at every step."""
+    import numpy as np
+    from hydrolab.post import ion_content
+    from hydrolab.problem import Pressure, ramp
+    from hydrolab.solve import integrate
+    a = 1e-3
+    m = Material()
+    p = Problem(rectangle(a, a, 4, 4, "q9"), get("q9"), m, dirichlet=rollers("left", "bottom"),
+                plane="axisymmetric", model="log-small-strain",
+                pressures=(Pressure("top", ramp(1e5, duration=a**2 / m.D)),),
+                initial_c=lambda xy: 150.0 * np.exp(-np.sum((xy - 0.5 * a) ** 2, axis=1) / (0.3 * a) ** 2))
+    amounts = [ion_content(p, s.u, s.c) for _, s in integrate(p, np.linspace(0.0, 2 * a**2 / m.D, 9),
+                                                              capacity="lumped")]
+    assert np.ptp(amounts) <= 1e-12 * m.c0 * np.pi * a**3
