@@ -46,6 +46,7 @@ from __future__ import annotations
 import sympy as sp
 
 from . import axisymmetric, manufactured
+from ..errors import InputError
 from .manufactured import LAM, MU, RT, D, c0, chi, t, x, y
 
 #: the geometries of the data and their suffixes
@@ -96,7 +97,7 @@ def loads(f: dict, geometry: str) -> dict[str, sp.Expr]:
     """Body force, ion source, top traction and right outward flux of rung 2 (module
     docstring) for the fields ``f`` in ``geometry`` ("strain" or "axisymmetric")."""
     if geometry not in GEOMETRIES:
-        raise ValueError(f"geometry = {geometry!r} is out of range: allowed one of {tuple(GEOMETRIES)}")
+        raise InputError(f"geometry = {geometry!r} is out of range: allowed one of {tuple(GEOMETRIES)}")
     c = f["c"]
     fg = deformation_gradient(f, geometry)
     j, _ = _det_and_inverse(fg)
