@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 from ...fem.elements import ELEMENTS
 from ...model.constitutive import PLANES
-from ...problem.ladder import MODELS, MODELS_2D
+from ...problem.ladder import MODELS
 from ...problem.system import CAPACITIES
 from ...problem.timefunctions import KINDS as TIME_KINDS
 from ...solve.integrate import JUMPS
@@ -80,10 +80,9 @@ REFUSALS = (
     Refusal("geometry", "element", lambda g, e: ELEMENTS[e].dim != _dim(g),
             (r"element", r"\b{element}\b", r"\b{dim}D\b"),
             "the element does not fit the mesh's dimension"),
-    Refusal("geometry", "model", lambda g, m: _dim(g) == 2 and m not in MODELS_2D,
-            (r"model = '{model}'", r"2D mesh"), "rung 2 (finite strain) is 1D only"),
-    Refusal("geometry", "model", lambda g, m: g == "axisymmetric" and m != "linear",
-            (r"model = '{model}'", r"axisymmetric"), "a body of revolution is linear only"),
+    Refusal("geometry", "model", lambda g, m: g == "stress" and m == "finite-strain",
+            (r"model = '{model}'", r"plane = '{geometry}'"),
+            "in plane stress rung 2's thickness stretch would be a local unknown (not built)"),
     Refusal("element", "capacity", lambda e, c: c == "lumped" and not ELEMENTS[e].lumping,
             (r"capacity = 'lumped'", r"element {element}"),
             "the element's row sums vanish at its corners"),

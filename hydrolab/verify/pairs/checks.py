@@ -7,7 +7,9 @@ A flux run has no stationary state; there the content must fall at exactly q × 
 time once the flux is constant (each scheme conserves it step by step), and the other outputs
 are recomputed independently from the nodal state: probes at nodes are the nodal values,
 strains and fluxes are central differences of the interpolated fields inside a cell, the
-stress is the 3D law on those strains, the energy a quadrature of ½ ε·Cε + ½ (RT/c0) X c².
+stress is the 3D law on those strains, the energy a quadrature of ½ ε·Cε + ½ (RT/c0) X c²
+(rung 2 in 2D: its Cauchy stress, pulled-back flux and content written out in
+:mod:`hydrolab.verify.pairs.recompute`).
 
 Each check returns the relative error (0 is exact); :data:`TOLERANCE` bounds it: the runs end
 thirty diffusion times after the last load change (the slowest mode, measured to decay like
@@ -150,8 +152,10 @@ def _plate(config, problem, t, st) -> float:
 
 def _reaction(config, problem, t, st, last) -> float:
     """The supports' force along the load (the bottom rollers' in 2D, the left end's in 1D).
-    At a stationary end: −σ_load × area, σ of the exact state.  Otherwise (a flux, or the
-    printed scheme's diverging states) global equilibrium, which holds at every state: it
+    At a stationary end: −P_load × area, P the exact state's nominal stress (force per
+    reference area, the area the reference one: the Cauchy stress but at finite strain in
+    2D).  Otherwise (a flux, or the printed scheme's diverging states) global equilibrium,
+    which holds at every state: it
     balances the load's resultant (the top's support with it under a prescribed u; zero for
     a flux or a concentration load: the chemical stress is self-equilibrated), to the
     round-off of the internal forces it sums."""
@@ -163,7 +167,7 @@ def _reaction(config, problem, t, st, last) -> float:
     side = area(_geometry(problem))
     if load != "flux" and config["scheme"] != "paper-printed":
         ex = exact.stationary(config)
-        want = -ex.stress[k] * side
+        want = -ex.nominal[k] * side                 # force per reference area × its area
         return abs(got - want) / max(abs(want), FINAL["traction"] * side)
     applied = {"traction": FINAL["traction"], "plate": FINAL["plate"],
                "pressure": -FINAL["pressure"]}.get(load, 0.0) * side

@@ -14,13 +14,31 @@ plane or the hoop), found from three conditions:
 
 u = (ε_1 x, ε_2 y) is then exact for every element (a linear field), and so are the strain,
 the stress, the flux (zero), the content and the energy below.
+
+Rung 2 (``model = "finite-strain"``) in 2D is derived the same way at finite strain, in the
+principal stretches λ_i = 1 + ε_i, from the compressible neo-Hookean gel's Cauchy stress
+(W = μ/2 (I_1 − 3) − μ ln J + Λ/2 (ln J)², Holzapfel §6.5, and the osmotic Cauchy stress
+χ RT c I) alone:
+
+    σ_i = (μ (λ_i² − 1) + Λ ln J) / J + χ RT c,    J = λ_1 λ_2 λ_3,
+
+the loads being dead loads on the reference configuration: along the loaded direction the
+nominal stress P_2 = σ_2 J / λ_2 = S (traction, plate: S per reference area; pressure:
+−p), or λ_2 = 1 + δ / A, or σ_2 = 0 (a concentration load); σ_1 = 0 on the free side; and
+λ_3 = 1 in plane strain, λ_3 = λ_1 on a body of revolution (the hoop stretch (R + u_r)/R of
+u_r = (λ_1 − 1) R).  The two equations in (λ_1, λ_2) are solved by scipy's ``fsolve`` from
+the linear state.  The strain is then λ_i − 1 (the symmetric part of ∂u/∂X of the homogeneous
+deformation), the stress the Cauchy stress, the content ((c0 + c) J − c0) V_ref.  (Free
+swelling in plane strain has an equilibrium only while |χ| RT c stays below about μ: the
+biaxial neo-Hookean Cauchy stress is bounded; the scenario's loads are far below it.)  Rung 2
+in 1D keeps its uniaxial path (:func:`neo_hookean`).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
+from scipy.optimize import brentq, fsolve
 
 from .scenario import A, FINAL, MATERIAL
 
@@ -28,13 +46,21 @@ from .scenario import A, FINAL, MATERIAL
 @dataclass(frozen=True)
 class Stationary:
     """The uniform stationary state: c (mol/m³), principal strains (3,) and stresses (3,)
-    (Pa), the volume V (m in 1D, m² per unit thickness in 2D, m³ for a body of revolution)."""
+    (Pa: the Cauchy stress), the volume V (m in 1D, m² per unit thickness in 2D, m³ for a
+    body of revolution; of the reference configuration), and the nominal stresses (3,) (Pa:
+    force per reference area, the reactions' and the dead loads'; the Cauchy stress but at
+    finite strain in 2D)."""
 
     c: float
     strain: np.ndarray
     stress: np.ndarray
     volume: float
     geometry: str
+    nominal: np.ndarray = None
+
+    def __post_init__(self):
+        if self.nominal is None:
+            object.__setattr__(self, "nominal", self.stress)
 
 
 def neo_hookean(stretch: float) -> float:
@@ -48,6 +74,37 @@ def neo_hookean(stretch: float) -> float:
 def _law(eps: np.ndarray, c: float) -> np.ndarray:
     m = MATERIAL
     return m.lam * eps.sum() + 2 * m.mu * eps + m.chi * m.RT * c
+
+
+def cauchy(stretches: np.ndarray, c: float) -> np.ndarray:
+    """The principal Cauchy stresses (3,) (Pa) of rung 2 at principal stretches (3,):
+    (μ (λ_i² − 1) + Λ ln J) / J + χ RT c (the neo-Hookean σ = (μ (B − I) + Λ ln J I) / J
+    along B's principal axes, and the osmotic χ RT c I)."""
+    m, lam = MATERIAL, np.asarray(stretches, dtype=float)
+    j = lam.prod()
+    return (m.mu * (lam**2 - 1) + m.lam * np.log(j)) / j + m.chi * m.RT * c
+
+
+def finite_plane(geometry: str, load: str, c: float, s: float, start: np.ndarray) -> np.ndarray:
+    """The principal stretches (3,) of rung 2's uniform state in plane strain (λ_3 = 1) or
+    on a body of revolution (λ_3 = λ_1): σ_1 = 0, and along 2 the nominal stress
+    σ_2 J / λ_2 = s, or λ_2 = 1 + δ/A for a prescribed displacement (``s`` then unused);
+    ``start``: the linear strains (3,)."""
+    m = MATERIAL
+    axi = geometry == "axisymmetric"
+    stretches = lambda x: np.array([x[0], x[1], x[0] if axi else 1.0])
+
+    def residual(x):
+        lam = stretches(x)
+        sig = cauchy(lam, c)
+        loaded = lam[1] - 1 - FINAL["u"] / A if load == "u" else \
+            (sig[1] * lam.prod() / lam[1] - s) / m.mu
+        return [sig[0] / m.mu, loaded]
+
+    x, _, _, message = fsolve(residual, 1 + np.asarray(start)[:2], xtol=1e-14, full_output=True)
+    if np.abs(residual(x)).max() > 1e-12:                     # 5e-7 Pa
+        raise ArithmeticError(f"rung 2's stationary state ({geometry}, {load}): {message}")
+    return stretches(x)
 
 
 def stationary(config: dict) -> Stationary:
@@ -75,9 +132,14 @@ def stationary(config: dict) -> Stationary:
                  "axisymmetric": (strain_row(2) - strain_row(0), 0.0)}[g]
         rows.append(third[0]), rhs.append(third[1])
     eps = np.linalg.solve(np.array(rows), np.array(rhs))
+    volume = {"1d": A, "strain": A * A, "stress": A * A, "axisymmetric": np.pi * A**2 * A}[g]
+    if config["model"] == "finite-strain" and not one:          # 2D: the principal stretches
+        stretches = finite_plane(g, load, c, s, eps)
+        stress = cauchy(stretches, c)
+        return Stationary(c, stretches - 1, stress, volume, g,
+                          nominal=stress * stretches.prod() / stretches)
     if config["model"] == "finite-strain" and load != "u":      # 1D: the neo-Hookean P_el
         eps = np.array([brentq(lambda e: neo_hookean(1 + e) - (s - chem), -0.5, 1.0), 0.0, 0.0])
-    volume = {"1d": A, "strain": A * A, "stress": A * A, "axisymmetric": np.pi * A**2 * A}[g]
     stress = _law(eps, c)
     if config["model"] == "finite-strain":
         stress = np.array([neo_hookean(1 + eps[0]) + chem, np.nan, np.nan])
@@ -102,12 +164,14 @@ def voigt(st: Stationary, values: np.ndarray) -> np.ndarray:
 
 
 def content(st: Stationary, model: str) -> float:
-    """∫ of the conserved content (mol/m², mol/m or mol): c + c0 ε_v (linear),
-    (c0 + c)(1 + ε_v) − c0 (the logarithmic rungs), ε_v = tr ε in 3D."""
+    """∫ of the conserved content (mol/m², mol/m or mol) over the reference volume:
+    c + c0 ε_v (linear), (c0 + c)(1 + ε_v) − c0 (rung 1), ε_v = tr ε in 3D;
+    (c0 + c) J − c0 (rung 2), J = Π (1 + ε_i) the product of the principal stretches (in 1D
+    the one stretch)."""
     c0, ev = MATERIAL.c0, st.strain.sum()
     per_volume = st.c + c0 * ev if model == "linear" else (c0 + st.c) * (1 + ev) - c0
     if model == "finite-strain":
-        per_volume = (c0 + st.c) * (1 + st.strain[0]) - c0           # λ = 1 + ε in 1D
+        per_volume = (c0 + st.c) * np.prod(1 + st.strain) - c0
     return per_volume * st.volume
 
 
@@ -128,5 +192,5 @@ def energy(st: Stationary) -> float:
     return elastic + 0.5 * m.RT / m.c0 * capacity * st.c**2 * st.volume
 
 
-__all__ = ["Stationary", "content", "displacement", "energy", "neo_hookean", "stationary",
-           "voigt"]
+__all__ = ["Stationary", "cauchy", "content", "displacement", "energy", "finite_plane",
+           "neo_hookean", "stationary", "voigt"]
