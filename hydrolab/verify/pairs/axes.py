@@ -2,7 +2,8 @@
 code refuses (each refusal names both parts).
 
 Every axis value comes from the registry that defines it (the elements, the planes, the model
-ladder, the capacities, the time schemes, the time functions, the jump options, the solvers),
+ladder, the capacities, the time schemes, the time functions, the jump options, the initial
+equilibria, the solvers),
 so a value added there appears here, and in the combination table, without its row until it
 is verified or refused.  The loads and the outputs are the condition classes of
 :mod:`hydrolab.problem.conditions` and the outputs of :mod:`hydrolab.post` and
@@ -16,6 +17,7 @@ from dataclasses import dataclass
 from ...fem.elements import ELEMENTS
 from ...model.constitutive import PLANES
 from ...problem.ladder import MODELS
+from ...problem.problem import INITIAL_EQUILIBRIA
 from ...problem.system import CAPACITIES
 from ...problem.timefunctions import KINDS as TIME_KINDS
 from ...solve.integrate import JUMPS
@@ -44,6 +46,7 @@ AXES: dict[str, tuple[str, ...]] = {
     "load": LOADS,
     "time": TIME_KINDS + ("field",),
     "start": JUMPS,
+    "initial": INITIAL_EQUILIBRIA,
     "output": OUTPUTS,
     "solver": SOLVERS,
     "sweep": ("none", "sweep"),

@@ -11,6 +11,9 @@ history is of the ``time`` axis and which is constant from :data:`T_LOAD` on.
   ``membrane``: a skin of Biot number 10 to a bath at c_b, the body otherwise closed (its
   stationary state is the concentration load's: c = c_b everywhere).
 
+The ``initial`` axis: "drained" starts at c = 0 with u in equilibrium; "undrained" places
+c = :data:`INITIAL_C` in the undeformed body, which takes its undrained equilibrium at t0.
+
 At :data:`T_END`, thirty diffusion times, every other load has reached a stationary state
 that is uniform (exact for every element): see :mod:`hydrolab.verify.pairs.exact`.
 """
@@ -33,6 +36,10 @@ T_LOAD, T_END, N_STEPS = 2 * TAU, 30 * TAU, 300
 #: (the flux takes 0.2 mol/m³ out of the bar by T_END, far from c0 + c < 0)
 FINAL = {"c": 10.0, "u": 1e-6, "traction": 1e4, "pressure": 1e4, "plate": 1e4, "flux": 1e-9,
          "membrane": 10.0}
+#: the initial c (mol/m³) of the undrained start (the ions placed in the undeformed body; the
+#: drained start begins at c = 0): the stationary end does not depend on it (every load but
+#: the flux drains or bathes the body, and the flux's check is a rate)
+INITIAL_C = 5.0
 #: the membrane's permeance (m/s): Biot number h A / D = 10 (its slowest mode, β₁ = 1.43,
 #: decays like e^(−0.62 t/τ): below 1e-7 of the load by T_END)
 H_MEMBRANE = 10.0 * MATERIAL.D / A
@@ -74,6 +81,7 @@ def problem_of(config: dict) -> Problem:
     one = config["geometry"] == "1d"
     far, normal = ("right", "u") if one else ("top", "uy")
     load = config["load"]
+    undrained = config.get("initial", "drained") == "undrained"
     scale = area(config["geometry"]) if load == "plate" else 1.0       # a force: S × area
     value = history(config["time"], FINAL[load] * scale)
     rollers = (Dirichlet("u", "left", 0.0),) if one else (
@@ -88,7 +96,9 @@ def problem_of(config: dict) -> Problem:
              "membrane": lambda: {"membranes": (Membrane(far, H_MEMBRANE, value),)}}[load]()
     dirichlet = rollers + drained + extra.pop("dirichlet", ())
     return Problem(mesh_of(config), get(config["element"]), MATERIAL, dirichlet=dirichlet,
-                   plane=None if one else config["geometry"], model=config["model"], **extra)
+                   plane=None if one else config["geometry"], model=config["model"],
+                   initial_c=INITIAL_C if undrained else 0.0,
+                   initial_equilibrium="undrained" if undrained else "drained", **extra)
 
 
 #: the schemes whose stiff modes decay by a factor near −1 a step (θ = 1/2 on c's rows):

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .scenario import A, FINAL, H_MEMBRANE, T_LOAD, area, steps, t_end
+from .scenario import A, FINAL, H_MEMBRANE, INITIAL_C, T_LOAD, area, steps, t_end
 
 SOURCE = "sweep.toml"
 
@@ -60,6 +60,8 @@ def scene_of(config: dict) -> dict:
     if config["solver"] != "auto":
         time["solver"] = config["solver"]
     data["time"] = time
+    if config.get("initial", "drained") == "undrained":
+        data["initial"] = {"c": INITIAL_C, "equilibrium": "undrained"}
     data["probe"] = [dict(zip(("x", "y"), map(float, p)), name=f"p{k}")
                      for k, p in enumerate(probe_points(config["geometry"]))]
     return data
