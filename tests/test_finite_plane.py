@@ -321,3 +321,9 @@ def test_adaptive_bdf2_starts_from_the_same_undrained_state(model):
         warnings.simplefilter("ignore", MonotonicityWarning)
         _, adaptive = next(iter(integrate_adaptive(p, TAU, tol=1e-4)))
     assert np.array_equal(adaptive.u, fixed.u) and np.array_equal(adaptive.c, fixed.c)
+
+
+def test_selective_integration_is_refused_on_rung_2_by_name():
+    with pytest.raises(ValueError, match=r"integration = 'selective' is out of range for model = 'finite-strain'"):
+        _square("q4", "strain", dirichlet=ROLLERS, integration="selective")
+    _square("q4", "strain", model="log-small-strain", dirichlet=ROLLERS, integration="selective")

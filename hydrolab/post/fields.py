@@ -18,10 +18,11 @@ def _gradients_at(problem, points):
     return cells, n, np.einsum("pak,pki->pai", dn, np.linalg.inv(jac))
 
 
-def _displacement_gradient(problem, u, points):
+def _displacement_gradient(problem, u, points, at=None):
     """du_i/dX_j (n_p, dim, dim) at points and, on a body of revolution, the hoop strain
-    u_r/r (n_p,) (on the axis its limit ∂u_r/∂r; None off a body of revolution)."""
-    cells, n, g = _gradients_at(problem, points)
+    u_r/r (n_p,) (on the axis its limit ∂u_r/∂r; None off a body of revolution); ``at``:
+    the points' cells, shape functions and gradients if already located."""
+    cells, n, g = _gradients_at(problem, points) if at is None else at
     ue = np.asarray(u).reshape(problem.mesh.n_nodes, -1)[problem.mesh.cells[cells]]
     du = np.einsum("pai,paj->pij", ue, g)
     if problem.mesh.dim == 1 or not problem.case.axisymmetric:
@@ -49,8 +50,8 @@ def _finite_laws(problem, u, c, points) -> dict:
     """Rung 2's generated laws (:mod:`hydrolab.model.generated_finite`) at points, with the
     gradient H's five components ``h`` (n_p, 5) and the points' c (n_p,)."""
     m = problem.material
-    cells, n, g = _gradients_at(problem, points)
-    du, hoop = _displacement_gradient(problem, u, points)
+    cells, n, g = located = _gradients_at(problem, points)
+    du, hoop = _displacement_gradient(problem, u, points, located)
     h = np.column_stack([du[:, 0, 0], du[:, 0, 1], du[:, 1, 0], du[:, 1, 1],
                          np.zeros(len(du)) if hoop is None else hoop])
     c_e = c[problem.mesh.cells[cells]]
