@@ -37,9 +37,10 @@ MODELS = ("linear", "log-small-strain", "finite-strain")
 MODELS_2D = MODELS
 
 
-def check_model(model, dim: int = 1, plane: str | None = None) -> str:
+def check_model(model, dim: int = 1, plane: str | None = None, integration: str = "full") -> str:
     """``model`` if it is one of :data:`MODELS` (of :data:`MODELS_2D` on a 2D mesh) and, for
-    rung 2, ``plane`` is not "stress", else a InputError naming it."""
+    rung 2, ``plane`` is not "stress" and ``integration`` not "selective", else a InputError
+    naming it."""
     allowed = MODELS if dim == 1 else MODELS_2D
     if model not in allowed:
         where = "" if model not in MODELS else f" for a {dim}D mesh"
@@ -48,6 +49,10 @@ def check_model(model, dim: int = 1, plane: str | None = None) -> str:
         raise InputError("model = 'finite-strain' is out of range for plane = 'stress': allowed "
                          "plane = 'strain' or 'axisymmetric' (in plane stress the thickness "
                          "stretch would be a local unknown at every point, not built)")
+    if model == "finite-strain" and integration == "selective":
+        raise InputError("integration = 'selective' is out of range for model = 'finite-strain': "
+                         "allowed 'full' (rung 2's stress is integrated on one rule; a reduced "
+                         "volumetric part would leave its small-strain limit inconsistent)")
     return model
 
 

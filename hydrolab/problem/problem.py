@@ -134,7 +134,7 @@ class Problem:
         object.__setattr__(self, "plates", as_plates(self.mesh, self.plates))
         object.__setattr__(self, "pressures", tuple(self.pressures))
         case_for(self.mesh.dim, self.plane)
-        check_model(self.model, self.mesh.dim, self.plane)
+        check_model(self.model, self.mesh.dim, self.plane, self.integration)
         self._check_integration()
         self._check_conditions()
         check_axis(self)
@@ -181,11 +181,6 @@ class Problem:
         if self.integration == "selective" and self.element.reference != "quad":
             raise InputError(f"integration = 'selective' is out of range for element "
                              f"{self.element.name}: allowed for q4 and q9")
-        if self.integration == "selective" and self.model == "finite-strain":
-            raise InputError("integration = 'selective' is out of range for model = "
-                             "'finite-strain': allowed 'full' (rung 2's stress is integrated on one "
-                             "rule; a reduced volumetric part would leave its small-strain limit "
-                             "inconsistent)")
 
     def _check_conditions(self) -> None:
         """Refuse, before any assembly: cells that do not fit the element, fields the mesh's
