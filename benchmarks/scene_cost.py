@@ -14,7 +14,7 @@ checks, assembly, the undrained start, every factorization and step: ``Scene(dat
 (:mod:`scene_peer`) from the mesh arrays (mesh, spaces, assembly, elimination, the
 undrained start, every factorization and step): scikit-fem with SciPy's SuperLU as its
 guide recommends for a symmetric pattern ("peer superlu") and with hydrolab's own solver
-choice ("peer same"), and, for Mandel where NGSolve is installed, NGSolve with PARDISO
+choice ("peer same"), and, where NGSolve is installed, NGSolve with PARDISO
 ("peer ngsolve").  The codes alternate within each of ``--repeat`` rounds (the order
 rotating); medians are reported, with the ratio peer time / hydrolab time (target ≥ 2)
 and the agreement of the histories (the centre concentration, Mandel's plate settlement:
@@ -122,12 +122,12 @@ def gaps(ours: dict, peer: dict) -> dict:
 
 
 def runners(data: dict, inputs: dict) -> dict:
-    """{code: a callable of no arguments running it end to end}; NGSolve's for Mandel only
-    (and only where NGSolve is installed)."""
+    """{code: a callable of no arguments running it end to end}; NGSolve's only where NGSolve
+    is installed."""
     out = {"hydrolab": lambda: hydrolab_run(data),
            "peer superlu": lambda: run_peer(inputs, "superlu"),
            "peer same": lambda: run_peer(inputs, "same")}
-    if inputs["case"] == "mandel" and importlib.util.find_spec("ngsolve") is not None:
+    if importlib.util.find_spec("ngsolve") is not None:
         importlib.import_module("ngsolve")                 # loaded before the clocks start,
         importlib.import_module("netgen.meshing")          # as scikit-fem and hydrolab are
         out["peer ngsolve"] = lambda: run_ngsolve(inputs)
@@ -160,7 +160,7 @@ def report(results: dict, repeat: int, threads: int) -> str:
              "alternating (`benchmarks/scene_cost.py`).  End to end: hydrolab from the scene's "
              "data (validation, problem, assembly, undrained start, every factorization and "
              "step); the peers (`benchmarks/scene_peer.py`: scikit-fem with SciPy's SuperLU or "
-             "with hydrolab's own solver choice, and NGSolve with PARDISO for Mandel) from the "
+             "with hydrolab's own solver choice, and NGSolve with PARDISO) from the "
              "mesh arrays.  Each step of the geometric grids has its own size, so each factors "
              f"a new matrix.  Ratio = peer time / hydrolab time (target ≥ {TARGET:g}).  "
              "Agreement: the largest gap of the peer's history from hydrolab's over the run, "

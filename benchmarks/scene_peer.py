@@ -1,5 +1,5 @@
 """Mandel's problem and Cryer's sphere, as the shipped gallery scenes state them, written with
-scikit-fem's public API (:class:`ScenePeer`), and Mandel's in NGSolve (:class:`NgsolveMandel`):
+scikit-fem's public API (:class:`ScenePeer`), and in NGSolve (:class:`NgsolveScene`):
 peers that solve the same discrete problem as hydrolab on the same grids.
 
 The equations (Biot's, in hydrolab's form: the paper's Eqs. (31)-(32) with the signs
@@ -50,8 +50,8 @@ found by geometry.  Histories: the concentration at the node at the origin (the 
 "centre" probe) and Mandel's plate displacement, at every time of the grid, the first
 being the undrained state at 0+.
 
-NGSolve (Mandel only): the same forms on a netgen mesh made from the same arrays; the
-plate as a Lagrange multiplier rather than a tie (see :class:`NgsolveMandel`); PARDISO.
+NGSolve: the same forms on a netgen mesh made from the same arrays; Mandel's
+plate as a Lagrange multiplier rather than a tie (see :class:`NgsolveScene`); PARDISO.
 """
 from __future__ import annotations
 
@@ -393,43 +393,67 @@ def check_scene(data: dict) -> None:
                          "module docstring)")
 
 
-class NgsolveMandel:
-    """Mandel's problem of :class:`ScenePeer` written in NGSolve (``netgen.meshing`` for the
-    mesh from the arrays ``nodes`` (n_nodes, 2) m and ``cells`` (n_el, 4), counter-clockwise),
-    Q1 for u and c (VectorH1 and H1 of order 1), the same symmetric scaling, the plate
-    as a Lagrange multiplier: its displacement w (NumberSpace) and λ (Pa, H1 on the top)
-    with ∫_top μ (u_y − w) ds = 0, so u_y = w at every top node (the facet mass matrix is
-    invertible), the same discrete solution as the tie.  The step matrix
+class NgsolveScene:
+    """Mandel's problem or Cryer's sphere of :class:`ScenePeer` written in NGSolve
+    (``netgen.meshing`` for the mesh from the arrays ``nodes`` (n_nodes, 2) m and ``cells``
+    (n_el, 4), counter-clockwise), Q1 for u and c (VectorH1 and H1 of order 1), the same
+    symmetric scaling.  Mandel's plate is a Lagrange multiplier: its displacement w
+    (NumberSpace) and λ (Pa, H1 on the top) with ∫_top μ (u_y − w) ds = 0, so u_y = w at
+    every top node (the facet mass matrix is invertible), the same discrete solution as the
+    tie.  Cryer's body of revolution takes the forms of :func:`ring_forms` (2πr dr dz, the
+    hoop strain u_r/r: :func:`hoop` and :func:`ring` themselves, on NGSolve's coordinate
+    functions) and the pressure's load −∫ p n·v 2πr ds on the surface.  The step matrix
     [equilibrium; capacity] + (Δt/a) [diffusion] is one sum of the assembled matrices'
     values; each is factored by ``Inverse(freedofs, inverse="pardiso")`` (MKL PARDISO).
-    ``material`` as ScenePeer's, ``load`` the plate's force (N/m) at t = 0+."""
+    ``case``, ``material`` and ``load`` as ScenePeer's (N/m or Pa, at t = 0+)."""
 
-    def __init__(self, nodes, cells, material, load: float):
+    def __init__(self, nodes, cells, case: str, material, load: float):
         import ngsolve
-        self.ng, self.m, self.load = ngsolve, material, float(load)
+        if case not in CASES:
+            raise ValueError(f"case = {case!r} is out of range: allowed one of {CASES}")
+        self.ng, self.case, self.m, self.load = ngsolve, case, material, float(load)
         self.nodes = np.asarray(nodes, float)
-        self.mesh = ngsolve.Mesh(_netgen_mesh(self.nodes, np.asarray(cells)))
+        self.mesh = ngsolve.Mesh(_netgen_mesh(self.nodes, np.asarray(cells), case))
         self.n_factorizations = 0
 
-    def assemble(self) -> "NgsolveMandel":
+    def _spaces(self):
+        """The product space: u, c (and Mandel's λ on the top and w)."""
+        ng = self.ng
+        if self.case == "mandel":
+            V = ng.VectorH1(self.mesh, order=1, dirichletx="left", dirichlety="bottom")
+            Q = ng.H1(self.mesh, order=1, dirichlet="right")
+            L = ng.H1(self.mesh, order=1, definedon=self.mesh.Boundaries("top"))
+            return V * Q * L * ng.NumberSpace(self.mesh), Q
+        V = ng.VectorH1(self.mesh, order=1, dirichletx="axis", dirichlety="equator")
+        Q = ng.H1(self.mesh, order=1, dirichlet="surface")
+        return V * Q, Q
+
+    def assemble(self) -> "NgsolveScene":
         """Spaces, the two step-matrix parts, the content form m(y) and the load; returns self."""
         ng, m, crt = self.ng, self.m, chemical(self.m)
-        V = ng.VectorH1(self.mesh, order=1, dirichletx="left", dirichlety="bottom")
-        Q = ng.H1(self.mesh, order=1, dirichlet="right")
-        L = ng.H1(self.mesh, order=1, definedon=self.mesh.Boundaries("top"))
-        self.X = V * Q * L * ng.NumberSpace(self.mesh)
-        (u, c, lam, w), (v, q, mu, wt) = self.X.TnT()
+        self.X, Q = self._spaces()
+        trial, test = self.X.TnT()
+        (u, c), (v, q) = trial[:2], test[:2]
         eps = lambda z: ng.Sym(ng.grad(z))
-        tie = lam * (v[1] - wt) + mu * (u[1] - w)
+        if self.case == "cryer":
+            w = _Points((ng.x, ng.y))
+            weight, h_u, h_v = ring(w), hoop(u, w), hoop(v, w)
+        else:
+            weight, h_u, h_v = 1.0, 0.0 * u[0], 0.0 * v[0]
+        vol_u, vol_v = ng.div(u) + h_u, ng.div(v) + h_v
         rest = ng.BilinearForm(self.X, symmetric=True)
-        rest += (m.lam * ng.div(u) * ng.div(v) + 2 * m.mu * ng.InnerProduct(eps(u), eps(v))
-                 + crt * (c * ng.div(v) + q * ng.div(u)) + (crt / m.c0) * c * q) * ng.dx
-        rest += tie * ng.ds("top")
+        rest += weight * (m.lam * vol_u * vol_v + 2 * m.mu * (ng.InnerProduct(eps(u), eps(v))
+                                                              + h_u * h_v)
+                          + crt * (c * vol_v + q * vol_u) + (crt / m.c0) * c * q) * ng.dx
         diffusion = ng.BilinearForm(self.X, symmetric=True)
-        diffusion += (crt / m.c0) * m.D * ng.grad(c) * ng.grad(q) * ng.dx
-        diffusion += ng.Parameter(0.0) * tie * ng.ds("top")      # the pattern of ``rest``
+        diffusion += weight * (crt / m.c0) * m.D * ng.grad(c) * ng.grad(q) * ng.dx
+        if self.case == "mandel":
+            (lam, wp), (mu, wt) = trial[2:], test[2:]
+            tie = lam * (v[1] - wt) + mu * (u[1] - wp)
+            rest += tie * ng.ds("top")
+            diffusion += ng.Parameter(0.0) * tie * ng.ds("top")      # the pattern of ``rest``
         content = ng.BilinearForm(self.X)
-        content += (crt / m.c0) * (m.c0 * ng.div(u) + c) * q * ng.dx
+        content += weight * (crt / m.c0) * (m.c0 * vol_u + c) * q * ng.dx
         for form in (rest, diffusion, content):
             form.Assemble()
         if not _same_pattern(rest.mat, diffusion.mat):
@@ -437,18 +461,26 @@ class NgsolveMandel:
         self.A, self.content = rest.mat, content.mat
         self.rest = rest.mat.AsVector().FV().NumPy().copy()
         self.diff = diffusion.mat.AsVector().FV().NumPy().copy()
-        self._dofs(Q)
+        self._dofs(Q, v, weight)
         return self
 
-    def _dofs(self, Q) -> None:
-        """The plate's dof, the centre's c dof, and the load vector (F on the plate)."""
+    def _dofs(self, Q, v, weight) -> None:
+        """Mandel's plate dof, the centre's c dof, and the load vector (F on the plate, or
+        Cryer's pressure on the surface)."""
         ng = self.ng
-        self.w_dof = self.X.Range(3).start
         centre = int(np.argmin(np.hypot(*self.nodes.T)))
         self.c_dof = self.X.Range(1).start + Q.GetDofNrs(ng.NodeId(ng.VERTEX, centre))[0]
         self.free = self.X.FreeDofs()
-        self.f = np.zeros(self.X.ndof)
-        self.f[self.w_dof] = self.load
+        self.w_dof = self.X.Range(3).start if self.case == "mandel" else None
+        if self.case == "mandel":
+            self.f = np.zeros(self.X.ndof)
+            self.f[self.w_dof] = self.load
+            return
+        pressure = ng.LinearForm(self.X)
+        pressure += -self.load * weight * ng.InnerProduct(ng.specialcf.normal(2), v) \
+            * ng.ds("surface")
+        pressure.Assemble()
+        self.f = pressure.vec.FV().NumPy().copy()
 
     def solve(self, a: float, dt: float, content_rhs) -> np.ndarray:
         """y (X.ndof,) from the step (a, dt); ``content_rhs`` (X.ndof,) a combination of
@@ -465,10 +497,11 @@ class NgsolveMandel:
         return out.FV().NumPy().copy()
 
     def run(self, times) -> dict:
-        """Histories over ``times`` (nt,) s as :meth:`ScenePeer.run` ("t", "c:centre", "plate")."""
+        """Histories over ``times`` (nt,) s as :meth:`ScenePeer.run` ("t", "c:centre", and
+        Mandel's "plate")."""
         t = np.asarray(times, dtype=float)
         y_prev, y = None, self.solve(1.0, 0.0, np.zeros(self.X.ndof))     # undrained, from rest
-        out = [(y[self.c_dof], y[self.w_dof])]
+        out = [self._record(y)]
         for k in range(1, t.size):
             dt = t[k] - t[k - 1]
             if k == 1:
@@ -477,9 +510,24 @@ class NgsolveMandel:
                 a0, a1, a2 = coefficients(dt / (t[k - 1] - t[k - 2]))
                 y_new = self.solve(a0, dt, a1 * y - a2 * y_prev)
             y_prev, y = y, y_new
-            out.append((y[self.c_dof], y[self.w_dof]))
+            out.append(self._record(y))
         out = np.array(out)
-        return {"t": t, "c:centre": out[:, 0], "plate": out[:, 1], "y": y}
+        hist = {"t": t, "c:centre": out[:, 0], "y": y}
+        if self.w_dof is not None:
+            hist["plate"] = out[:, 1]
+        return hist
+
+    def _record(self, y: np.ndarray) -> tuple[float, float]:
+        return y[self.c_dof], (y[self.w_dof] if self.w_dof is not None else np.nan)
+
+
+@dataclass(frozen=True)
+class _Points:
+    """The coordinates ``x`` (r, z) where a form is evaluated: NGSolve's coordinate functions,
+    standing in for scikit-fem's quadrature points so that :func:`hoop` and :func:`ring`
+    serve both peers."""
+
+    x: tuple
 
 
 def _same_pattern(a, b) -> bool:
@@ -488,10 +536,11 @@ def _same_pattern(a, b) -> bool:
     return all(np.array_equal(np.asarray(x), np.asarray(y)) for x, y in ((ja, jb), (ia, ib)))
 
 
-def _netgen_mesh(nodes: np.ndarray, cells: np.ndarray):
+def _netgen_mesh(nodes: np.ndarray, cells: np.ndarray, case: str = "mandel"):
     """A netgen mesh of the Q4 cells (n_el, 4) on ``nodes`` (n, 2) m, its boundary edges
-    (those of one cell, in the cell's counter-clockwise order) named left, right, bottom,
-    top by where their midpoints lie."""
+    (those of one cell, in the cell's counter-clockwise order) named by where their
+    midpoints lie: left, right, bottom, top (Mandel's rectangle) or axis (x = 0), equator
+    (y = 0) and the surface, every other boundary edge (Cryer's quarter disc)."""
     import netgen.meshing as meshing
     mesh = meshing.Mesh(dim=2)
     mesh.AddPoints(np.ascontiguousarray(nodes))
@@ -503,8 +552,12 @@ def _netgen_mesh(nodes: np.ndarray, cells: np.ndarray):
     edges = edges[count[which.ravel()] == 1]
     mid, top_right = nodes[edges].mean(axis=1), nodes.max(axis=0)
     tol = 1e-9 * top_right.max()
-    sides = {"left": np.abs(mid[:, 0]) <= tol, "right": np.abs(mid[:, 0] - top_right[0]) <= tol,
-             "bottom": np.abs(mid[:, 1]) <= tol, "top": np.abs(mid[:, 1] - top_right[1]) <= tol}
+    left, bottom = np.abs(mid[:, 0]) <= tol, np.abs(mid[:, 1]) <= tol
+    if case == "cryer":
+        sides = {"axis": left, "equator": bottom, "surface": ~(left | bottom)}
+    else:
+        sides = {"left": left, "right": np.abs(mid[:, 0] - top_right[0]) <= tol,
+                 "bottom": bottom, "top": np.abs(mid[:, 1] - top_right[1]) <= tol}
     for name, on in sides.items():
         mesh.AddElements(dim=1, index=mesh.AddRegion(name, dim=1),
                          data=np.ascontiguousarray(edges[on], dtype=np.int32), base=0)
@@ -512,12 +565,9 @@ def _netgen_mesh(nodes: np.ndarray, cells: np.ndarray):
 
 
 def run_ngsolve(inputs: dict) -> dict:
-    """Mesh, assembly, the undrained start and every step of the NGSolve Mandel peer."""
-    if inputs["case"] != "mandel":
-        raise ValueError(f"case = {inputs['case']!r} is out of range for the NGSolve peer: "
-                         "allowed 'mandel'")
-    peer = NgsolveMandel(inputs["nodes"], inputs["cells"], inputs["material"],
-                         inputs["load"]).assemble()
+    """Mesh, assembly, the undrained start and every step of the NGSolve peer."""
+    peer = NgsolveScene(inputs["nodes"], inputs["cells"], inputs["case"], inputs["material"],
+                        inputs["load"]).assemble()
     hist = peer.run(inputs["times"])
     hist["n_factorizations"] = peer.n_factorizations
     return hist

@@ -67,13 +67,13 @@ def scaling(r: dict) -> list[dict]:
 
 def scenes(r: dict) -> list[dict]:
     """Mandel and Cryer on their own grids against scikit-fem (SuperLU, and hydrolab's
-    solver) and NGSolve (Mandel only: no NGSolve Cryer peer is written)."""
+    solver) and NGSolve; met only when all three were measured and each ratio is ≥ 2."""
     out = []
     for name, run in r.get("scenes", {}).get("runs", {}).items():
         ratio = run["ratio"]
         v = [ratio.get("peer superlu"), ratio.get("peer same"), ratio.get("peer ngsolve")]
         out.append(_row(f"{name}", "≥ 2× scikit-fem and NGSolve on the same grid", v,
-                        all(x is None or x >= 2.0 for x in v) and v[0] is not None,
+                        all(x is not None and x >= 2.0 for x in v),
                         "scikit-fem SuperLU, scikit-fem with hydrolab's solver, NGSolve"))
     return out
 

@@ -1,5 +1,5 @@
 """The peers of the gallery's Mandel and Cryer scenes (``benchmarks/scene_peer.py``:
-scikit-fem for both, NGSolve for Mandel) solve hydrolab's discrete problem: on the same mesh
+scikit-fem and NGSolve, for both) solve hydrolab's discrete problem: on the same mesh
 and time grid, their centre concentration and Mandel's plate settlement equal hydrolab's to
 round-off, and a peer broken on purpose (a sign, the hoop strain, the BDF2 coefficients) is
 seen.  The cost benchmark's quick mode writes its files with agreement at round-off (its
@@ -54,7 +54,7 @@ def run(inputs: dict, solver: str) -> dict:
 
 
 PEERS = [(case, solver) for case in GRIDS for solver in scene_peer.SOLVERS]
-PEERS += [("mandel", "ngsolve")]
+PEERS += [(case, "ngsolve") for case in GRIDS]
 
 
 @pytest.mark.parametrize(("case", "solver"), PEERS)
