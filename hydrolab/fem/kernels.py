@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .contract import contract
 from .geometry import Geometry
 
 
@@ -53,7 +54,7 @@ def coupling(geo: Geometry, trace) -> np.ndarray:
 def elastic(geo: Geometry, c_voigt: np.ndarray) -> np.ndarray:
     """∫ B_uᵀ C B_u, (n_el, dim·nen, dim·nen) in N/m^(3−dim): K_s (33); ``c_voigt`` in Pa."""
     b = strain_matrix(geo)
-    return np.einsum("eq,eqia,ij,eqjb->eab", geo.wdet, b, c_voigt, b, optimize=True)
+    return contract("eq,eqia,ij,eqjb->eab", geo.wdet, b, c_voigt, b)
 
 
 def load(geo: Geometry, values: np.ndarray) -> np.ndarray:

@@ -1,6 +1,8 @@
 """Gauss–Legendre rules on the reference interval [−1, 1]."""
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 from ..errors import InputError
 
@@ -14,6 +16,14 @@ def gauss_line(n_points: int) -> tuple[np.ndarray, np.ndarray]:
     """
     if not (isinstance(n_points, int) and n_points >= 1):
         raise InputError(f"n_points = {n_points!r} is out of range: allowed an integer >= 1")
+    xi, w = _leggauss(n_points)
+    return xi.copy(), w.copy()
+
+
+@lru_cache(maxsize=64)
+def _leggauss(n_points: int) -> tuple[np.ndarray, np.ndarray]:
+    """NumPy's Gauss–Legendre rule, computed once per number of points (an eigenvalue
+    problem: it costs more than assembling a small mesh)."""
     return np.polynomial.legendre.leggauss(n_points)
 
 

@@ -21,6 +21,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..errors import InputError
+from ..fem.contract import contract
 from ..fem.geometry import geometry, rule_degree
 from ..model import generated_finite as law
 
@@ -103,7 +104,7 @@ class FiniteStrain2D:
     # --- their derivatives, as block values on the plan ----------------------------------
     def content_blocks(self, y: np.ndarray) -> dict:
         f, w, n = self.laws(y), self.scale * self.geo.wdet, self.geo.N
-        block_u = np.einsum("eq,qa,eqk,eqkb->eab", w, n, f["content_dh"], self.bf, optimize=True)
+        block_u = contract("eq,qa,eqk,eqkb->eab", w, n, f["content_dh"], self.bf)
         block_c = np.einsum("eq,qa,qb->eab", w * f["content_dc"], n, n)
         return {("c", "u"): self.plan.values("c", "u", block_u, keep=True),
                 ("c", "c"): self.plan.values("c", "c", block_c, keep=True)}
@@ -111,15 +112,15 @@ class FiniteStrain2D:
     def equilibrium_blocks(self, y: np.ndarray) -> dict:
         f, w = self.laws(y), self.scale * self.geo.wdet
         wb = w[..., None, None] * self.bf
-        block_u = np.einsum("eqka,eqkb->eab", wb, f["stress_dh"] @ self.bf, optimize=True)
-        block_c = np.einsum("eqka,eqk,qb->eab", wb, f["stress_dc"], self.geo.N, optimize=True)
+        block_u = contract("eqka,eqkb->eab", wb, f["stress_dh"] @ self.bf)
+        block_c = contract("eqka,eqk,qb->eab", wb, f["stress_dc"], self.geo.N)
         return {("u", "u"): self.plan.values("u", "u", block_u, keep=True),
                 ("u", "c"): self.plan.values("u", "c", block_c, keep=True)}
 
     def diffusion_blocks(self, y: np.ndarray) -> dict:
         f, w, gr = self.laws(y), self.scale * self.D * self.geo.wdet, self.geo.G
-        block_u = np.einsum("eq,eqai,eqik,eqkb->eab", w, gr, f["flux_dh"], self.bf, optimize=True)
-        block_c = np.einsum("eq,eqai,eqij,eqbj->eab", w, gr, f["flux_dg"], gr, optimize=True)
+        block_u = contract("eq,eqai,eqik,eqkb->eab", w, gr, f["flux_dh"], self.bf)
+        block_c = contract("eq,eqai,eqij,eqbj->eab", w, gr, f["flux_dg"], gr)
         return {("c", "u"): self.plan.values("c", "u", block_u, keep=True),
                 ("c", "c"): self.plan.values("c", "c", block_c, keep=True)}
 

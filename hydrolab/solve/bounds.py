@@ -61,10 +61,21 @@ def monotone_step_bound(X: sp.spmatrix, K_c: sp.spmatrix, s: float, theta: float
     pos = xv > 0
     if not pos.any():
         return 0.0
-    k = np.asarray(K_c.tocsr()[rows[pos], cols[pos]]).ravel()
+    k = _entries(K_c, X, off, rows[pos], cols[pos], pos)
     if np.any(k >= 0):
         return float("inf")
     return float(np.max(s * xv[pos] / (theta * (-k))))
+
+
+def _entries(K_c: sp.spmatrix, X: sp.spmatrix, off: np.ndarray, rows: np.ndarray,
+             cols: np.ndarray, pos: np.ndarray) -> np.ndarray:
+    """K_c's entries at (rows, cols), X's off-diagonal entries ``off`` where ``pos``: read
+    off K_c's data when both store one pattern in one order (two blocks of one sparsity
+    plan), else by indexing."""
+    if (sp.isspmatrix_csr(K_c) and sp.isspmatrix_csr(X) and K_c.nnz == X.nnz
+            and np.array_equal(K_c.indptr, X.indptr) and np.array_equal(K_c.indices, X.indices)):
+        return K_c.data[off][pos]
+    return np.asarray(K_c.tocsr()[rows, cols]).ravel()
 
 
 def jumps(value, initial: np.ndarray | None = None, points: np.ndarray | None = None,
