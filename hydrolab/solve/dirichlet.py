@@ -190,7 +190,7 @@ class _Reduction:
         return Symmetric(self.ff(np.ones(self.indices.size)))
 
     def __call__(self, a: sp.csr_matrix, rows: np.ndarray):
-        data = rows[self.row] * a.data
+        data = rows.take(self.row) * a.data            # take: a fast gather for int32 rows
         return self.ff(data), self.fd(data)
 
 
@@ -212,6 +212,6 @@ class _DenseReduction:
             self.places.append((src, row_kept[src] * width + col[src]))
 
     def __call__(self, a: sp.csr_matrix, rows: np.ndarray):
-        data = rows[self.row] * a.data
+        data = rows.take(self.row) * a.data            # take: a fast gather for int32 rows
         return tuple(np.bincount(at, data[src], minlength=shape[0] * shape[1]).reshape(shape)
                      for (src, at), shape in zip(self.places, self.shapes))

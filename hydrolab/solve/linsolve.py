@@ -201,7 +201,7 @@ def _scaled(a: sp.spmatrix, scale: np.ndarray, overwrite: bool = False) -> sp.sp
     if not overwrite:
         a = a.copy()
     major = np.repeat(scale, np.diff(a.indptr))                   # rows of CSR, columns of CSC
-    a.data *= scale[a.indices] * major
+    a.data *= scale.take(a.indices) * major                  # take: fast for int32 indices
     return a
 
 

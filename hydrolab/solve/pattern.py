@@ -4,7 +4,9 @@ A run factors one step matrix per step size, and all of them have one sparsity p
 union of the patterns of K_s, M, X and K_c).  Slicing out the free block, condensing the
 ties, transposing (for the symmetry check) and taking the upper triangle (for an LDLᵀ)
 depend on the pattern alone: each is an index array made for the first matrix, and for every
-later one a gather (a sum, where ties merge entries) of its ``data``.
+later one a gather (a sum, where ties merge entries) of its ``data``.  The gathers use
+``ndarray.take``: with int32 positions (:func:`index_type`) it reads twice as fast as
+indexing, which first converts the positions to int64.
 """
 from __future__ import annotations
 
@@ -63,7 +65,7 @@ class Block:
                                      shape=(slots.size, rows.size))
 
     def __call__(self, data: np.ndarray) -> sp.csr_matrix:
-        values = data[self.gather] if self.sum is None else self.sum @ data
+        values = data.take(self.gather) if self.sum is None else self.sum @ data
         out = sp.csr_matrix((values, self.indices.copy(), self.indptr.copy()), shape=self.shape)
         out.has_sorted_indices = True
         return out
@@ -122,7 +124,7 @@ class Symmetric:
         if self.transpose is None:
             return None
         big = np.abs(a.data).max(initial=0.0)
-        return float(np.abs(a.data - a.data[self.transpose]).max() / big) if big > 0 else 0.0
+        return float(np.abs(a.data - a.data.take(self.transpose)).max() / big) if big > 0 else 0.0
 
     def upper_csr(self, a: sp.csr_matrix) -> sp.csr_matrix:
         """The upper triangle of ``a`` (diagonal included) as CSR, sorted indices (the rows
@@ -137,14 +139,14 @@ class Symmetric:
             indptr = np.concatenate([[0], np.cumsum(np.bincount(r[keep], minlength=self.n))])
             self.memo["upper_csr"] = (keep, self.indices[keep], small(indptr, keep.size + 1))
         keep, indices, indptr = self.memo["upper_csr"]
-        out = sp.csr_matrix((a.data[keep], indices, indptr), shape=a.shape)
+        out = sp.csr_matrix((a.data.take(keep), indices, indptr), shape=a.shape)
         out.has_sorted_indices = True
         return out
 
     def upper_csc(self, a: sp.csr_matrix) -> sp.csc_matrix:
         """The upper triangle of ``a`` (diagonal included) as CSC, sorted indices."""
         up, indices, indptr = self._upper_csc
-        out = sp.csc_matrix((a.data[up], indices.copy(), indptr.copy()), shape=a.shape)
+        out = sp.csc_matrix((a.data.take(up), indices.copy(), indptr.copy()), shape=a.shape)
         out.has_sorted_indices = True
         return out
 
