@@ -1,7 +1,7 @@
 """Speed against error: work–precision, scaling, machine bounds, and peers configured as
 their documentation recommends.
 
-    python benchmarks/bench.py            # full (make bench, about 23 min on 2 cores)
+    python benchmarks/bench.py            # full (make bench, about 20 min on 2 cores)
     python benchmarks/bench.py --quick    # small sizes, about a minute (part of make test)
 
 Every code runs with the same number of threads (``--threads``, default all cores: set for
@@ -187,13 +187,21 @@ def _ngsolve_ratios(ratios) -> list[str]:
                                               "at its best"), rows)
 
 
+def _sections(r: dict) -> str:
+    """", of which ..." : each part's share of the wall time (minutes), when recorded."""
+    parts = r.get("section_s")
+    if not parts:
+        return ""
+    return ", of which " + ", ".join(f"{name} {t / 60:.1f}" for name, t in parts.items())
+
+
 def markdown(r: dict) -> str:
     m = r["machine"]
     lines = [f"# hydrolab benchmarks ({'quick' if r['quick'] else 'full'})", "",
              f"Machine: {m['cores']} cores, {m['threads']} threads for every code, read "
              f"bandwidth {m['read_GBps']:.1f} GB/s (a {m['probe_MiB']:.0f} MiB array, the largest "
              f"cache {m['cache_MiB']:.0f} MiB), dense {m['dense_GFlops']:.1f} GFlop/s. "
-             f"Wall time {r['wall_time_s'] / 60:.1f} min.", "", QUOTE, ""]
+             f"Wall time {r['wall_time_s'] / 60:.1f} min{_sections(r)}.", "", QUOTE, ""]
     for name, case in r["work_precision"].items():
         lines += _wp_section(name, case)
     lines += _scaling_section(r["scaling"])
@@ -276,16 +284,26 @@ def main(argv=None) -> int:
         print(json.dumps(scaling.one(args.one[0], int(args.one[1]))))
         return 0
     t0 = time.perf_counter()
-    results = {"quick": args.quick, "machine": machine(args.quick, args.threads)}
-    results["work_precision"] = {"layer_1d": wp.layer_1d(args.quick),
-                                 "rollers_plate_2d": wp.rollers_2d(args.quick),
-                                 "manufactured_2d": wp.manufactured_2d(args.quick)}
+    sections = {}
+
+    def timed(name, fn, *a):
+        start = time.perf_counter()
+        out = fn(*a)
+        sections[name] = time.perf_counter() - start
+        return out
+    results = {"quick": args.quick, "machine": timed("machine", machine, args.quick, args.threads)}
+    results["work_precision"] = {
+        "layer_1d": timed("1D work–precision", wp.layer_1d, args.quick),
+        "rollers_plate_2d": timed("2D work–precision", wp.rollers_2d, args.quick),
+        "manufactured_2d": timed("manufactured 2D", wp.manufactured_2d, args.quick)}
     env = {**os.environ, **{v: str(args.threads) for v in THREAD_VARS}}
-    results["scaling"] = scaling.study(args.quick, results["machine"], __file__, env)
-    results["scenes"] = _scenes(args, env)
-    results["ladder"] = _ladder(args, env)
-    results["voila"] = _voila(args, env)
+    results["scaling"] = timed("scaling", scaling.study, args.quick, results["machine"],
+                               __file__, env)
+    results["scenes"] = timed("scenes", _scenes, args, env)
+    results["ladder"] = timed("ladder", _ladder, args, env)
+    results["voila"] = timed("Voilà", _voila, args, env)
     results["wall_time_s"] = time.perf_counter() - t0
+    results["section_s"] = sections
     results["targets"] = targets.summary(results)
     for path in write(results, Path(args.out), args.quick):
         print(f"wrote {path}")

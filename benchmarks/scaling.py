@@ -186,21 +186,22 @@ def _exponent(rows, key):
 
 
 def plan(quick: bool) -> list[tuple[int, dict]]:
-    """(unknowns, {code: rounds}) per size.  SuperLU's peer has one round at 4e5 unknowns and
-    none at 1e6 (there its factorization alone would take minutes and over 10 GiB: the
-    budget of ``make bench``); BDF2 runs once, at the largest size, for its memory; NGSolve
-    (when installed) runs at every size, three rounds per threading up to 1e5, and at 4e5 and
-    1e6 (17 and 47 s a run in its TaskManager, 24 and 70 s serial on 2 cores) two rounds in
-    its TaskManager and one serial, the slower threading there: about 5 minutes in all,
-    which keeps ``make bench`` within 20 minutes."""
+    """(unknowns, {code: rounds}) per size: one size a decade, three rounds up to 1e5
+    unknowns, two at 1e6 (hydrolab and the scikit-fem peer with the same solver: 52 s a run
+    on 2 cores).  SuperLU's peer runs up to 1e5 unknowns (at 1e6 its factorization alone
+    would take minutes and over 10 GiB); BDF2 runs once, at the largest size, for its
+    memory; NGSolve (when installed) runs at every size, three rounds per threading up to
+    1e5, and at 1e6 (52 s a run in its TaskManager, 73 s serial on 2 cores) two rounds in
+    its TaskManager and one serial, the slower threading there.  The scaling study takes
+    about 10 minutes in all: the budget of ``make bench`` (20 minutes) leaves no room for a
+    size between 1e5 and 1e6."""
     ngs = NGSOLVE if ngsolve_ready() else ()
     if quick:
         return [(n, dict.fromkeys(KINDS[:4] + ngs, 1)) for n in (1_000, 10_000)]
     big = {"ngsolve_serial": 1, "ngsolve_threads": 2} if ngs else {}
     three = {"hydrolab": 3, "peer_same": 3, "peer_superlu": 3, **dict.fromkeys(ngs, 3)}
     return [(1_000, three), (10_000, three), (100_000, three),
-            (400_000, {**three, "peer_superlu": 1, **big}),
-            (1_000_000, {"hydrolab": 3, "peer_same": 3, "hydrolab_bdf2": 1, **big})]
+            (1_000_000, {"hydrolab": 2, "peer_same": 2, "hydrolab_bdf2": 1, **big})]
 
 
 def study(quick: bool, machine: dict, bench_file: str, env: dict) -> dict:

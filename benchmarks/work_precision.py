@@ -313,7 +313,10 @@ def rollers_2d(quick):
     ours = {}
     for el in ("q4", "q9"):
         for n in sizes[el]:
-            for scheme in ("backward-euler", "bdf2", "adaptive"):
+            # the adaptive runs on the finest mesh cost 7-10 s each and are never the cheapest
+            # at any level (their error is the time error of their tolerance): not run there
+            adaptive = ("adaptive",) if quick or n != sizes[el][-1] else ()
+            for scheme in ("backward-euler", "bdf2") + adaptive:
                 for k in ((1e-2, 1e-3) if scheme == "adaptive" else steps):
                     key = "tol" if scheme == "adaptive" else "steps"
                     ours[f"{el} {n}x{n} {scheme} {key}={k}"] = _rollers_run(el, n, scheme, k)

@@ -49,6 +49,13 @@ def test_quick_benchmark_writes_json_and_markdown(tmp_path):
     for run in r["scenes"]["runs"].values():
         assert all(max(g.values()) <= 1e-10 for g in run["agreement"].values()), run["agreement"]
     assert r["voila"] == {"skipped": "not measured in a quick run"}
+    # the wall time's split (the profile of the make-bench target): every part, within it
+    parts = r["section_s"]
+    assert set(parts) == {"machine", "1D work–precision", "2D work–precision", "manufactured 2D",
+                          "scaling", "scenes", "ladder", "Voilà"}
+    assert all(t >= 0 for t in parts.values()) and sum(parts.values()) <= r["wall_time_s"]
+    # the scenes' NGSolve peer runs both scenes, Cryer's included, at round-off agreement
+    assert all("peer ngsolve" in run["median_s"] for run in r["scenes"]["runs"].values())
     # the ladder's cost: every rung on the 1D layer and on Example 3's plate, rung 2 in 2D
     # with its Newton iterations (each step iterates at least once) and a time per step
     ladder = {(x["scene"], x["variant"]): x for x in r["ladder"]["rows"]}
@@ -57,6 +64,7 @@ def test_quick_benchmark_writes_json_and_markdown(tmp_path):
     assert ladder["example3_traction", "linear"]["ratio"] == 1.0
     text = (tmp_path / "bench_quick.md").read_text()
     assert "## Targets" in text and "| 1D layer, error ≤ 1e-03 |" in text
+    assert ", of which machine " in text and " scaling " in text
     assert "## Scaling" in text and "Best against best" in text and "Same discretisation" in text
     assert "### Second peer: ngsolve" in text and "NGSolve / hydrolab, end to end" in text
     assert "## The model ladder's cost" in text and "| example3_traction | rung 2, full Newton |" in text
