@@ -52,8 +52,6 @@ def test_each_verdict_follows_from_its_figures():
         holds = {"≥": lambda v: v >= float(bound), "≤": lambda v: v <= float(bound),
                  "<": lambda v: v < float(bound)}[sense]
         expect = bool(values) and all(holds(v) for v in values)
-        if t["work"].startswith(("Mandel", "Cryer")):        # an unwritten peer is "—"
-            expect = t["measured"][0] is not None and all(holds(v) for v in values)
-        elif any(v is None for v in t["measured"]):
+        if any(v is None for v in t["measured"]):            # a figure not measured: not met
             expect = False
         assert t["met"] == expect, t

@@ -305,11 +305,27 @@ def _show_indicator(fig, one: dict) -> None:
     label.set_color("C3" if one["advice"] else "0.3")
 
 
+#: a move keeps an axes' limits while its data stay inside them and span at least this share
+#: of them in each direction: only the curves are then redrawn (:mod:`.frames`)
+KEEP = 0.5
+
+
 def _rescale(ax) -> None:
     """Data limits from the artists now shown, and the view limits from them (the axes'
-    margins; limits that were set by hand stay)."""
+    margins; limits that were set by hand stay), unless the data still fill the limits the
+    axes have (:data:`KEEP`): then those stay, and the move redraws only the data."""
     ax.relim()
-    ax.autoscale_view()
+    keep_x = _fills(ax.dataLim.intervalx, ax.get_xlim())
+    keep_y = _fills(ax.dataLim.intervaly, ax.get_ylim())
+    if not (keep_x and keep_y):
+        ax.autoscale_view(scalex=not keep_x, scaley=not keep_y)
+
+
+def _fills(data, view) -> bool:
+    """Whether the interval ``data`` lies inside ``view`` and spans at least KEEP of it."""
+    (d0, d1), (v0, v1) = sorted(data), sorted(view)
+    return bool(np.isfinite([d0, d1]).all() and v0 <= d0 and d1 <= v1
+                and d1 - d0 >= KEEP * (v1 - v0) > 0)
 
 
 def settings(**values) -> Settings:

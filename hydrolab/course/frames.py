@@ -1,0 +1,103 @@
+"""PNG frames of a figure that a slider redraws in part: what does not move (the axes, their
+ticks and labels) is drawn once and kept; each frame draws only what a move changes.
+
+A slider's callback changes the data of a figure's lines and collections, a legend, a title
+or a note, and sometimes the axes' limits.  Drawing every text of the figure again (its
+hundred or so tick labels, axis labels and titles) is what a full draw spends most of its
+time on, so :class:`Frames` keeps a picture of the figure without its moving artists (the
+"background"), and for a frame puts the background back and draws the moving artists over it
+(matplotlib's blitting, on the Agg canvas).  The background is drawn again whenever what it
+shows may have changed: the axes' limits, scales or artists, or the figure's size.
+
+Moving artists are, in every axes: its lines, collections, texts, images, legend and title;
+in the figure: its texts.  They are drawn over the background in that order, so where a
+curve crosses a spine or a tick it is drawn over it (a full draw puts the spines over the
+curves); every other pixel is the full draw's.
+
+The PNG is written with zlib's fastest level (a frame is shown once, not stored).
+"""
+from __future__ import annotations
+
+import io
+
+import numpy as np
+
+PNG_LEVEL = 1       # zlib level of a frame's PNG: the fastest (3-4× faster than the default 6)
+
+
+def moving(fig) -> list:
+    """The artists a move may change, in the order they are drawn (see the module
+    docstring)."""
+    out = []
+    for ax in fig.axes:
+        out += list(ax.lines) + list(ax.collections) + list(ax.texts) + list(ax.images)
+        out += [a for a in (ax.get_legend(), ax.title) if a is not None]
+    return out + list(fig.texts)
+
+
+def layout(fig) -> tuple:
+    """What the background shows besides the moving artists: the figure's size and, per
+    axes, its limits, scales, and which artists it holds (a new artist may change the
+    background, a legend's place say)."""
+    parts = [tuple(fig.get_size_inches()), fig.dpi]
+    for ax in fig.axes:
+        parts += [ax.get_xlim(), ax.get_ylim(), ax.get_xscale(), ax.get_yscale(),
+                  ax.get_xlabel(), ax.get_ylabel(),
+                  tuple(id(a) for a in ax.get_children())]
+    return tuple(parts)
+
+
+class Frames:
+    """PNG frames of ``fig`` (a figure on the Agg canvas, or one whose canvas can be
+    replaced by it): call :meth:`png` after each move.  ``redrawn`` counts the frames that
+    drew the background again."""
+
+    def __init__(self, fig):
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        if not isinstance(fig.canvas, FigureCanvasAgg):
+            FigureCanvasAgg(fig)                       # the canvas blitting works on
+        self.fig = fig
+        self._background = None
+        self._layout = None
+        self.redrawn = 0
+        self.frames = 0
+
+    def png(self) -> bytes:
+        """The figure as it is now, as PNG bytes (RGBA, the figure's dpi)."""
+        canvas = self.fig.canvas
+        now = layout(self.fig)
+        artists = moving(self.fig)
+        if self._background is None or now != self._layout:
+            self._draw_background(artists)
+            self._layout = layout(self.fig)          # (drawing may settle the limits)
+        else:
+            canvas.restore_region(self._background)
+        renderer = canvas.get_renderer()
+        for artist in artists:
+            if artist.get_visible():
+                artist.draw(renderer)
+        self.frames += 1
+        return self._encode(np.asarray(canvas.buffer_rgba()))
+
+    def _draw_background(self, artists: list) -> None:
+        """Draw the figure without ``artists`` and keep the picture."""
+        shown = [a for a in artists if a.get_visible()]
+        for a in shown:
+            a.set_visible(False)
+        try:
+            self.fig.canvas.draw()
+        finally:
+            for a in shown:
+                a.set_visible(True)
+        self._background = self.fig.canvas.copy_from_bbox(self.fig.bbox)
+        self.redrawn += 1
+
+    def _encode(self, rgba: np.ndarray) -> bytes:
+        from PIL import Image
+        out = io.BytesIO()
+        Image.fromarray(rgba).save(out, format="png", compress_level=PNG_LEVEL,
+                                   dpi=(self.fig.dpi, self.fig.dpi))
+        return out.getvalue()
+
+
+__all__ = ["Frames", "layout", "moving"]
