@@ -169,7 +169,7 @@ def layer_1d(quick):
     n_els = (8, 16, 32) if quick else (4, 8, 16, 32, 64, 128)
     steps = (10, 30, 100) if quick else (10, 30, 100, 300, 1000)
     tols = (1e-2, 1e-3) if quick else (1e-2, 1e-3, 1e-4, 1e-5)
-    repeat = 1 if quick else 3
+    repeat = 1 if quick else 5
     ours = {}
     for el, n, cap in itertools.product(("line2", "line3"), n_els, ("consistent", "lumped")):
         for scheme in ("backward-euler", "cn+2be", "bdf2", "adaptive"):
@@ -309,7 +309,7 @@ def rollers_2d(quick):
     """The rollers plate on a square (exact: the 1D series), against scikit-fem Q1/Q2 with
     BE or BDF2 and SuperLU (the solver that wins at these sizes), and against NGSolve."""
     steps, _, sizes = _rollers_settings(quick)
-    repeat = 1 if quick else 3
+    repeat = 1 if quick else 5
     ours = {}
     for el in ("q4", "q9"):
         for n in sizes[el]:

@@ -95,15 +95,15 @@ class System:
         """X on the plan (nnz,) (:func:`capacity_values`)."""
         return capacity_values(self.terms, self.capacity)
 
-    @property
+    @cached_property
     def n_c(self) -> int:
         return self.problem.mesh.n_nodes
 
-    @property
+    @cached_property
     def n_u(self) -> int:
         return self.problem.mesh.dim * self.n_c
 
-    @property
+    @cached_property
     def u_shape(self) -> tuple:
         """(n_nodes,) in 1D, (n_nodes, dim) otherwise."""
         dim = self.problem.mesh.dim
@@ -172,8 +172,16 @@ class System:
         return out
 
     def ties(self) -> list[np.ndarray]:
-        """Per rigid plate, the sorted indices into y of its nodes' normal dofs (one unknown)."""
-        return plate_dofs(self.problem)
+        """Per rigid plate, the sorted indices into y of its nodes' normal dofs (one unknown;
+        read-only arrays, made once: every step reads them)."""
+        return self._ties
+
+    @cached_property
+    def _ties(self) -> list[np.ndarray]:
+        groups = plate_dofs(self.problem)
+        for g in groups:
+            g.setflags(write=False)
+        return groups
 
     @cached_property
     def _facets(self) -> dict:

@@ -48,6 +48,7 @@ class DirichletSolver:
         self._first: list[float] = []          # ... the same, in the order first seen
         self._plans: list[_Reduction] = []
         self._size_of: dict = {}               # key -> the step size its factor serves
+        self._canonical_of: dict = {}          # step size -> :meth:`canonical`'s answer
         self.n_factorizations = 0
 
     @property
@@ -59,6 +60,13 @@ class DirichletSolver:
     def canonical(self, dt: float) -> float:
         """The first step size seen within 1e-12 (relative) of ``dt``, or ``dt`` itself
         (``np.linspace`` grids differ in their last bits: they still share one factor)."""
+        known = self._canonical_of.get(dt)
+        if known is not None:                   # (a size seen before maps where it did)
+            return known
+        self._canonical_of[dt] = out = self._canonical(dt)
+        return out
+
+    def _canonical(self, dt: float) -> float:
         at = bisect.bisect_left(self._sizes, dt)
         near = [k for k in self._sizes[max(at - 1, 0):at + 1] if abs(dt - k) <= 1e-12 * k]
         if near:
