@@ -1,6 +1,6 @@
 """A slider's frames (``hydrolab.course.frames``): drawn in part, each is the figure a full draw
 of the same state gives, the kept background is drawn again exactly when what it shows changes,
-and an axes keeps its limits only while its data fill them (``interactive._rescale``)."""
+and an axes keeps its limits only while its data fill them (``frames.rescale``)."""
 import io
 
 import matplotlib
@@ -12,7 +12,7 @@ import pytest  # noqa: E402
 from PIL import Image  # noqa: E402
 
 from hydrolab.course import interactive as ia  # noqa: E402
-from hydrolab.course.frames import Frames  # noqa: E402
+from hydrolab.course.frames import Frames, fills, rescale  # noqa: E402
 
 #: pixels where a full draw puts a spine or a tick over a curve and a frame the curve over it
 #: (module docstring of frames); measured 0 to 0.4 % on these figures
@@ -95,21 +95,21 @@ def test_a_stale_background_would_be_seen(figure, monkeypatch):
     ((0.9, 0.2), (1.0, 0.0), True),          # either order
 ])
 def test_an_axes_keeps_its_limits_only_while_its_data_fill_them(data, view, keep):
-    assert ia._fills(data, view) is keep
+    assert fills(data, view) is keep
 
 
 def test_the_sticky_limits_follow_the_data_when_they_leave(figure):
     fig, axes = figure
     ax = axes["c"]
     line, = ax.plot([0.0, 1.0], [0.0, 10.0])
-    ia._rescale(ax)
+    rescale(ax)
     lo, hi = ax.get_ylim()
     line.set_data([0.0, 1.0], [0.0, 9.0])            # still fills them: kept
-    ia._rescale(ax)
+    rescale(ax)
     assert ax.get_ylim() == (lo, hi)
     line.set_data([0.0, 1.0], [0.0, 30.0])           # past them: rescaled to hold the data
-    ia._rescale(ax)
+    rescale(ax)
     assert ax.get_ylim()[1] >= 30.0
     line.set_data([0.0, 1.0], [0.0, 3.0])            # a tenth of them: rescaled down
-    ia._rescale(ax)
+    rescale(ax)
     assert ax.get_ylim()[1] < 6.0

@@ -7,7 +7,8 @@ hundred or so tick labels, axis labels and titles) is what a full draw spends mo
 time on, so :class:`Frames` keeps a picture of the figure without its moving artists (the
 "background"), and for a frame puts the background back and draws the moving artists over it
 (matplotlib's blitting, on the Agg canvas).  The background is drawn again whenever what it
-shows may have changed: the axes' limits, scales or artists, or the figure's size.
+shows may have changed: the axes' limits, scales or artists, or the figure's size.  So that
+most moves keep the limits, :func:`rescale` keeps an axes' limits while its data fill them.
 
 Moving artists are, in every axes: its lines, collections, texts, images, legend and title;
 in the figure: its texts.  They are drawn over the background in that order, so where a
@@ -100,4 +101,27 @@ class Frames:
         return out.getvalue()
 
 
-__all__ = ["Frames", "layout", "moving"]
+#: a move keeps an axes' limits while its data stay inside them and span at least this share
+#: of them in each direction: only the curves are then redrawn
+KEEP = 0.5
+
+
+def rescale(ax) -> None:
+    """Data limits from the artists now shown, and the view limits from them (the axes'
+    margins; limits that were set by hand stay), unless the data still fill the limits the
+    axes have (:data:`KEEP`): then those stay, and a frame redraws only the data."""
+    ax.relim()
+    keep_x = fills(ax.dataLim.intervalx, ax.get_xlim())
+    keep_y = fills(ax.dataLim.intervaly, ax.get_ylim())
+    if not (keep_x and keep_y):
+        ax.autoscale_view(scalex=not keep_x, scaley=not keep_y)
+
+
+def fills(data, view) -> bool:
+    """Whether the interval ``data`` lies inside ``view`` and spans at least KEEP of it."""
+    (d0, d1), (v0, v1) = sorted(data), sorted(view)
+    return bool(np.isfinite([d0, d1]).all() and v0 <= d0 and d1 <= v1
+                and d1 - d0 >= KEEP * (v1 - v0) > 0)
+
+
+__all__ = ["KEEP", "Frames", "fills", "layout", "moving", "rescale"]

@@ -24,6 +24,7 @@ from ..solve import integrate
 from ..solve.stepping import DEFAULT_SCHEME
 from ..verify import analytic
 from ..errors import InputError
+from .frames import rescale
 
 MAX_STEPS = 400
 
@@ -245,7 +246,7 @@ def _show_profiles(ax, view: _View, s: Settings, one: dict) -> None:
     for text, (solid, _) in zip(ax.get_legend().get_texts(), view.pairs):
         text.set_text(solid.get_label())
     ax.set_title(f"1D layer, {s.scheme}, {s.capacity} (dashed: exact series)", fontsize=8)
-    _rescale(ax)
+    rescale(ax)
 
 
 def profile_picks(s: Settings, times: np.ndarray) -> np.ndarray:
@@ -271,7 +272,7 @@ def _resize_pairs(ax, pairs: list, count: int) -> bool:
 def _show_history(ax, line, one: dict) -> None:
     """u at the surface (µm) against t (s), from t = 0 (u = 0 there: the initial state)."""
     line.set_data(one["times"], one["u"][:, -1] * 1e6)
-    _rescale(ax)
+    rescale(ax)
 
 
 def _show_layer(ax, view: _View, one: dict) -> None:
@@ -280,7 +281,7 @@ def _show_layer(ax, view: _View, one: dict) -> None:
     x, u = one["x"] * 1e3, one["u"][-1] * 1e3
     view.before.set_data(np.zeros_like(x), x)
     view.after.set_data(np.ones_like(x), x + u)
-    _rescale(ax)
+    rescale(ax)
 
 
 def _show_plate(ax, view: _View, two: dict) -> None:
@@ -289,7 +290,7 @@ def _show_plate(ax, view: _View, two: dict) -> None:
     view.cells.set_verts((two["nodes"] + two["u"])[plot.cell_corners(two["cells"])] * 1e3)
     view.boundary.set_segments(two["nodes"][plot.boundary_edges(two["cells"])] * 1e3)
     ax.set_title(f"plate at t = {two['t']:.3g} s (true scale)", fontsize=9, y=TITLE_Y)
-    _rescale(ax)
+    rescale(ax)
 
 
 def _show_indicator(fig, one: dict) -> None:
@@ -303,29 +304,6 @@ def _show_indicator(fig, one: dict) -> None:
     label = found[0] if found else fig.text(0.01, 0.985, "", fontsize=8, va="top", gid=GID + "indicator")
     label.set_text(text)
     label.set_color("C3" if one["advice"] else "0.3")
-
-
-#: a move keeps an axes' limits while its data stay inside them and span at least this share
-#: of them in each direction: only the curves are then redrawn (:mod:`.frames`)
-KEEP = 0.5
-
-
-def _rescale(ax) -> None:
-    """Data limits from the artists now shown, and the view limits from them (the axes'
-    margins; limits that were set by hand stay), unless the data still fill the limits the
-    axes have (:data:`KEEP`): then those stay, and the move redraws only the data."""
-    ax.relim()
-    keep_x = _fills(ax.dataLim.intervalx, ax.get_xlim())
-    keep_y = _fills(ax.dataLim.intervaly, ax.get_ylim())
-    if not (keep_x and keep_y):
-        ax.autoscale_view(scalex=not keep_x, scaley=not keep_y)
-
-
-def _fills(data, view) -> bool:
-    """Whether the interval ``data`` lies inside ``view`` and spans at least KEEP of it."""
-    (d0, d1), (v0, v1) = sorted(data), sorted(view)
-    return bool(np.isfinite([d0, d1]).all() and v0 <= d0 and d1 <= v1
-                and d1 - d0 >= KEEP * (v1 - v0) > 0)
 
 
 def settings(**values) -> Settings:
