@@ -45,7 +45,7 @@ course: $(FULL)           ## execute every notebook's student version under nbgr
 mutate: $(FULL)           ## break the physics on purpose: every mutation must fail the fast suite
 	$(PY) tests/mutation/mutate.py
 
-bench: $(FULL)            ## speed against its peers, scaling to 1e6 unknowns, the scenes (about 23 min)
+bench: $(FULL)            ## speed against its peers, scaling to 1e6 unknowns, the scenes (about 15 min)
 	$(PY) benchmarks/bench.py
 
 lab: $(COURSE)            ## the course in JupyterLab

@@ -1,7 +1,7 @@
 """Speed against error: work–precision, scaling, machine bounds, and peers configured as
 their documentation recommends.
 
-    python benchmarks/bench.py            # full (make bench, about 20 min on 2 cores)
+    python benchmarks/bench.py            # full (make bench, about 15 min on 2 cores)
     python benchmarks/bench.py --quick    # small sizes, about a minute (part of make test)
 
 Every code runs with the same number of threads (``--threads``, default all cores: set for
