@@ -216,6 +216,16 @@ def test_the_2d_warning_says_the_coupled_solution_can_leave_the_load_range():
         list(integrate(p, [0.0, 0.1 * bound]))
 
 
+def test_the_bound_read_off_one_pattern_is_the_bound_by_indexing():
+    """X and K_c of one sparsity plan: the bound read off K_c's data in X's order equals the
+    one found by indexing K_c at X's off-diagonal entries (a K_c in another format)."""
+    p = _example1_plate()
+    s = assemble_system(p)
+    fast = bounds.monotone_step_bound(s.X, s.K_c, bounds.storage(p.material))
+    indexed = bounds.monotone_step_bound(s.X, s.K_c.tocoo(), bounds.storage(p.material))
+    assert np.isfinite(fast) and fast > 0 and fast == indexed
+
+
 def test_the_2d_estimate_with_its_margin_is_not_below_the_measured_overshoot():
     """The 2D prediction (the 1D model scaled to the bound, × MARGIN_2D) on Example 1's plate,
     one to three backward-Euler steps of 0.001 to 0.9 bounds: never below what the run shows,

@@ -27,6 +27,7 @@ import scipy.sparse as sp
 from ..fem.geometry import facet_geometry
 from ..problem.forms import facet_loads
 from ..problem.timefunctions import TimeFunction, as_time_function, evaluate
+from .pattern import same_pattern
 
 
 class MonotonicityWarning(UserWarning):
@@ -61,21 +62,19 @@ def monotone_step_bound(X: sp.spmatrix, K_c: sp.spmatrix, s: float, theta: float
     pos = xv > 0
     if not pos.any():
         return 0.0
-    k = _entries(K_c, X, off, rows[pos], cols[pos], pos)
+    if _one_pattern(X, K_c):          # two blocks of one sparsity plan: K_c's data in X's order
+        k = K_c.data[off][pos]
+    else:
+        k = np.asarray(K_c.tocsr()[rows[pos], cols[pos]]).ravel()
     if np.any(k >= 0):
         return float("inf")
     return float(np.max(s * xv[pos] / (theta * (-k))))
 
 
-def _entries(K_c: sp.spmatrix, X: sp.spmatrix, off: np.ndarray, rows: np.ndarray,
-             cols: np.ndarray, pos: np.ndarray) -> np.ndarray:
-    """K_c's entries at (rows, cols), X's off-diagonal entries ``off`` where ``pos``: read
-    off K_c's data when both store one pattern in one order (two blocks of one sparsity
-    plan), else by indexing."""
-    if (sp.isspmatrix_csr(K_c) and sp.isspmatrix_csr(X) and K_c.nnz == X.nnz
-            and np.array_equal(K_c.indptr, X.indptr) and np.array_equal(K_c.indices, X.indices)):
-        return K_c.data[off][pos]
-    return np.asarray(K_c.tocsr()[rows, cols]).ravel()
+def _one_pattern(X: sp.spmatrix, K_c: sp.spmatrix) -> bool:
+    """Whether X and K_c are CSR matrices storing the same entries in the same order."""
+    return (sp.isspmatrix_csr(X) and sp.isspmatrix_csr(K_c)
+            and same_pattern(K_c, X.indptr, X.indices))
 
 
 def jumps(value, initial: np.ndarray | None = None, points: np.ndarray | None = None,
