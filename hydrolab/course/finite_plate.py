@@ -38,15 +38,6 @@ def scene_on(name: str, model: str, equilibrium: str | None = None, **time) -> S
     return Scene(data)
 
 
-def _triangles(cells: np.ndarray) -> np.ndarray:
-    """Triangles (n_tri, 3) of node indices covering the cells' corner polygons (a quadrilateral
-    split along its first diagonal), for matplotlib's Gouraud shading."""
-    corners = plot.cell_corners(cells)
-    if corners.shape[1] == 3:
-        return corners
-    return np.concatenate([corners[:, [0, 1, 2]], corners[:, [0, 2, 3]]])
-
-
 def fig_histories(runs: dict, probes, title: str, ax=None, offset: float = 0.0, scale: float = 1.0,
                   ylabel: str = "c (mol/m³)"):
     """(offset + c) · scale at each of ``probes`` against t (s, log axis; t = 0 drawn at a
@@ -79,7 +70,7 @@ def fig_deformed_rungs(results: dict, times, c0: float, window=(-0.5e-3, 4.5e-3)
     ``window`` (m) is the range of x shown.  Returns the Figure."""
     import matplotlib.tri as mtri
     models = list(results)
-    tri = _triangles(results[models[0]].cells)
+    tri = plot.triangles(results[models[0]].cells)
     ks = {m: [index_at(r, t) for t in times] for m, r in results.items()}
     values = [(c0 + r.c[k]) / KMOL for m, r in results.items() for k in ks[m]]
     lo, hi = min(v.min() for v in values), max(v.max() for v in values)

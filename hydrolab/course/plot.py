@@ -27,7 +27,7 @@ def convergence(ax, sizes, errors, rate, label, xlabel="h (m)"):
     return ax
 
 
-def _triangles(cells: np.ndarray) -> np.ndarray:
+def triangles(cells: np.ndarray) -> np.ndarray:
     """Corner triangles of the cells (the element's ``corner_triangles``), for matplotlib."""
     return np.concatenate([cells[:, list(t)] for t in of_cells(cells).corner_triangles])
 
@@ -69,7 +69,7 @@ def outline(ax, nodes, cells, u=None, scale=1.0, boundary_only=False, **style):
 def contour(ax, nodes, cells, values, label, levels=12, cmap="viridis"):
     """Filled contours of a nodal field on the mesh (coordinates shown in mm)."""
     import matplotlib.tri as mtri
-    tri = mtri.Triangulation(nodes[:, 0] * 1e3, nodes[:, 1] * 1e3, _triangles(cells))
+    tri = mtri.Triangulation(nodes[:, 0] * 1e3, nodes[:, 1] * 1e3, triangles(cells))
     cs = ax.tricontourf(tri, values, levels=levels, cmap=cmap)
     ax.figure.colorbar(cs, ax=ax, label=label, shrink=0.8)
     ax.set_aspect("equal")
