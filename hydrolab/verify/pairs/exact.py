@@ -76,13 +76,21 @@ def _law(eps: np.ndarray, c: float) -> np.ndarray:
     return m.lam * eps.sum() + 2 * m.mu * eps + m.chi * m.RT * c
 
 
+def cauchy_tensor(material, f: np.ndarray, c) -> np.ndarray:
+    """Rung 2's Cauchy stress (..., 3, 3) (Pa) at deformation gradients f (..., 3, 3) and
+    concentrations c (...) mol/m³: the compressible neo-Hookean gel's
+    (μ (B − I) + Λ ln J I) / J, B = F Fᵀ, J = det F, and the osmotic χ RT c I."""
+    m, eye = material, np.eye(3)
+    j = np.linalg.det(f)[..., None, None]
+    b = f @ np.swapaxes(f, -1, -2)
+    return (m.mu * (b - eye) + m.lam * np.log(j) * eye) / j \
+        + (m.chi * m.RT * np.asarray(c, dtype=float))[..., None, None] * eye
+
+
 def cauchy(stretches: np.ndarray, c: float) -> np.ndarray:
     """The principal Cauchy stresses (3,) (Pa) of rung 2 at principal stretches (3,):
-    (μ (λ_i² − 1) + Λ ln J) / J + χ RT c (the neo-Hookean σ = (μ (B − I) + Λ ln J I) / J
-    along B's principal axes, and the osmotic χ RT c I)."""
-    m, lam = MATERIAL, np.asarray(stretches, dtype=float)
-    j = lam.prod()
-    return (m.mu * (lam**2 - 1) + m.lam * np.log(j)) / j + m.chi * m.RT * c
+    :func:`cauchy_tensor` along B's principal axes, (μ (λ_i² − 1) + Λ ln J) / J + χ RT c."""
+    return np.diagonal(cauchy_tensor(MATERIAL, np.diag(np.asarray(stretches, dtype=float)), c))
 
 
 def finite_plane(geometry: str, load: str, c: float, s: float, start: np.ndarray) -> np.ndarray:
@@ -192,5 +200,5 @@ def energy(st: Stationary) -> float:
     return elastic + 0.5 * m.RT / m.c0 * capacity * st.c**2 * st.volume
 
 
-__all__ = ["Stationary", "cauchy", "content", "displacement", "energy", "finite_plane",
+__all__ = ["Stationary", "cauchy", "cauchy_tensor", "content", "displacement", "energy", "finite_plane",
            "neo_hookean", "stationary", "voigt"]

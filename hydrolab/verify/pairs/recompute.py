@@ -20,7 +20,7 @@ import numpy as np
 from ...fem.geometry import geometry
 from ...post import energy, interpolate, ion_content, ion_flux, strain, stress
 from ...problem import assemble_system
-from .exact import neo_hookean
+from .exact import cauchy_tensor, neo_hookean
 from .scene import probe_points
 from .scenario import A
 
@@ -69,12 +69,8 @@ def deformation(problem, u, pts) -> np.ndarray:
 def finite_cauchy(problem, f: np.ndarray, c: np.ndarray) -> np.ndarray:
     """Rung 2's Cauchy stress (Voigt, the code's order: xx, yy, xy and the hoop θθ last on a
     body of revolution) at deformation gradients f (n_p, 3, 3) and concentrations c (n_p,):
-    (μ (B − I) + Λ ln J I) / J + χ RT c I."""
-    m = problem.material
-    j = np.linalg.det(f)
-    b = f @ np.transpose(f, (0, 2, 1))
-    sig = (m.mu * (b - np.eye(3)) + (m.lam * np.log(j))[:, None, None] * np.eye(3)) / j[:, None, None] \
-        + (m.chi * m.RT * c)[:, None, None] * np.eye(3)
+    :func:`~hydrolab.verify.pairs.exact.cauchy_tensor`."""
+    sig = cauchy_tensor(problem.material, f, c)
     out = [sig[:, 0, 0], sig[:, 1, 1], sig[:, 0, 1]]
     return np.column_stack(out + ([sig[:, 2, 2]] if problem.plane == "axisymmetric" else []))
 
