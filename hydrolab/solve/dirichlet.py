@@ -198,7 +198,7 @@ class _Reduction:
         return Symmetric(self.ff(np.ones(self.indices.size)))
 
     def __call__(self, a: sp.csr_matrix, rows: np.ndarray):
-        data = rows.take(self.row) * a.data            # take: a fast gather for int32 rows
+        data = rows.take(self.row) * a.data            # take: a fast gather (int32 rows too)
         return self.ff(data), self.fd(data)
 
 
@@ -220,6 +220,6 @@ class _DenseReduction:
             self.places.append((src, row_kept[src] * width + col[src]))
 
     def __call__(self, a: sp.csr_matrix, rows: np.ndarray):
-        data = rows.take(self.row) * a.data            # take: a fast gather for int32 rows
+        data = rows.take(self.row) * a.data            # take: a fast gather (int32 rows too)
         return tuple(np.bincount(at, data[src], minlength=shape[0] * shape[1]).reshape(shape)
                      for (src, at), shape in zip(self.places, self.shapes))
