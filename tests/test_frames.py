@@ -75,6 +75,21 @@ def test_a_move_that_changes_the_limits_draws_the_background_again(figure):
     assert differing(frame, full_draw(fig)) <= DIFFERING
 
 
+def test_a_refusal_and_the_valid_move_after_it_are_the_full_draw(figure):
+    """A refusal clears the axes and shows its message (a text); the next valid move rebuilds
+    the artists: each frame is again the full draw of its state."""
+    fig, axes = figure
+    frames = Frames(fig)
+    ia.draw(fig, axes, ia.settings(c_b=20.0))
+    frames.png()
+    out = ia.draw(fig, axes, ia.settings(convention="printed", c0=600.0))
+    assert out["message"]
+    assert differing(pixels(frames.png()), full_draw(fig)) <= DIFFERING
+    ia.draw(fig, axes, ia.settings(c_b=45.0, n=10))
+    assert differing(pixels(frames.png()), full_draw(fig)) <= DIFFERING
+    assert frames.redrawn == 3
+
+
 def test_a_stale_background_would_be_seen(figure, monkeypatch):
     """The check above fails if the background were kept through a change of limits."""
     from hydrolab.course import frames as fr

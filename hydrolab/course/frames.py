@@ -13,7 +13,8 @@ most moves keep the limits, :func:`rescale` keeps an axes' limits while its data
 Moving artists are, in every axes: its lines, collections, texts, images, legend and title;
 in the figure: its texts.  They are drawn over the background in that order, so where a
 curve crosses a spine or a tick it is drawn over it (a full draw puts the spines over the
-curves); every other pixel is the full draw's.
+curves); every other pixel is the full draw's.  A moving artist that reaches into an axes
+drawn after its own (which a full draw would lay over it) makes its frame a full draw.
 
 The PNG is written with zlib's fastest level (a frame is shown once, not stored).
 """
@@ -51,7 +52,8 @@ def layout(fig) -> tuple:
 class Frames:
     """PNG frames of ``fig`` (a figure on the Agg canvas, or one whose canvas can be
     replaced by it): call :meth:`png` after each move.  ``redrawn`` counts the frames that
-    drew the background again."""
+    drew the background again, or the whole figure (when another axes would cover a moving
+    artist)."""
 
     def __init__(self, fig):
         from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -68,6 +70,12 @@ class Frames:
         canvas = self.fig.canvas
         now = layout(self.fig)
         artists = moving(self.fig)
+        self.frames += 1
+        if self._covered(artists):                   # a full draw lays it under another axes
+            canvas.draw()
+            self._background = None
+            self.redrawn += 1
+            return self._encode(np.asarray(canvas.buffer_rgba()))
         if self._background is None or now != self._layout:
             self._draw_background(artists)
             self._layout = layout(self.fig)          # (drawing may settle the limits)
@@ -77,8 +85,27 @@ class Frames:
         for artist in artists:
             if artist.get_visible():
                 artist.draw(renderer)
-        self.frames += 1
         return self._encode(np.asarray(canvas.buffer_rgba()))
+
+    def _covered(self, artists: list) -> bool:
+        """Whether a full draw would cover part of a moving artist by another axes drawn after
+        its own (a refusal's long message, say): then only a full draw shows the figure as it
+        is.  Clipped artists stay inside their axes, so only the others are measured, and axes
+        that overlap each other are always covered."""
+        boxes = [ax.get_window_extent() for ax in self.fig.axes]
+        if any(a.overlaps(b) for i, a in enumerate(boxes) for b in boxes[i + 1:]):
+            return True
+        renderer = self.fig.canvas.get_renderer()
+        order = {id(ax): k for k, ax in enumerate(self.fig.axes)}
+        for artist in artists:
+            k = order.get(id(artist.axes)) if artist.axes is not None else None
+            if k is None or not artist.get_visible() or (artist.get_clip_on()
+                                                          and artist.get_clip_box() is not None):
+                continue
+            extent = artist.get_window_extent(renderer)
+            if any(extent.overlaps(b) for b in boxes[k + 1:]):
+                return True
+        return False
 
     def _draw_background(self, artists: list) -> None:
         """Draw the figure without ``artists`` and keep the picture."""
