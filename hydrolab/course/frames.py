@@ -16,13 +16,20 @@ curve crosses a spine or a tick it is drawn over it (a full draw puts the spines
 curves); every other pixel is the full draw's.  A moving artist that reaches into an axes
 drawn after its own (which a full draw would lay over it) makes its frame a full draw.
 
-The PNG is written with zlib's fastest level (a frame is shown once, not stored).
+The PNG is written with zlib's fastest level and no row filters (a frame is shown once, not
+stored): :func:`png`.
+
+Texts and legends that look as in an earlier frame are pasted from their pictures
+(:mod:`hydrolab.course.sprites`): laying out and rendering glyphs was most of a frame's time.
 """
 from __future__ import annotations
 
-import io
+import struct
+import zlib
 
 import numpy as np
+
+from .sprites import Sprites
 
 PNG_LEVEL = 1       # zlib level of a frame's PNG: the fastest (3-4× faster than the default 6)
 
@@ -64,6 +71,7 @@ class Frames:
         self._layout = None
         self.redrawn = 0
         self.frames = 0
+        self.sprites = Sprites(fig)
 
     def png(self) -> bytes:
         """The figure as it is now, as PNG bytes (RGBA, the figure's dpi)."""
@@ -71,7 +79,8 @@ class Frames:
         now = layout(self.fig)
         artists = moving(self.fig)
         self.frames += 1
-        if self._covered(artists):                   # a full draw lays it under another axes
+        extents: dict = {}                            # id → window extent, measured once
+        if self._covered(artists, extents):          # a full draw lays it under another axes
             canvas.draw()
             self._background = None
             self.redrawn += 1
@@ -79,19 +88,21 @@ class Frames:
         if self._background is None or now != self._layout:
             self._draw_background(artists)
             self._layout = layout(self.fig)          # (drawing may settle the limits)
+            extents.clear()                          # (and so move a legend placed "best")
         else:
             canvas.restore_region(self._background)
         renderer = canvas.get_renderer()
+        rgba = np.asarray(canvas.buffer_rgba())
         for artist in artists:
             if artist.get_visible():
-                artist.draw(renderer)
-        return self._encode(np.asarray(canvas.buffer_rgba()))
+                self.sprites.draw(artist, renderer, rgba, extents.get(id(artist)))
+        return self._encode(rgba)
 
-    def _covered(self, artists: list) -> bool:
+    def _covered(self, artists: list, extents: dict) -> bool:
         """Whether a full draw would cover part of a moving artist by another axes drawn after
         its own (a refusal's long message, say): then only a full draw shows the figure as it
-        is.  Clipped artists stay inside their axes, so only the others are measured, and axes
-        that overlap each other are always covered."""
+        is.  Clipped artists stay inside their axes, so only the others are measured (into
+        ``extents``, by id), and axes that overlap each other are always covered."""
         boxes = [ax.get_window_extent() for ax in self.fig.axes]
         if any(a.overlaps(b) for i, a in enumerate(boxes) for b in boxes[i + 1:]):
             return True
@@ -102,7 +113,7 @@ class Frames:
             if k is None or not artist.get_visible() or (artist.get_clip_on()
                                                           and artist.get_clip_box() is not None):
                 continue
-            extent = artist.get_window_extent(renderer)
+            extent = extents[id(artist)] = artist.get_window_extent(renderer)
             if any(extent.overlaps(b) for b in boxes[k + 1:]):
                 return True
         return False
@@ -118,14 +129,34 @@ class Frames:
             for a in shown:
                 a.set_visible(True)
         self._background = self.fig.canvas.copy_from_bbox(self.fig.bbox)
+        self.sprites.clear()
         self.redrawn += 1
 
     def _encode(self, rgba: np.ndarray) -> bytes:
-        from PIL import Image
-        out = io.BytesIO()
-        Image.fromarray(rgba).save(out, format="png", compress_level=PNG_LEVEL,
-                                   dpi=(self.fig.dpi, self.fig.dpi))
-        return out.getvalue()
+        return png(rgba, self.fig.dpi)
+
+
+def png(rgba: np.ndarray, dpi: float) -> bytes:
+    """An RGBA image (h, w, 4) uint8 as PNG bytes: no row filter (PNG filter type 0) and
+    zlib's fastest level, the resolution ``dpi`` in its pHYs chunk (PNG specification, 2nd
+    ed., §11).  A third of the time of Pillow's writer on a slider's frame, whose adaptive row
+    filters cost more than they save here (and RGB would cost a strided copy of the pixels,
+    more than the alpha bytes cost zlib)."""
+    h, w, depth = rgba.shape
+    rows = np.empty((h, w * depth + 1), np.uint8)
+    rows[:, 0] = 0                                          # filter type 0: none
+    rows[:, 1:] = rgba.reshape(h, w * depth)
+    per_metre = round(dpi / 0.0254)
+    return b"".join([b"\x89PNG\r\n\x1a\n",
+                     _chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 6, 0, 0, 0)),
+                     _chunk(b"pHYs", struct.pack(">IIB", per_metre, per_metre, 1)),
+                     _chunk(b"IDAT", zlib.compress(rows, PNG_LEVEL)),
+                     _chunk(b"IEND", b"")])
+
+
+def _chunk(kind: bytes, data: bytes) -> bytes:
+    """A PNG chunk: length, type, data, CRC-32 of type and data."""
+    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
 
 
 #: a move keeps an axes' limits while its data stay inside them and span at least this share
@@ -151,4 +182,4 @@ def fills(data, view) -> bool:
                 and d1 - d0 >= KEEP * (v1 - v0) > 0)
 
 
-__all__ = ["KEEP", "Frames", "fills", "layout", "moving", "rescale"]
+__all__ = ["KEEP", "Frames", "fills", "layout", "moving", "png", "rescale"]
