@@ -68,17 +68,35 @@ def interact(fn, **controls):
     return w.interact(fn, **{k: c.widget() for k, c in controls.items()})
 
 
-def panel(fn, controls: dict, columns: int = 2):
+def panel(fn, controls: dict, columns: int = 2, note: bool = False):
     """The controls in ``columns`` columns above ``interactive_output(fn, ...)``, or,
-    headless, ``fn`` called once with their values."""
+    headless, ``fn`` called once with their values (its result returned).
+
+    ``note``: ``fn`` returns a text, its note on the state it drew, shown under the output
+    in a preformatted HTML widget once ``fn`` has returned (headless: printed, and None
+    returned).  Lines printed into the output after a figure are a stream that the page
+    renders again with each move, which in Voilà cost about 20 ms a move, more than setting
+    one widget's value."""
     if headless():
-        return fn(**{k: c.value for k, c in controls.items()})
+        out = fn(**{k: c.value for k, c in controls.items()})
+        if note:
+            print(out)
+            return None
+        return out
+    import html
+
     import ipywidgets as w
     made = {k: c.widget() for k, c in controls.items()}
     items = list(made.values())
     per = -(-len(items) // columns)
     boxes = [w.VBox(items[i:i + per]) for i in range(0, len(items), per)]
-    return w.VBox([w.HBox(boxes), w.interactive_output(fn, made)])
+    if not note:
+        return w.VBox([w.HBox(boxes), w.interactive_output(fn, made)])
+    shown = w.HTML()
+
+    def drawn_and_noted(**values):
+        shown.value = f"<pre>{html.escape(str(fn(**values)))}</pre>"
+    return w.VBox([w.HBox(boxes), w.interactive_output(drawn_and_noted, made), shown])
 
 
 def _shown(value) -> str:
