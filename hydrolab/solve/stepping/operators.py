@@ -54,7 +54,11 @@ class Operators:
     def content(self, *terms: tuple[float, np.ndarray]) -> np.ndarray:
         """Σ_k w_k m(y_k) for ``terms`` (w_k, y_k), m(y) = [c0β Mᵀ, X] y the discrete ion
         content, (n_c,); linear, so it is one product (the nonlinear rungs override it)."""
-        return self.capacity @ sum(w * y for w, y in terms)
+        (w, y), *more = terms
+        y = y if w == 1.0 else w * y
+        for w, other in more:
+            y = y + w * other
+        return self.capacity @ y
 
     def diffusion_of(self, y: np.ndarray) -> np.ndarray:
         """The diffusion row of y, (n_c,): K_c c (the nonlinear rungs add to it)."""

@@ -25,9 +25,12 @@ class Theta:
         th = self.theta
         dt = ops.canonical(t1 - t0)
         fs1, fc1 = ops.loads(t1)                # at the grid's time, as every scheme
-        _, fc0 = ops.loads(t0)
-        rhs_c = (ops.content((1.0, y0)) - (1 - th) * dt * ops.diffusion_of(y0)
-                 + dt * (th * fc1 + (1 - th) * fc0))
+        if th == 1.0:                           # backward Euler: no old diffusion or loads
+            rhs_c = ops.content((1.0, y0)) + dt * fc1
+        else:
+            _, fc0 = ops.loads(t0)
+            rhs_c = (ops.content((1.0, y0)) - (1 - th) * dt * ops.diffusion_of(y0)
+                     + dt * (th * fc1 + (1 - th) * fc0))
         build = lambda: ops.step_matrix(1.0, 1.0, th * dt)
         return ops.solve(("theta", th, dt), build, fs1, rhs_c, t1, w_diffusion=th * dt, size=dt,
                          guess=y0)
