@@ -17,6 +17,9 @@ from hydrolab.course.frames import Frames, fills, rescale  # noqa: E402
 #: pixels where a full draw puts a spine or a tick over a curve and a frame the curve over it
 #: (module docstring of frames); measured 0 to 0.4 % on these figures
 DIFFERING = 0.01
+#: levels (of 255) by which a text or legend pasted from its picture may differ from one drawn
+#: (two roundings to 8 bits: ``tests/test_sprites.py`` holds the pictures to it)
+PASTED = 2
 
 
 def pixels(png: bytes) -> np.ndarray:
@@ -30,9 +33,10 @@ def full_draw(fig) -> np.ndarray:
 
 
 def differing(a: np.ndarray, b: np.ndarray) -> float:
-    """The share of pixels that differ between two images of one size."""
+    """The share of pixels that differ between two images of one size by more than the
+    rounding of a pasted picture (:data:`PASTED`)."""
     assert a.shape == b.shape
-    return float(np.mean(np.abs(a - b).max(axis=2) > 0))
+    return float(np.mean(np.abs(a - b).max(axis=2) > PASTED))
 
 
 @pytest.fixture
