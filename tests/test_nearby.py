@@ -16,7 +16,7 @@ from hydrolab.io import Scene
 from hydrolab.mesh import rectangle
 from hydrolab.problem import Dirichlet, Problem, assemble_system, rollers
 from hydrolab.solve import integrate
-from hydrolab.solve.nearby import chebyshev, iterations_needed
+from hydrolab.solve.nearby import chebyshev, iterations_needed, on_union
 from hydrolab.solve.stepping import Operators
 from hydrolab.solve.stepping.bdf2 import coefficients
 
@@ -209,3 +209,19 @@ def test_an_axisymmetric_body_on_a_fine_grid_is_solved_on_few_factors(monkeypatc
         ours, theirs = ([getattr(s, field) for s in states] for states in (near, direct))
         largest = max(np.abs(b).max() for b in theirs)
         assert max(np.abs(a - b).max() for a, b in zip(ours, theirs)) <= 1e-10 * largest, field
+
+
+@pytest.mark.parametrize("within", [True, False], ids=["q within p", "patterns apart"])
+def test_one_matrix_on_the_union_is_p_plus_tau_q(within):
+    """A(τ) summed entry by entry on the union of the two patterns equals P + τQ (entries
+    stored by one of them only included), and is set again for each τ."""
+    import scipy.sparse as sp
+    rng = np.random.default_rng(7)
+    p = sp.random(30, 30, density=0.2, format="csr", random_state=rng) + sp.eye(30, format="csr")
+    q = (p.multiply(rng.random(p.shape)) if within
+         else sp.random(30, 30, density=0.2, format="csr", random_state=rng)).tocsr()
+    a, p_values, q_values = on_union(p.copy(), q.copy())
+    for tau in (0.0, 0.37, 5.0):
+        a.data[:] = p_values + tau * q_values
+        assert np.allclose(a.toarray(), (p + tau * q).toarray(), rtol=1e-15, atol=0.0)
+    assert a.nnz == (abs(p) + abs(q)).nnz

@@ -28,6 +28,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import scipy.sparse as sp
+
+from .pattern import small
 
 TOL = 1e-13        # of max |x|: the stopping test on the preconditioned residual
 
@@ -78,8 +81,11 @@ def chebyshev(apply_a, solve_m, f: np.ndarray, r: float, max_iter: int, split: i
 
 def _small(z: np.ndarray, x: np.ndarray, split: int, tol: float) -> bool:
     """max |z| ≤ tol · max |x| on each of the blocks [:split] and [split:]."""
-    return all(np.abs(z[b]).max(initial=0.0) <= tol * np.abs(x[b]).max(initial=0.0)
-               for b in (slice(0, split), slice(split, None)))
+    if 0 < split < z.size:                             # both blocks: one reduction each
+        starts = [0, split]
+        return bool((np.maximum.reduceat(np.abs(z), starts)
+                     <= tol * np.maximum.reduceat(np.abs(x), starts)).all())
+    return bool(np.abs(z).max(initial=0.0) <= tol * np.abs(x).max(initial=0.0))
 
 
 class Nearby:
@@ -93,10 +99,11 @@ class Nearby:
 
     def __init__(self, linear, step_matrix, rows: np.ndarray, limit: int):
         self.linear, self.limit = linear, limit
-        self.p_ff, self.p_fd = linear.reduced(step_matrix(1.0, 1.0, 0.0), rows)
+        p_ff, self.p_fd = linear.reduced(step_matrix(1.0, 1.0, 0.0), rows)
         q_ff, self.q_fd = linear.reduced(step_matrix(0.0, 0.0, 1.0), rows)
         q_ff.eliminate_zeros()                         # the diffusion rows alone
-        self.q_ff = q_ff
+        self._a, self._p, self._q = on_union(p_ff, q_ff)
+        self._a_tau: float | None = None               # the τ of the values in ``_a``
         self.tau0: float | None = None
         self.iterations: list[int] = []
         self.factorizations = 0
@@ -111,8 +118,9 @@ class Nearby:
         if self.tau0 is not None and iterations_needed(tau / self.tau0) <= self.limit:
             f = lin.reduce((rows * rhs)[lin.free]) - (self.p_fd @ g + tau * (self.q_fd @ g))
             lu, _ = lin.factored(("nearby", self.tau0), None, rows)
-            x, k, converged = chebyshev(lambda v: self.p_ff @ v + tau * (self.q_ff @ v),
-                                        lu.solve, f, tau / self.tau0, self.limit, lin.n_u_free,
+            a = self.a_of(tau)
+            x, k, converged = chebyshev(a.dot, lu.solve, f, tau / self.tau0, self.limit,
+                                        lin.n_u_free,
                                         x0=None if guess is None else self._kept(guess))
             self.iterations.append(k)
             if converged:
@@ -127,11 +135,59 @@ class Nearby:
         self.iterations.append(0)
         return lin.solve(("nearby", tau), build, rhs, g, rows, solver)
 
+    @property
+    def p_ff(self) -> sp.csr_matrix:
+        """P, the free block of the undrained rows (n_kept, n_kept), on the pattern of A(τ)."""
+        return sp.csr_matrix((self._p, self._a.indices, self._a.indptr), shape=self._a.shape)
+
+    @property
+    def q_ff(self) -> sp.csr_matrix:
+        """Q, the free block of the diffusion rows (n_kept, n_kept), on the pattern of A(τ)."""
+        return sp.csr_matrix((self._q, self._a.indices, self._a.indptr), shape=self._a.shape)
+
+    def a_of(self, tau: float) -> sp.csr_matrix:
+        """A(τ) = P + τ Q (n_kept, n_kept), summed entry by entry into one matrix of the two
+        patterns' union (one product per iteration instead of two); the matrix is reused,
+        its values set again when τ changes."""
+        if tau != self._a_tau:
+            np.multiply(self._q, tau, out=self._a.data)
+            self._a.data += self._p
+            self._a_tau = tau
+        return self._a
+
     def _kept(self, y: np.ndarray) -> np.ndarray:
         """The unknowns of the free system (n_kept,) of a state y (n,): the free dofs, one
         per tied group."""
         lin = self.linear
         return y[lin.free] if lin.tie is None else y[lin.free][lin.kept_index]
+
+
+def on_union(p: sp.csr_matrix, q: sp.csr_matrix) -> tuple:
+    """(A, p_values, q_values): a CSR matrix A of the union of the patterns of ``p`` and
+    ``q`` (one shape; rows in order, each entry once) and the values (nnz_A,) of p and of q
+    on it, zero where one of them stores nothing; A's values are p's."""
+    n_cols = p.shape[1]
+    keys = []
+    for m in (p, q):
+        m.sum_duplicates()                             # (canonical: each entry once, in order)
+        rows = np.repeat(np.arange(m.shape[0], dtype=np.int64), np.diff(m.indptr))
+        keys.append(rows * n_cols + m.indices)
+    at = np.searchsorted(keys[0], keys[1])             # p's keys are sorted (canonical CSR)
+    inside = at < keys[0].size
+    if inside.all() and np.array_equal(keys[0].take(at), keys[1]):
+        union = keys[0]                                # q's pattern within p's: no sort
+    else:
+        union = np.union1d(*keys)
+    values = []
+    for m, key in zip((p, q), keys):
+        v = np.zeros(union.size)
+        v[np.searchsorted(union, key)] = m.data
+        values.append(v)
+    indptr = np.concatenate([[0], np.cumsum(np.bincount(union // n_cols, minlength=p.shape[0]))])
+    a = sp.csr_matrix((values[0].copy(), small(union % n_cols, max(n_cols, 1)),
+                       small(indptr, union.size + 1)), shape=p.shape)
+    a.has_sorted_indices = True
+    return a, values[0], values[1]
 
 
 def usable(kind: str) -> bool:
@@ -142,4 +198,4 @@ def usable(kind: str) -> bool:
     return kind in ("qdldl", "pardiso", "superlu")
 
 
-__all__ = ["Nearby", "chebyshev", "iterations_needed", "usable"]
+__all__ = ["Nearby", "chebyshev", "iterations_needed", "on_union", "usable"]
