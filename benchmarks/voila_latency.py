@@ -14,11 +14,9 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
-from voila_server import CHROMIUM, FLAGS, open_page, served  # noqa: E402
+from voila_server import CHANGED, CHROMIUM, FIGURE, FLAGS, open_page, served  # noqa: E402
 
 TARGET = 0.1          # s per move, median
-CHANGED = ("s => { const i = [...document.querySelectorAll('.widget-output img')].pop();"
-           " return i && i.src !== s; }")
 
 
 def moves(page, n: int, per_slider: int = 4) -> list[float]:
@@ -26,7 +24,7 @@ def moves(page, n: int, per_slider: int = 4) -> list[float]:
     on each slider in turn (every move to new settings, none at the end of a slider's range)."""
     sliders = page.locator(".widget-slider .noUi-handle")
     sliders.first.wait_for(timeout=120_000)
-    image = page.locator(".widget-output img").last
+    image = page.locator(FIGURE).last
     image.wait_for(timeout=120_000)
     out = []
     for k in range(n):

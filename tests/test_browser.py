@@ -12,7 +12,7 @@ without its links to Font Awesome on cdn.jsdelivr.net, so that the page works of
 from urllib.parse import urlparse
 
 import pytest
-from voila_server import CHROMIUM, FLAGS, TEMPLATES, VOILA, open_page, served
+from voila_server import CHANGED, CHROMIUM, FIGURE, FLAGS, TEMPLATES, VOILA, open_page, served
 
 pytestmark = pytest.mark.xdist_group("test_browser")  # one worker: module set-ups made once
 
@@ -57,7 +57,7 @@ def moved(voila, tmp_path_factory):
         page = open_page(browser, voila, listen)
         handle = page.locator(".widget-slider .noUi-handle").first
         handle.wait_for(timeout=120_000)
-        image = page.locator(".widget-output img").last
+        image = page.locator(FIGURE).last
         image.wait_for(timeout=120_000)
         seen["before"] = image.get_attribute("src")
         # one figure of the model on the page: the live one (no static copy above it)
@@ -65,9 +65,7 @@ def moved(voila, tmp_path_factory):
         handle.focus()
         for _ in range(3):
             page.keyboard.press("ArrowRight")
-        page.wait_for_function(
-            "s => { const i = [...document.querySelectorAll('.widget-output img')].pop();"
-            " return i && i.src !== s; }", arg=seen["before"], timeout=60_000)
+        page.wait_for_function(CHANGED, arg=seen["before"], timeout=60_000)
         seen["after"] = image.get_attribute("src")
         page.screenshot(path=str(tmp_path_factory.mktemp("browser") / "after.png"))
         # whatever a widget loads on use is loaded too
@@ -79,7 +77,7 @@ def moved(voila, tmp_path_factory):
 def test_slider_move_changes_the_figure(moved):
     assert moved["figures"] == 1, f"{moved['figures']} figures on the page"
     before, after = moved["before"], moved["after"]
-    assert before.startswith("data:image/png") and after.startswith("data:image/png")
+    assert before.startswith("blob:") and after.startswith("blob:")     # the image widget's bytes
     assert after != before
 
 

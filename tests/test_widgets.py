@@ -109,3 +109,28 @@ def test_a_note_is_printed_headless_and_shown_under_the_output_live(monkeypatch,
     assert isinstance(shown, ipywidgets.HTML) and shown.value == "<pre>n = 8 &lt; 9</pre>"
     controls.children[0].children[0].value = 12            # the first control: n
     assert shown.value == "<pre>n = 12 &lt; 9</pre>"
+
+
+def test_a_picture_is_displayed_headless_and_swapped_in_an_image_live(monkeypatch, capsys):
+    """``picture``: headless, the PNG is displayed and the note printed; live, an image widget
+    holds the PNG and an HTML widget the note, both set again on each move; an error shows
+    its traceback as the note and keeps the last picture."""
+    ipywidgets = pytest.importorskip("ipywidgets")
+    shown = []
+    monkeypatch.setattr("IPython.display.display", lambda *a, **k: shown.extend(a))
+
+    def draw(**v):
+        if v["n"] == 20:
+            raise ValueError("n = 20 refused")
+        return bytes([v["n"]]), f"n = {v['n']}"
+    monkeypatch.setenv(widgets.HEADLESS, "1")
+    assert widgets.panel(draw, CONTROLS, picture=True) is None
+    assert shown[0].data == bytes([8]) and capsys.readouterr().out == "n = 8\n"
+    monkeypatch.setenv(widgets.HEADLESS, "0")
+    controls, image, note = widgets.panel(draw, CONTROLS, picture=True).children
+    assert isinstance(image, ipywidgets.Image) and image.value == bytes([8])
+    assert note.value == "<pre>n = 8</pre>"
+    controls.children[0].children[0].value = 12
+    assert image.value == bytes([12]) and note.value == "<pre>n = 12</pre>"
+    controls.children[0].children[0].value = 20
+    assert image.value == bytes([12]) and "ValueError: n = 20 refused" in note.value

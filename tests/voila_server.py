@@ -28,6 +28,13 @@ VOILA_ARGS = ["--template=hydrolab", "--VoilaConfiguration.allow_template_overri
               '--VoilaConfiguration.extension_denylist=["@jupyter/nbgrader",'
               ' "@jupyter-notebook/lab-extension"]']
 
+# the live figure of the interactive notebook: the image widget whose bytes a slider move
+# swaps (its ``src`` a blob: URL made anew for each picture)
+FIGURE = "img.widget-image"
+# true once the live figure's source differs from the one given
+CHANGED = ("s => { const i = [...document.querySelectorAll('" + FIGURE + "')].pop();"
+           " return i && i.src !== s; }")
+
 # what the readiness probe asks for: a file of the template, served without a kernel (a probe
 # of the page itself would run the notebook in a kernel of its own, beside the browser's)
 PROBE = "voila/templates/hydrolab/static/index.css"
@@ -111,7 +118,7 @@ def open_page(browser, server: Server, setup=None, attempts: int = 6, timeout: f
             setup(page)
         try:
             page.goto(server.url, timeout=timeout, wait_until="commit")
-            page.locator(".widget-output img").last.wait_for(timeout=timeout)
+            page.locator(FIGURE).last.wait_for(timeout=timeout)
             return page
         except PageTimeout:
             page.close()

@@ -68,7 +68,7 @@ def interact(fn, **controls):
     return w.interact(fn, **{k: c.widget() for k, c in controls.items()})
 
 
-def panel(fn, controls: dict, columns: int = 2, note: bool = False):
+def panel(fn, controls: dict, columns: int = 2, note: bool = False, picture: bool = False):
     """The controls in ``columns`` columns above ``interactive_output(fn, ...)``, or,
     headless, ``fn`` called once with their values (its result returned).
 
@@ -76,27 +76,64 @@ def panel(fn, controls: dict, columns: int = 2, note: bool = False):
     in a preformatted HTML widget once ``fn`` has returned (headless: printed, and None
     returned).  Lines printed into the output after a figure are a stream that the page
     renders again with each move, which in Voilà cost about 20 ms a move, more than setting
-    one widget's value."""
+    one widget's value.
+
+    ``picture``: ``fn`` returns (PNG bytes, note): the picture is the value of an image
+    widget under the controls, the note under it (headless: the picture displayed and the
+    note printed).  No output area is cleared and filled again: the page swaps one image's
+    bytes, sent as a binary buffer (not base64).  An error in ``fn`` shows its traceback as
+    the note and leaves the last picture."""
+    values = {k: c.value for k, c in controls.items()}
     if headless():
-        out = fn(**{k: c.value for k, c in controls.items()})
-        if note:
+        out = fn(**values)
+        if picture:
+            from IPython.display import Image, display
+            png, out = out
+            display(Image(png))
+        if note or picture:
             print(out)
             return None
         return out
-    import html
-
     import ipywidgets as w
     made = {k: c.widget() for k, c in controls.items()}
     items = list(made.values())
     per = -(-len(items) // columns)
-    boxes = [w.VBox(items[i:i + per]) for i in range(0, len(items), per)]
+    boxes = w.HBox([w.VBox(items[i:i + per]) for i in range(0, len(items), per)])
+    if picture:
+        return w.VBox([boxes, *_pictured(fn, made)])
     if not note:
-        return w.VBox([w.HBox(boxes), w.interactive_output(fn, made)])
+        return w.VBox([boxes, w.interactive_output(fn, made)])
     shown = w.HTML()
 
     def drawn_and_noted(**values):
-        shown.value = f"<pre>{html.escape(str(fn(**values)))}</pre>"
-    return w.VBox([w.HBox(boxes), w.interactive_output(drawn_and_noted, made), shown])
+        shown.value = _preformatted(fn(**values))
+    return w.VBox([boxes, w.interactive_output(drawn_and_noted, made), shown])
+
+
+def _preformatted(text) -> str:
+    import html
+    return f"<pre>{html.escape(str(text))}</pre>"
+
+
+def _pictured(fn, made: dict) -> list:
+    """An image widget and an HTML widget showing what ``fn`` returns, (PNG, note), for the
+    values of the widgets ``made``, drawn now and again on every change of one of them."""
+    import traceback
+
+    import ipywidgets as w
+    image, shown = w.Image(format="png"), w.HTML()
+
+    def redraw(_change=None):
+        try:
+            png, text = fn(**{k: m.value for k, m in made.items()})
+        except Exception:                              # shown where the note goes
+            shown.value = _preformatted(traceback.format_exc())
+            return
+        image.value, shown.value = png, _preformatted(text)
+    for m in made.values():
+        m.observe(redraw, "value")
+    redraw()
+    return [image, shown]
 
 
 def _shown(value) -> str:
