@@ -101,6 +101,23 @@ def test_chebyshev_converges_within_its_a_priori_count(r):
                 <= 10 * max(r, 1 / r) * 1e-13 * np.abs(exact[block]).max())
 
 
+def test_a_first_guess_at_the_solution_stops_after_one_iteration():
+    """The convergence test is skipped until two short of the a-priori count, but not after
+    the first iteration: from the exact solution (a state at equilibrium, say) the iteration
+    stops there instead of iterating on."""
+    nb = nearby_of(PROBLEMS["Mandel (a tied plate)"]())
+    tau0, r = 20.0, 1.3
+    m = (nb.p_ff + tau0 * nb.q_ff).toarray()
+    a = (nb.p_ff + r * tau0 * nb.q_ff).tocsc()
+    lu_m = sla.lu_factor(m)
+    f = np.random.default_rng(2).standard_normal(a.shape[0])
+    exact = sla.lu_solve(sla.lu_factor(a.toarray()), f)
+    assert iterations_needed(r) >= 5
+    x, k, ok = chebyshev(lambda v: a @ v, lambda v: sla.lu_solve(lu_m, v), f, r, 40,
+                         nb.linear.n_u_free, x0=exact)
+    assert ok and k == 1 and np.allclose(x, exact, rtol=1e-12, atol=0.0)
+
+
 def run(problem, times, scheme, monkeypatch, limit):
     """The states of a run and its operators, with ``limit`` nearby iterations (0: none)."""
     monkeypatch.setattr(sizes, "NEARBY_ITERATIONS", limit)

@@ -67,10 +67,15 @@ def chebyshev(apply_a, solve_m, f: np.ndarray, r: float, max_iter: int, split: i
     rho = 1.0 / sigma
     d = z / theta
     x = d.copy() if x0 is None else x0 + d
+    # the test is made after the first iteration (a first guess close to the solution) and
+    # from two short of the a-priori count on: measured, every solve of Cryer's grid met it
+    # at that count or one short of it, and 3 of Mandel's 428 three short (they now take
+    # one iteration more); a test costs about a sixth of an iteration
+    first = max(1, iterations_needed(r, tol) - 2)
     for k in range(1, max_iter + 1):
         res -= apply_a(d)
         z = solve_m(res)                               # ≈ the error of x_k
-        if _small(z, x, split, tol):
+        if (k == 1 or k >= first) and _small(z, x, split, tol):
             return x, k, True
         rho_new = 1.0 / (2.0 * sigma - rho)
         d = rho_new * rho * d + (2.0 * rho_new / delta) * z
@@ -104,6 +109,7 @@ class Nearby:
         q_ff.eliminate_zeros()                         # the diffusion rows alone
         self._a, self._p, self._q = on_union(p_ff, q_ff)
         self._a_tau: float | None = None               # the τ of the values in ``_a``
+        self._lift: tuple | None = None                # (g, P_fd g, Q_fd g) of the last g
         self.tau0: float | None = None
         self.iterations: list[int] = []
         self.factorizations = 0
@@ -116,7 +122,8 @@ class Nearby:
         size is factored, it is the scheme's own matrix, solved as without this object."""
         lin = self.linear
         if self.tau0 is not None and iterations_needed(tau / self.tau0) <= self.limit:
-            f = lin.reduce((rows * rhs)[lin.free]) - (self.p_fd @ g + tau * (self.q_fd @ g))
+            p_g, q_g = self._lifted(g)
+            f = lin.reduce((rows * rhs)[lin.free]) - (p_g + tau * q_g)
             lu, _ = lin.factored(("nearby", self.tau0), None, rows)
             a = self.a_of(tau)
             x, k, converged = chebyshev(a.dot, lu.solve, f, tau / self.tau0, self.limit,
@@ -134,6 +141,15 @@ class Nearby:
         self.factorizations += 1
         self.iterations.append(0)
         return lin.solve(("nearby", tau), build, rhs, g, rows, solver)
+
+    def _lifted(self, g: np.ndarray) -> tuple:
+        """P_fd g and Q_fd g (n_kept,), the prescribed values' share of the free rows,
+        recomputed only when g changes (it does not, step after step, for constant boundary
+        values)."""
+        last = self._lift
+        if last is None or not np.array_equal(last[0], g):
+            last = self._lift = (g.copy(), self.p_fd @ g, self.q_fd @ g)
+        return last[1], last[2]
 
     @property
     def p_ff(self) -> sp.csr_matrix:
