@@ -75,7 +75,7 @@ def panel(fn, controls: dict, columns: int = 2, note: bool = False, picture: boo
     ``note``: ``fn`` returns a text, its note on the state it drew, shown under the output
     in a preformatted HTML widget once ``fn`` has returned (headless: printed, and None
     returned).  Lines printed into the output after a figure are a stream that the page
-    renders again with each move, which in Voilà cost about 20 ms a move, more than setting
+    renders again with each move, which in Voilà cost 20–40 ms a move, more than setting
     one widget's value.
 
     ``picture``: ``fn`` returns (PNG bytes, note): the picture is the value of an image
