@@ -48,7 +48,11 @@ def _client(scheduler: str | None, workers: int | None, say):
     else:
         cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
                                processes=True, dashboard_address=":0",
-                               silence_logs=logging.ERROR)   # not the cancelled tasks' warnings
+                               # Dask's own logs stay off stderr: the cancelled tasks'
+                               # warnings, and a worker's heartbeat that fails while the
+                               # cluster shuts down after Ctrl-C (an ERROR, seen under load);
+                               # a task's error reaches the client through its future
+                               silence_logs=logging.CRITICAL)
         client = Client(cluster)
     say(f"dask dashboard: {client.dashboard_link}")
     client.run(warm_worker)                          # every worker imports the package once, now
