@@ -95,22 +95,6 @@ def test_live_there_are_no_stills_and_nothing_is_drawn(monkeypatch, value):
     assert drawn == []
 
 
-def test_a_note_is_printed_headless_and_shown_under_the_output_live(monkeypatch, capsys):
-    """``note``: the callback's text is printed once headless (nothing returned); live, it is
-    the value of the HTML widget under the output (escaped, preformatted), set again after
-    every move."""
-    ipywidgets = pytest.importorskip("ipywidgets")
-    monkeypatch.setenv(widgets.HEADLESS, "1")
-    assert widgets.panel(lambda **v: f"n = {v['n']} < 9", CONTROLS, note=True) is None
-    assert capsys.readouterr().out == "n = 8 < 9\n"
-    monkeypatch.setenv(widgets.HEADLESS, "0")
-    box = widgets.panel(lambda **v: f"n = {v['n']} < 9", CONTROLS, note=True)
-    controls, _, shown = box.children
-    assert isinstance(shown, ipywidgets.HTML) and shown.value == "<pre>n = 8 &lt; 9</pre>"
-    controls.children[0].children[0].value = 12            # the first control: n
-    assert shown.value == "<pre>n = 12 &lt; 9</pre>"
-
-
 def test_a_picture_is_displayed_headless_and_swapped_in_an_image_live(monkeypatch, capsys):
     """``picture``: headless, the PNG is displayed and the note printed; live, an image widget
     holds the PNG and an HTML widget the note, both set again on each move; an error shows

@@ -68,32 +68,26 @@ def interact(fn, **controls):
     return w.interact(fn, **{k: c.widget() for k, c in controls.items()})
 
 
-def panel(fn, controls: dict, columns: int = 2, note: bool = False, picture: bool = False):
+def panel(fn, controls: dict, columns: int = 2, picture: bool = False):
     """The controls in ``columns`` columns above ``interactive_output(fn, ...)``, or,
     headless, ``fn`` called once with their values (its result returned).
 
-    ``note``: ``fn`` returns a text, its note on the state it drew, shown under the output
-    in a preformatted HTML widget once ``fn`` has returned (headless: printed, and None
-    returned).  Lines printed into the output after a figure are a stream that the page
-    renders again with each move, which in Voilà cost 20–40 ms a move, more than setting
-    one widget's value.
-
     ``picture``: ``fn`` returns (PNG bytes, note): the picture is the value of an image
-    widget under the controls, the note under it (headless: the picture displayed and the
-    note printed).  No output area is cleared and filled again: the page swaps one image's
-    bytes, sent as a binary buffer (not base64).  An error in ``fn`` shows its traceback as
-    the note and leaves the last picture."""
-    values = {k: c.value for k, c in controls.items()}
+    widget under the controls and the note, preformatted, that of an HTML widget under it
+    (headless: the picture displayed and the note printed, None returned).  No output area is
+    cleared and filled again: the page swaps one image's bytes, sent as a binary buffer (not
+    base64), and sets one widget's text (lines printed into an output after a figure are a
+    stream the page renders again with each move, which in Voilà cost 20–40 ms a move).  An
+    error in ``fn`` shows its traceback as the note and leaves the last picture."""
     if headless():
-        out = fn(**values)
-        if picture:
-            from IPython.display import Image, display
-            png, out = out
-            display(Image(png))
-        if note or picture:
-            print(out)
-            return None
-        return out
+        out = fn(**{k: c.value for k, c in controls.items()})
+        if not picture:
+            return out
+        from IPython.display import Image, display
+        png, note = out
+        display(Image(png))
+        print(note)
+        return None
     import ipywidgets as w
     made = {k: c.widget() for k, c in controls.items()}
     items = list(made.values())
@@ -101,13 +95,7 @@ def panel(fn, controls: dict, columns: int = 2, note: bool = False, picture: boo
     boxes = w.HBox([w.VBox(items[i:i + per]) for i in range(0, len(items), per)])
     if picture:
         return w.VBox([boxes, *_pictured(fn, made)])
-    if not note:
-        return w.VBox([boxes, w.interactive_output(fn, made)])
-    shown = w.HTML()
-
-    def drawn_and_noted(**values):
-        shown.value = _preformatted(fn(**values))
-    return w.VBox([boxes, w.interactive_output(drawn_and_noted, made), shown])
+    return w.VBox([boxes, w.interactive_output(fn, made)])
 
 
 def _preformatted(text) -> str:
