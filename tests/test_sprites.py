@@ -96,6 +96,17 @@ def test_a_text_that_changes_is_drawn_anew(change):
     assert_same_look(pasted, drawn)
 
 
+def test_a_formula_read_as_plain_text_is_drawn_anew():
+    """Only the math parsing of "$x^2$" changes: the formula becomes its characters."""
+    def build():
+        fig, state = _text_figure()
+        state["text"].set_text("$x^2$")
+        return fig, state
+    (pasted, _), (drawn, _) = twin_frames(build, [lambda fig, s: s["text"].set_parse_math(False)])
+    assert int(np.abs(drawn[1] - drawn[0]).max()) > 50
+    assert_same_look(pasted, drawn)
+
+
 def _legend_figure():
     fig, state = _text_figure()
     state["legend"] = state["ax"].legend(loc="best")

@@ -42,7 +42,15 @@ def text_key(text: Text, placed: bool = True) -> tuple | None:
             hash(text.get_fontproperties()), text.get_rotation(), text.get_rotation_mode(),
             text.get_horizontalalignment(), text.get_verticalalignment(),
             text.get_linespacing(), text.get_wrap(), text.get_antialiased(),
-            text.get_transform_rotates_text(), text.get_visible())
+            text.get_transform_rotates_text(), text.get_visible(), text.get_parse_math(),
+            _hashable(text.get_fontfeatures()), _hashable(text.get_language()))
+
+
+def _hashable(value):
+    """A text's font features or language (None, a string, or a sequence) as a key part."""
+    if value is None or isinstance(value, str):
+        return value
+    return tuple(value)
 
 
 def line_key(line: Line2D) -> tuple:
