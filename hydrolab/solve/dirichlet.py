@@ -151,15 +151,16 @@ class DirichletSolver:
         y = np.empty(rhs.size)
         y[self.fixed] = g
         y[self.free] = self.expand(lu.solve(self.reduce((rows * rhs)[self.free])
-                                            - self._lifted(key, a_fd, g)))
+                                            - self.lifted(key, (a_fd,), g)[0]))
         return y
 
-    def _lifted(self, key, a_fd, g: np.ndarray) -> np.ndarray:
-        """a_fd @ g, the prescribed values' share of the free rows, recomputed only when g
+    def lifted(self, key, blocks: tuple, g: np.ndarray) -> tuple:
+        """(B @ g for B in ``blocks``), free-by-fixed blocks (n_kept, n_fixed): the prescribed
+        values' share of their free rows, remembered under ``key`` and recomputed only when g
         changes (it does not, step after step, for constant boundary values)."""
         last = self._lift.get(key)
         if last is None or (last[0] != g).any():               # (same shape: the fixed dofs)
-            last = self._lift[key] = (g.copy(), a_fd @ g)
+            last = self._lift[key] = (g.copy(), tuple(b @ g for b in blocks))
         return last[1]
 
     def reduce(self, a, both: bool = False):

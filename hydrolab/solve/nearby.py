@@ -109,7 +109,6 @@ class Nearby:
         q_ff.eliminate_zeros()                         # the diffusion rows alone
         self._a, self._p, self._q = on_union(p_ff, q_ff)
         self._a_tau: float | None = None               # the τ of the values in ``_a``
-        self._lift: tuple | None = None                # (g, P_fd g, Q_fd g) of the last g
         self.tau0: float | None = None
         self.iterations: list[int] = []
         self.factorizations = 0
@@ -122,7 +121,7 @@ class Nearby:
         size is factored, it is the scheme's own matrix, solved as without this object."""
         lin = self.linear
         if self.tau0 is not None and iterations_needed(tau / self.tau0) <= self.limit:
-            p_g, q_g = self._lifted(g)
+            p_g, q_g = lin.lifted(("nearby",), (self.p_fd, self.q_fd), g)
             f = lin.reduce((rows * rhs)[lin.free]) - (p_g + tau * q_g)
             lu, _ = lin.factored(("nearby", self.tau0), None, rows)
             a = self.a_of(tau)
@@ -141,15 +140,6 @@ class Nearby:
         self.factorizations += 1
         self.iterations.append(0)
         return lin.solve(("nearby", tau), build, rhs, g, rows, solver)
-
-    def _lifted(self, g: np.ndarray) -> tuple:
-        """P_fd g and Q_fd g (n_kept,), the prescribed values' share of the free rows,
-        recomputed only when g changes (it does not, step after step, for constant boundary
-        values)."""
-        last = self._lift
-        if last is None or not np.array_equal(last[0], g):
-            last = self._lift = (g.copy(), self.p_fd @ g, self.q_fd @ g)
-        return last[1], last[2]
 
     @property
     def p_ff(self) -> sp.csr_matrix:
