@@ -118,6 +118,23 @@ def test_a_first_guess_at_the_solution_stops_after_one_iteration():
     assert ok and k == 1 and np.allclose(x, exact, rtol=1e-12, atol=0.0)
 
 
+def test_a_limit_below_the_a_priori_count_still_tests_its_last_iteration():
+    """With fewer iterations allowed than the count a zero guess needs, a first guess close to
+    the solution still converges within them: the test is made at the last one."""
+    nb = nearby_of(PROBLEMS["Mandel (a tied plate)"]())
+    tau0, r = 20.0, 1.3
+    m = (nb.p_ff + tau0 * nb.q_ff).toarray()
+    a = (nb.p_ff + r * tau0 * nb.q_ff).tocsc()
+    lu_m = sla.lu_factor(m)
+    f = np.random.default_rng(3).standard_normal(a.shape[0])
+    exact = sla.lu_solve(sla.lu_factor(a.toarray()), f)
+    near = exact * (1 + 1e-9 * np.random.default_rng(4).standard_normal(exact.size))
+    limit = iterations_needed(r) - 4
+    x, k, ok = chebyshev(lambda v: a @ v, lambda v: sla.lu_solve(lu_m, v), f, r, limit,
+                         nb.linear.n_u_free, x0=near)
+    assert ok and k <= limit
+
+
 def run(problem, times, scheme, monkeypatch, limit):
     """The states of a run and its operators, with ``limit`` nearby iterations (0: none)."""
     monkeypatch.setattr(sizes, "NEARBY_ITERATIONS", limit)

@@ -67,11 +67,11 @@ def chebyshev(apply_a, solve_m, f: np.ndarray, r: float, max_iter: int, split: i
     rho = 1.0 / sigma
     d = z / theta
     x = d.copy() if x0 is None else x0 + d
-    # the test is made after the first iteration (a first guess close to the solution) and
-    # from two short of the a-priori count on: measured, every solve of Cryer's grid met it
-    # at that count or one short of it, and 3 of Mandel's 428 three short (they now take
-    # one iteration more); a test costs about a sixth of an iteration
-    first = max(1, iterations_needed(r, tol) - 2)
+    # the test is made after the first iteration (a first guess close to the solution), from
+    # two short of the a-priori count on, and at the last iteration allowed: measured, every
+    # solve of Cryer's grid met it at that count or one short of it, and 3 of Mandel's 428
+    # three short (they now take one iteration more); a test costs a sixth of an iteration
+    first = min(max(1, iterations_needed(r, tol) - 2), max_iter)
     for k in range(1, max_iter + 1):
         res -= apply_a(d)
         z = solve_m(res)                               # ≈ the error of x_k
