@@ -21,8 +21,10 @@ def use(checkout: Path) -> None:
     if not (checkout / "hydrolab" / "__init__.py").is_file():
         raise SystemExit(f"checkout = {str(checkout)!r}: allowed a folder that holds "
                          "hydrolab/__init__.py")
-    sys.meta_path[:] = [f for f in sys.meta_path
-                        if "editable" not in (getattr(f, "__module__", "") + getattr(f, "__name__", "")).lower()]
+    def editable(finder) -> bool:
+        name = getattr(finder, "__module__", "") + getattr(finder, "__name__", "")
+        return "editable" in name.lower()
+    sys.meta_path[:] = [f for f in sys.meta_path if not editable(f)]
     sys.path.insert(0, str(checkout))
 
 

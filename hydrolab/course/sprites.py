@@ -74,7 +74,8 @@ def legend_key(legend: Legend, renderer, box=None) -> tuple | None:
         return None
     frame = legend.get_frame()
     box = legend.get_window_extent(renderer) if box is None else box
-    return ("legend", tuple(np.round(box.bounds, 3)), texts, tuple(line_key(h) for h in handles), legend.get_frame_on(),
+    return ("legend", tuple(np.round(box.bounds, 3)), texts, tuple(line_key(h) for h in handles),
+            legend.get_frame_on(),
             to_rgba(frame.get_facecolor()), to_rgba(frame.get_edgecolor()), frame.get_alpha(),
             frame.get_linewidth(), legend.get_alignment())
 
