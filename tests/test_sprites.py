@@ -2,7 +2,7 @@
 frame of a sequence of changes equals, to two levels of 255 in every pixel, the frame whose
 texts and legends are drawn each time, and a picture is drawn anew whenever anything its
 artist shows changes (text, colour, place, a legend's sample lines or its "best" place).
-The frames' PNG writer (``frames.png``) is read back exactly."""
+The frames' PNG writer (``frames.png_bytes``) is read back exactly."""
 import io
 
 import matplotlib
@@ -15,7 +15,7 @@ from PIL import Image  # noqa: E402
 
 from hydrolab.course import interactive as ia  # noqa: E402
 from hydrolab.course import sprites  # noqa: E402
-from hydrolab.course.frames import Frames, png  # noqa: E402
+from hydrolab.course.frames import Frames, png_bytes  # noqa: E402
 
 #: a picture is blended over the canvas once, where Agg blends each glyph and patch into it:
 #: two roundings to 8 bits, one level each
@@ -149,6 +149,6 @@ def test_png_reads_back_exactly(alpha):
     rng = np.random.default_rng(3)
     rgba = rng.integers(0, 256, (37, 53, 4), dtype=np.uint8)
     rgba[..., 3] = np.maximum(rgba[..., 3], alpha)
-    image = Image.open(io.BytesIO(png(rgba, 110)))
+    image = Image.open(io.BytesIO(png_bytes(rgba, 110)))
     assert np.array_equal(np.asarray(image.convert("RGBA")), rgba)
     assert image.info["dpi"] == pytest.approx((110, 110), abs=0.01)

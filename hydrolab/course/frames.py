@@ -17,7 +17,7 @@ curves); every other pixel is the full draw's.  A moving artist that reaches int
 drawn after its own (which a full draw would lay over it) makes its frame a full draw.
 
 The PNG is written with zlib's fastest level and no row filters (a frame is shown once, not
-stored): :func:`png`.
+stored): :func:`png_bytes`.
 
 Texts and legends that look as in an earlier frame are pasted from their pictures
 (:mod:`hydrolab.course.sprites`): laying out and rendering glyphs was most of a frame's time.
@@ -133,10 +133,10 @@ class Frames:
         self.redrawn += 1
 
     def _encode(self, rgba: np.ndarray) -> bytes:
-        return png(rgba, self.fig.dpi)
+        return png_bytes(rgba, self.fig.dpi)
 
 
-def png(rgba: np.ndarray, dpi: float) -> bytes:
+def png_bytes(rgba: np.ndarray, dpi: float) -> bytes:
     """An RGBA image (h, w, 4) uint8 as PNG bytes: no row filter (PNG filter type 0) and
     zlib's fastest level, the resolution ``dpi`` in its pHYs chunk (PNG specification, 2nd
     ed., §11).  A third of the time of Pillow's writer on a slider's frame, whose adaptive row
@@ -182,4 +182,4 @@ def fills(data, view) -> bool:
                 and d1 - d0 >= KEEP * (v1 - v0) > 0)
 
 
-__all__ = ["KEEP", "Frames", "fills", "layout", "moving", "png", "rescale"]
+__all__ = ["KEEP", "Frames", "fills", "layout", "moving", "png_bytes", "rescale"]
