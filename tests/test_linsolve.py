@@ -181,3 +181,25 @@ def test_choosing_pardiso_imports_pypardiso_without_a_search():
     out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
                          timeout=120)
     assert out.returncode == 0, out.stderr[-2000:]
+
+
+@pytest.mark.parametrize("with_plan", [True, False])
+def test_qdldls_factor_size_is_counted_when_asked_and_after_its_solver_is_recycled(with_plan):
+    """``nnz_factors`` of a qdldl factor, counted only when first asked for: L's entries
+    plus the diagonal, as qdldl's own factors give them, also once the solver has gone back
+    to its pattern's pool and factored the next matrix (one pattern, one ordering)."""
+    pytest.importorskip("qdldl")
+    import qdldl
+    from hydrolab.solve.pattern import Symmetric
+    rng = np.random.default_rng(5)
+    m = sp.random(60, 60, density=0.08, random_state=rng, format="csr")
+    a = ((m + m.T) + 10 * sp.eye(60)).tocsr()
+    a.sort_indices()
+    plan = Symmetric(a) if with_plan else None
+    first = Factorized(a.copy(), "qdldl", plan=plan)
+    want = qdldl.Solver(sp.triu(a, format="csc"), upper=True).factors()[0].nnz + 60
+    if with_plan:
+        first.recycle()                                   # its solver serves the next one
+        second = Factorized((2.0 * a).tocsr(), "qdldl", plan=plan)
+        assert second.nnz_factors == want
+    assert first.nnz_factors == want

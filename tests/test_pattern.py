@@ -84,6 +84,12 @@ def test_the_transpose_positions_found_by_either_path(sorted_rows):
     assert np.array_equal(plan.transpose, want)
     a.data[:] = rng.standard_normal(a.nnz)
     assert plan.asymmetry(a) > 0.1
+    up = plan.upper_csc(a)              # by the transposes (rows in order) or by a sort
+    assert np.array_equal(up.toarray(), np.triu(a.toarray()))
+    resorted = up.copy()
+    resorted.has_sorted_indices = False
+    resorted.sort_indices()                     # each column's rows really in order
+    assert np.array_equal(resorted.indices, up.indices)
     lower = sp.tril(a, format="csr")
     lower.sort_indices()
     assert Symmetric(lower).transpose is None

@@ -116,10 +116,10 @@ class DirichletSolver:
                 self._plans.insert(0, self._plans.pop(k))
                 return plan
         n_total = a.shape[0]
-        kept_of = np.full(n_total, -1)
+        kept_of = np.full(n_total, -1, dtype=index_type(n_total))
         kept_of[self.free] = (np.arange(self.free.size) if self.tie is None      # one entry
                               else self.tie.tocsr().indices)                       # per row of T
-        fixed_pos = np.full(n_total, -1)
+        fixed_pos = np.full(n_total, -1, dtype=index_type(n_total))
         fixed_pos[self.fixed] = np.arange(self.fixed.size)
         self._plans = [kind(a, kept_of, fixed_pos, self.n_kept)] + self._plans[:PLANS - 1]
         return self._plans[0]
@@ -188,9 +188,9 @@ class _Reduction:
                  n_kept: int):
         self.indptr, self.indices = a.indptr.copy(), a.indices.copy()
         self.row = np.repeat(np.arange(a.shape[0], dtype=index_type(a.shape[0])), np.diff(a.indptr))
-        row_kept = kept_of[self.row]
-        self.ff = Block(row_kept, kept_of[a.indices], (n_kept, n_kept))
-        self.fd = Block(row_kept, fixed_pos[a.indices], (n_kept, int((fixed_pos >= 0).sum())))
+        row_kept = kept_of.take(self.row)
+        self.ff = Block(row_kept, kept_of.take(a.indices), (n_kept, n_kept))
+        self.fd = Block(row_kept, fixed_pos.take(a.indices), (n_kept, int((fixed_pos >= 0).sum())))
 
     @cached_property
     def symmetric(self) -> Symmetric:

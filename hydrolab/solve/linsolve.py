@@ -53,7 +53,8 @@ class Factorized:
     """solve(b) for a sparse matrix A (n, n) that is symmetric after Jacobi scaling.
 
     ``A`` (sparse, or a dense array for "dense") is scaled as S A S with S = diag(|A_ii|^-1/2);
-    ``nnz_factors`` counts the stored factor entries (for the bandwidth bound of a solve).
+    ``nnz_factors`` counts the stored factor entries (for the bandwidth bound of a solve;
+    qdldl's is counted when first asked for: its copy of L costs 2.8 ms at 3·10³ unknowns).
     ``overwrite``: scale a sparse ``A`` in place (the caller gives it up).  ``plan``: a
     :class:`~hydrolab.solve.pattern.Symmetric` of A's CSR pattern, shared by the matrices of
     one run: the symmetry check and the upper triangle become gathers, and qdldl's factor is
@@ -72,7 +73,14 @@ class Factorized:
         plan = plan if plan is not None and sp.isspmatrix_csr(a_s) and plan.matches(a_s) else None
         if self.kind in SYMMETRIC:
             self.kind = _checked_symmetric(a_s, kind, self.kind, plan)
-        self._solve, self.nnz_factors = getattr(self, f"_{self.kind}")(a_s, n_u, plan)
+        self._solve, self._nnz = getattr(self, f"_{self.kind}")(a_s, n_u, plan)
+
+    @property
+    def nnz_factors(self) -> int:
+        """The stored factor entries (a count made once)."""
+        if callable(self._nnz):
+            self._nnz = self._nnz()
+        return self._nnz
 
     def solve(self, b: np.ndarray) -> np.ndarray:
         return self.scale * self._solve(self.scale * b)
@@ -113,8 +121,8 @@ class Factorized:
     def _qdldl(a, _, plan):
         import qdldl
         if plan is None:
-            f = qdldl.Solver(sp.triu(a, format="csc"), upper=True)
-            return f.solve, f.factors()[0].nnz + a.shape[0]
+            f, n = qdldl.Solver(sp.triu(a, format="csc"), upper=True), a.shape[0]
+            return f.solve, lambda: f.factors()[0].nnz + n
         pool = plan.memo.setdefault("qdldl_pool", [])
         upper = plan.upper_csc(a)
         if pool:                                         # numeric factorization only
@@ -122,10 +130,13 @@ class Factorized:
             f.update(upper, upper=True)
         else:
             f = qdldl.Solver(upper, upper=True)
-        if "qdldl_nnz" not in plan.memo:                 # one pattern, one ordering, one size
-            plan.memo["qdldl_nnz"] = f.factors()[0].nnz + a.shape[0]
-        solve = _Bound(f, pool)
-        return solve, plan.memo["qdldl_nnz"]
+        n = a.shape[0]
+
+        def nnz():                                       # one pattern, one ordering, one size
+            if "qdldl_nnz" not in plan.memo:
+                plan.memo["qdldl_nnz"] = f.factors()[0].nnz + n
+            return plan.memo["qdldl_nnz"]
+        return _Bound(f, pool), nnz
 
     @staticmethod
     def _superlu(a, _, _plan):

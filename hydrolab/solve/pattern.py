@@ -45,17 +45,20 @@ class Block:
 
     def __init__(self, rows: np.ndarray, cols: np.ndarray, shape: tuple[int, int]):
         src = np.flatnonzero((rows >= 0) & (cols >= 0))
-        keys = rows[src].astype(np.int64) * shape[1] + cols[src]
+        r, c = rows.take(src), cols.take(src)
+        keys = r.astype(np.int64) * shape[1] + c
+        self.shape = shape
         if keys.size < 2 or (np.diff(keys) > 0).all():   # already in order, each once
-            slots, where = keys, np.arange(keys.size)
+            slots, where = None, None
         else:
             slots, where = np.unique(keys, return_inverse=True)
-        self.shape = shape
-        self.indptr = small(np.concatenate([[0], np.cumsum(np.bincount(slots // shape[1],
-                                                                       minlength=shape[0]))]),
-                            slots.size + 1)
-        self.indices = small(slots % shape[1], max(shape[1], 1))
-        if slots.size == src.size:                       # a permutation: a plain gather
+            r, c = np.divmod(slots, shape[1])
+        self.indptr = small(np.concatenate([[0], np.cumsum(np.bincount(r, minlength=shape[0]))]),
+                            r.size + 1)
+        self.indices = small(c, max(shape[1], 1))
+        if slots is None:                                # in order: a plain gather
+            self.gather, self.sum = small(src, rows.size), None
+        elif slots.size == src.size:                     # a permutation
             self.gather = np.empty(src.size, dtype=index_type(rows.size))
             self.gather[where] = src
             self.sum = None
@@ -111,10 +114,16 @@ class Symmetric:
         """(gather, indices, indptr) of the upper triangle in CSC order (made when a qdldl
         factorization first asks: PARDISO reads the CSR one)."""
         r, c = _rows_of(self), self.indices
-        up = np.flatnonzero(r <= c)
-        up = small(up[np.lexsort((r[up], c[up]))], r.size)       # by column, then row: CSC
-        indptr = np.concatenate([[0], np.cumsum(np.bincount(c[up], minlength=self.n))])
-        return up, r[up], small(indptr, up.size + 1)
+        if self.transpose is not None and self.sorted_rows:
+            # column j of the upper triangle is row j's lower part transposed, in order
+            low = np.flatnonzero(c <= r)
+            up, rows, per = self.transpose.take(low), c.take(low), r.take(low)
+        else:
+            up = np.flatnonzero(r <= c)
+            up = small(up[np.lexsort((r[up], c[up]))], r.size)   # by column, then row: CSC
+            rows, per = r[up], c[up]
+        indptr = np.concatenate([[0], np.cumsum(np.bincount(per, minlength=self.n))])
+        return up, rows, small(indptr, up.size + 1)
 
     def matches(self, a: sp.csr_matrix) -> bool:
         return same_pattern(a, self.indptr, self.indices)
