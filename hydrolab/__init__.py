@@ -10,6 +10,9 @@ conditions and time functions, the integrators and the outputs, e.g. Mandel's pr
                                  scheme="bdf2"):
         state.plate                                            # the plate's settlement (m)
 """
+from . import allocator
+allocator.keep_freed_memory()        # glibc keeps a set-up's freed arrays (hydrolab.allocator)
+
 from .model import CONVENTIONS, Material
 from .mesh import line, quarter_disc, rectangle
 from .problem import (Dirichlet, Field, Flux, Membrane, Piecewise, Pressure, Problem,

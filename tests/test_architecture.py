@@ -107,7 +107,7 @@ def test_no_module_imports_another_modules_private_names():
 
 #: the layers, in the order the data flow (the tree of docs/architecture.md): a module may import its own
 #: layer and the layers before it, never one after
-LAYERS = ["errors", "sizes", "model", "fem", "mesh", "problem", "solve", "post", "io", "verify", "course", "sweep", "derive",
+LAYERS = ["errors", "sizes", "allocator", "model", "fem", "mesh", "problem", "solve", "post", "io", "verify", "course", "sweep", "derive",
           "cli"]
 
 
