@@ -13,9 +13,10 @@ kept there, take that run to no page fault at all (81-90 ms).
 The cost: up to :data:`TRIM_MIB` of memory the process has freed stays resident.  Arrays of
 :data:`MMAP_MIB` or more (the step matrices and factors of large meshes) are mapped and
 unmapped as they come and go, which glibc's own rule does not always do: the peak memory of a
-10⁵-unknown run fell from 533 to 500 MiB.  Set the environment variable
-``HYDROLAB_MALLOC=system`` before importing hydrolab to keep the system's own settings; other
-C libraries (musl, macOS, Windows) are left as they are.
+10⁵-unknown run fell from 533 to 500 MiB, and its set-up's time moved within the machine's
+noise (±10 %).  Set the environment variable ``HYDROLAB_MALLOC=system`` before importing
+hydrolab to keep the system's own settings; other C libraries (musl, macOS, Windows) are left
+as they are.
 """
 from __future__ import annotations
 

@@ -66,3 +66,13 @@ def test_system_leaves_the_allocator_alone(monkeypatch):
     monkeypatch.setenv("HYDROLAB_MALLOC", "system")
     assert allocator.keep_freed_memory() is False
     assert allocator.setting() == "system"
+
+
+def test_the_readme_and_the_conventions_quote_the_settings():
+    """The front door and the conventions say what importing hydrolab sets."""
+    from pathlib import Path
+    root = Path(__file__).resolve().parents[1]
+    for page in ("README.md", "docs/conventions.md"):
+        text = " ".join((root / page).read_text().split())
+        assert f"below {allocator.MMAP_MIB} MiB" in text and f"{allocator.TRIM_MIB} MiB" in text, page
+        assert "HYDROLAB_MALLOC=system" in text, page
