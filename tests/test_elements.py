@@ -72,3 +72,40 @@ def test_quadrature_kernels_equal_the_sympy_closed_forms(el):
     for kind, mat in exact.items():
         ref = np.array(mat.subs(dl.h, 0.3).evalf(), dtype=float)
         assert np.allclose(getattr(gen, f"{el.name}_{kind}")(np.array([0.3]))[0], ref, rtol=1e-14)
+
+
+@pytest.mark.parametrize("dim", [1, 2, 3])
+def test_the_jacobians_determinants_and_inverses_are_lapacks(dim):
+    """Cramer's rule (dim ≤ 2) and LAPACK (dim 3) against NumPy's determinant and inverse,
+    and the gradients' products against the contraction they stand for, to round-off."""
+    from hydrolab.fem.geometry import det_inv, gradients_of, jacobians
+    rng = np.random.default_rng(dim)
+    coords = rng.uniform(-1.0, 1.0, (7, 5, dim))
+    dn = rng.uniform(-1.0, 1.0, (4, 5, dim))
+    jac = jacobians(coords, dn)
+    assert np.allclose(jac, np.einsum("eai,qak->eqik", coords, dn), rtol=0, atol=1e-14)
+    det, inv = det_inv(jac)
+    scale = np.abs(jac).max() ** dim
+    assert np.abs(det - np.linalg.det(jac)).max() <= 1e-14 * scale
+    ok = np.abs(det) > 1e-3 * scale                        # away from singular: inverses compare
+    assert np.allclose(inv[ok], np.linalg.inv(jac[ok]), rtol=1e-10, atol=0)
+    assert det_inv(jac, inverse=False)[1] is None
+    grads = gradients_of(dn, inv)
+    assert np.allclose(grads, np.einsum("qak,eqki->eqai", dn, inv), rtol=1e-13, atol=0)
+
+
+@pytest.mark.parametrize("el", ["q9", "t6", "line3"])
+def test_remembered_shape_values_are_the_expressions_values_and_read_only(el):
+    """Each point set's values are the generated expressions' (also past the number of point
+    sets kept), and cannot be written over by a caller."""
+    from hydrolab.fem.elements.element import REMEMBERED
+    e = ELEMENTS[el]
+    rng = np.random.default_rng(0)
+    sets = [rng.uniform(0.0, 0.5, (3, e.dim)) for _ in range(REMEMBERED + 3)]
+    first = [e.shape(p).copy() for p in sets]
+    for p, want in zip(sets + sets[:2], first + first[:2]):    # the first ones were dropped
+        got = e.shape(p)
+        assert np.array_equal(got, want) and not got.flags.writeable
+        assert np.allclose(got.sum(axis=1), 1.0)              # a partition of unity there
+    with pytest.raises(ValueError):
+        e.dshape(sets[0])[0, 0, 0] = 1.0
