@@ -14,7 +14,7 @@ symmetric by scaling its conservation rows by χRT/(a c0), and is factored once 
   pivoting) store 1.7× the fill at 10⁴ unknowns; a threshold of 0.01 lets off-diagonal
   pivots in and stores 30×;
 - ``"same"``: the sparse direct solver hydrolab itself chooses for the matrix (qdldl below
-  20,000 unknowns, PARDISO above when installed), through the same call
+  5,000 unknowns, PARDISO above when installed), through the same call
   (:class:`hydrolab.solve.linsolve.Factorized`), so that a ratio taken with it measures
   everything but the solver.
 

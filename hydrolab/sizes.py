@@ -11,7 +11,12 @@ measured on a Q4 plate under the printed convention, one BLAS thread, 24 against
 from __future__ import annotations
 
 DENSE_UP_TO = 200
-PARDISO_FROM = 20_000   # unknowns; below it PARDISO's set-up (~0.1 s) costs more than it saves
+# unknowns; below it qdldl is ahead (its ordering is cheaper on small patterns).  Measured end
+# to end, Q4 plates, 101 BE steps, both cores: qdldl ahead at 3·10³ (90-93 against 100 ms),
+# even at 5·10³, PARDISO ahead at 7·10³ (145-194 against 240-306 ms) and 10⁴ (392-421 against
+# 480-668 ms, its factorization 2× as fast); once PARDISO's library search per factorization
+# was gone, the crossover moved down from 2·10⁴
+PARDISO_FROM = 5_000
 # Chebyshev iterations on a nearby step size's factor beyond which a step size is factored
 # itself (hydrolab.solve.nearby); 0: every step size factored
 NEARBY_ITERATIONS = 12

@@ -10,7 +10,7 @@ pivots (its defaults, partial pivoting with COLAMD, about double the fill here).
 Jacobi scaling makes the u and c rows of one size first.
 
 ``kind``: "auto" ("dense" up to 200 unknowns, then the first installed of "pardiso" (from
-20,000 unknowns), "qdldl", "superlu"), "dense" (LAPACK's LU with partial pivoting of the
+5,000 unknowns), "qdldl", "superlu"), "dense" (LAPACK's LU with partial pivoting of the
 dense matrix: for the small systems of 1D meshes, where a sparse factorization's set-up costs
 more than the factorization), "pardiso" (MKL PARDISO via pypardiso, x86-64 only), "qdldl",
 "superlu", "lu" (SuperLU with partial pivoting, for matrices that are not symmetric after
