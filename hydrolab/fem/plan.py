@@ -44,10 +44,12 @@ class Plan:
         keys = (cells[:, :, None] * self.n_nodes + cells[:, None, :]).ravel()
         self._pairs, pair_of = np.unique(keys, return_inverse=True)      # node pairs (i, j)
         self._pair_of = pair_of.reshape(cells.shape + cells.shape[1:])  # (n_el, nen, nen)
-        self._i, self._j = np.divmod(self._pairs, self.n_nodes)
+        small = np.int32 if self._pairs.size < 2**31 - 1 else np.int64   # node and pair numbers
+        self._pair_of = self._pair_of.astype(small)
+        self._i, self._j = (x.astype(small) for x in np.divmod(self._pairs, self.n_nodes))
         self._deg = np.bincount(self._i, minlength=self.n_nodes)
         self._first = np.concatenate([[0], np.cumsum(self._deg)])[:-1]  # node i's first pair
-        self._k = np.arange(self._pairs.size) - self._first[self._i]    # j's place among i's
+        self._k = (np.arange(self._pairs.size) - self._first[self._i]).astype(small)  # j among i's
         width = (self.dim + 1) * self._deg
         indptr = np.concatenate([[0], np.cumsum(np.concatenate([np.repeat(width, self.dim), width]))])
         self.nnz = int(indptr[-1])
@@ -59,6 +61,8 @@ class Plan:
             for trial in FIELDS:
                 self.indices[self.to_full(test, trial)] = self._block_layout(test, trial)[1] + (
                     self.n_u if trial == "c" else 0)
+        # read-only: the matrices of the plan share these two arrays (no copy per matrix)
+        self.indptr.flags.writeable = self.indices.flags.writeable = False
 
     def _width(self, field: str) -> int:
         if field not in FIELDS:
@@ -70,42 +74,48 @@ class Plan:
         """The block slot of (component r of node i, component s of node j), node pairs
         ``pair`` (i, j): row ``n_r·i + r`` of the block, offset ``n_s·k + s`` in it."""
         n_r, n_s = self._width(test), self._width(trial)
-        indptr = self._block_layout(test, trial)[0]
+        indptr = self._block_indptr(test, trial)
         return indptr[n_r * self._i[pair] + r] + n_s * self._k[pair] + s
 
     def _block_layout(self, test: str, trial: str):
         """(indptr, indices) of the (test × trial) block: node i's n_r rows each hold the
-        n_s columns of every neighbour j, in order (one ragged gather of the pairs' columns)."""
-        if (test, trial) not in self._layouts:
+        n_s columns of every neighbour j, in order (one ragged gather of the pairs' columns).
+        The indices are made at each call (a block is built once; kept, the four blocks'
+        would be 0.1 GB beside the factor at 10⁶ unknowns)."""
+        n_r, n_s = self._width(test), self._width(trial)
+        indptr = self._block_indptr(test, trial)
+        widths = np.diff(indptr)
+        columns = (n_s * self._j[:, None] + np.arange(n_s)).ravel()    # node by node
+        first = np.repeat(n_s * self._first, n_r)                      # node i's segment
+        indices = columns[_ragged(first, widths, int(indptr[-1]))].astype(self.index)
+        return indptr, indices
+
+    def _block_indptr(self, test: str, trial: str) -> np.ndarray:
+        """The (test × trial) block's row pointers (read-only, kept)."""
+        if (test, trial) not in self._indptrs:
             n_r, n_s = self._width(test), self._width(trial)
             widths = np.repeat(n_s * self._deg, n_r)                      # per block row
             indptr = np.concatenate([[0], np.cumsum(widths)]).astype(self.index)
-            columns = (n_s * self._j[:, None] + np.arange(n_s)).ravel()    # node by node
-            first = np.repeat(n_s * self._first, n_r)                      # node i's segment
-            indices = columns[_ragged(first, widths, int(indptr[-1]))].astype(self.index)
-            self._layouts[test, trial] = (indptr, indices)
-        return self._layouts[test, trial]
+            indptr.flags.writeable = False                                # blocks share it
+            self._indptrs[test, trial] = indptr
+        return self._indptrs[test, trial]
 
     @cached_property
-    def _layouts(self) -> dict:
+    def _indptrs(self) -> dict:
         return {}
 
     def to_full(self, test: str, trial: str) -> np.ndarray:
         """The slot in the whole pattern of every entry of the block, (block nnz,): block row
-        (i, r) is a contiguous run of full row (i, r), after its u columns if trial is c."""
-        if (test, trial) not in self._full:
-            n_r = self._width(test)
-            nodes = np.repeat(np.arange(self.n_nodes), n_r)
-            rows = (self.dim * nodes + np.tile(np.arange(n_r), self.n_nodes) if test == "u"
-                    else self.n_u + nodes)
-            start = self.indptr[rows].astype(np.int64) + (0 if trial == "u" else self.dim * self._deg[nodes])
-            indptr = self._block_layout(test, trial)[0]
-            self._full[test, trial] = _ragged(start, np.diff(indptr), int(indptr[-1])).astype(self.index)
-        return self._full[test, trial]
-
-    @cached_property
-    def _full(self) -> dict:
-        return {}
+        (i, r) is a contiguous run of full row (i, r), after its u columns if trial is c.
+        Made at each call, not kept: a few ms at 10⁵ unknowns, against 0.1 GB kept beside
+        the factor at 10⁶."""
+        n_r = self._width(test)
+        nodes = np.repeat(np.arange(self.n_nodes), n_r)
+        rows = (self.dim * nodes + np.tile(np.arange(n_r), self.n_nodes) if test == "u"
+                else self.n_u + nodes)
+        start = self.indptr[rows].astype(np.int64) + (0 if trial == "u" else self.dim * self._deg[nodes])
+        indptr = self._block_indptr(test, trial)
+        return _ragged(start, np.diff(indptr), int(indptr[-1])).astype(self.index)
 
     def slots(self, test: str, trial: str, pair_of: np.ndarray | None = None) -> np.ndarray:
         """The block slot of every entry of element matrices (n, m·n_test, m·n_trial) of a form
@@ -134,7 +144,7 @@ class Plan:
     # -- values -----------------------------------------------------------------------------
     def block_nnz(self, test: str, trial: str) -> int:
         """The entries of the (test × trial) block."""
-        return int(self._block_layout(test, trial)[0][-1])
+        return int(self._block_indptr(test, trial)[-1])
 
     def sums(self, test: str, trial: str, stacks: list) -> list:
         """:meth:`values` of several stacks of element matrices of one block (the cells'
@@ -162,7 +172,7 @@ class Plan:
         """The (test × trial) block of ``values`` (block nnz,) as CSR: K_s is ("u", "u")."""
         indptr, indices = self._block_layout(test, trial)
         shape = (self._width(test) * self.n_nodes, self._width(trial) * self.n_nodes)
-        out = sp.csr_matrix((values, indices.copy(), indptr.copy()), shape=shape)
+        out = sp.csr_matrix((values, indices, indptr), shape=shape)
         out.has_canonical_format = True
         return out
 
@@ -182,7 +192,7 @@ class Plan:
         """Row-sum lumping of a (c × c) block's values: each row's sum on its diagonal."""
         nodes = np.arange(self.n_nodes)
         pair = np.searchsorted(self._pairs, nodes * self.n_nodes + nodes)
-        indptr = self._block_layout("c", "c")[0]
+        indptr = self._block_indptr("c", "c")
         out = np.zeros(values.size)
         out[self._slot(pair, "c", "c", 0, 0)] = np.add.reduceat(values, indptr[:-1])
         return out
@@ -199,8 +209,10 @@ class Plan:
                 and np.array_equal(a.indptr, self.indptr) and np.array_equal(a.indices, self.indices))
 
     def csr(self, values: np.ndarray) -> sp.csr_matrix:
-        """The (n, n) CSR matrix of ``values`` (nnz,) (its own copy of the pattern)."""
-        out = sp.csr_matrix((values, self.indices.copy(), self.indptr.copy()), shape=(self.n, self.n))
+        """The (n, n) CSR matrix of ``values`` (nnz,) on the plan's own index arrays
+        (read-only: a method that would change the pattern in place, such as
+        ``eliminate_zeros``, needs a ``copy()`` first)."""
+        out = sp.csr_matrix((values, self.indices, self.indptr), shape=(self.n, self.n))
         out.has_canonical_format = True
         return out
 
@@ -208,11 +220,27 @@ class Plan:
         """The rows of ``field`` as CSR ((n_u, n) for "u", (n_c, n) for "c") from the values
         of those rows alone (``nnz_u`` entries for "u", the rest for "c")."""
         lo, hi = (0, self.n_u) if field == "u" else (self.n_u, self.n)
-        a, b = self.indptr[lo], self.indptr[hi]
-        out = sp.csr_matrix((values, self.indices[a:b].copy(), self.indptr[lo:hi + 1] - a),
-                            shape=(hi - lo, self.n))
+        indptr, indices = self._rows_pattern(field)
+        out = sp.csr_matrix((values, indices, indptr), shape=(hi - lo, self.n))
         out.has_canonical_format = True
         return out
+
+    def _rows_pattern(self, field: str) -> tuple:
+        """(indptr, indices) of the rows of ``field``, read-only and shared by the row blocks:
+        the u rows' indices a view of the pattern's, the c rows' one copy (scipy copies a
+        view of under half its array at every matrix: three c row blocks, three copies)."""
+        if field not in self._rows:
+            lo, hi = (0, self.n_u) if field == "u" else (self.n_u, self.n)
+            a, b = self.indptr[lo], self.indptr[hi]
+            indptr = self.indptr[lo:hi + 1] - a
+            indices = self.indices[a:b] if 2 * (b - a) >= self.nnz else self.indices[a:b].copy()
+            indptr.flags.writeable = indices.flags.writeable = False
+            self._rows[field] = (indptr, indices)
+        return self._rows[field]
+
+    @cached_property
+    def _rows(self) -> dict:
+        return {}
 
 
 def _ragged(starts: np.ndarray, widths: np.ndarray, total: int) -> np.ndarray:

@@ -101,7 +101,12 @@ class Terms:
         fields = {fields_of(n) for n in names}
         if len(fields) != 1:
             raise InputError(f"terms {names} lie in different blocks {sorted(fields)}")
-        return self.plan.block(sum(self.values[n] for n in names), *fields.pop())
+        if len(names) == 1:                              # the term's own values, read-only
+            values = self.values[names[0]].view()
+            values.flags.writeable = False
+        else:
+            values = sum(self.values[n] for n in names)
+        return self.plan.block(values, *fields.pop())
 
     def placed(self, weights: dict, rows: str | None = None) -> np.ndarray:
         """Σ w · term over ``weights`` {name: w} on the plan's pattern (its ``rows`` only, if

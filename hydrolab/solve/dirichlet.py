@@ -16,7 +16,7 @@ import scipy.sparse as sp
 
 from ..fem.ties import kept_positions, tie_matrix
 from .linsolve import Factorized, available_direct
-from .pattern import Block, Symmetric, index_type, same_pattern
+from .pattern import Block, Symmetric, index_type, kept, same_pattern
 
 
 PLANS = 4      # sparsity patterns whose gathers a solver keeps
@@ -91,8 +91,9 @@ class DirichletSolver:
             a = sp.csr_matrix(build())
             chosen = available_direct(self.n_kept) if kind == "auto" else kind
             reduction = self._reduction(a, dense=chosen == "dense")   # small: scattered densely
-            a, a_fd = reduction(a, rows)
-            plan = None if chosen in ("dense", "lu") else reduction.symmetric
+            sparse_plan = chosen not in ("dense", "lu")
+            a, a_fd = reduction(a, rows, shared=sparse_plan)   # the factor's: indices shared
+            plan = reduction.symmetric if sparse_plan else None
             self._factors[key] = (Factorized(a, kind, self.n_u_free, overwrite=True, plan=plan),
                                   a_fd)
             del a                                   # only the factors are kept
@@ -186,9 +187,9 @@ class _Reduction:
 
     def __init__(self, a: sp.csr_matrix, kept_of: np.ndarray, fixed_pos: np.ndarray,
                  n_kept: int):
-        self.indptr, self.indices = a.indptr.copy(), a.indices.copy()
-        self.row = np.repeat(np.arange(a.shape[0], dtype=index_type(a.shape[0])), np.diff(a.indptr))
-        row_kept = kept_of.take(self.row)
+        self.indptr, self.indices = kept(a.indptr), kept(a.indices)
+        self.widths = np.diff(a.indptr)                 # entries per row
+        row_kept = np.repeat(kept_of, self.widths)
         self.ff = Block(row_kept, kept_of.take(a.indices), (n_kept, n_kept))
         self.fd = Block(row_kept, fixed_pos.take(a.indices), (n_kept, int((fixed_pos >= 0).sum())))
 
@@ -196,11 +197,13 @@ class _Reduction:
     def symmetric(self) -> Symmetric:
         """The transpose and upper-triangle gathers of the free block, made when a symmetric
         factorization first asks (not for a dense factor or a Newton tangent's LU)."""
-        return Symmetric(self.ff(np.ones(self.indices.size)))
+        return Symmetric(self.ff(np.ones(self.indices.size), shared=True))
 
-    def __call__(self, a: sp.csr_matrix, rows: np.ndarray):
-        data = rows.take(self.row) * a.data            # take: a fast gather (int32 rows too)
-        return self.ff(data), self.fd(data)
+    def __call__(self, a: sp.csr_matrix, rows: np.ndarray, shared: bool = False):
+        """The two blocks of ``a``; ``shared``: the free block's index arrays are the plan's
+        own, read-only (see :class:`~hydrolab.solve.pattern.Block`)."""
+        data = np.repeat(rows, self.widths) * a.data
+        return self.ff(data, shared), self.fd(data)
 
 
 class _DenseReduction:
@@ -220,7 +223,7 @@ class _DenseReduction:
             src = np.flatnonzero((row_kept >= 0) & (col >= 0))
             self.places.append((src, row_kept[src] * width + col[src]))
 
-    def __call__(self, a: sp.csr_matrix, rows: np.ndarray):
+    def __call__(self, a: sp.csr_matrix, rows: np.ndarray, shared: bool = False):
         data = rows.take(self.row) * a.data            # take: a fast gather (int32 rows too)
         return tuple(np.bincount(at, data[src], minlength=shape[0] * shape[1]).reshape(shape)
                      for (src, at), shape in zip(self.places, self.shapes))

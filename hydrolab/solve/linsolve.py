@@ -55,7 +55,8 @@ class Factorized:
     ``A`` (sparse, or a dense array for "dense") is scaled as S A S with S = diag(|A_ii|^-1/2);
     ``nnz_factors`` counts the stored factor entries (for the bandwidth bound of a solve;
     qdldl's is counted when first asked for: its copy of L costs 2.8 ms at 3·10³ unknowns).
-    ``overwrite``: scale a sparse ``A`` in place (the caller gives it up).  ``plan``: a
+    ``overwrite``: scale a sparse ``A`` in place (the caller gives it up: it may be left
+    empty).  ``plan``: a
     :class:`~hydrolab.solve.pattern.Symmetric` of A's CSR pattern, shared by the matrices of
     one run: the symmetry check and the upper triangle become gathers, and qdldl's factor is
     measured once per pattern.
@@ -101,7 +102,7 @@ class Factorized:
         pattern plan, its analysis (METIS ordering, symbolic factorization) is done once and
         every matrix of the pattern is factored numerically only (:mod:`.pardiso`)."""
         from .pardiso import factor
-        return factor(a, plan)
+        return factor(a, plan, release=lambda: _emptied(a))
 
     @staticmethod
     def _dense(a, _, _plan):
@@ -125,6 +126,7 @@ class Factorized:
             return f.solve, lambda: f.factors()[0].nnz + n
         pool = plan.memo.setdefault("qdldl_pool", [])
         upper = plan.upper_csc(a)
+        _emptied(a)                                      # only the triangle is factored
         if pool:                                         # numeric factorization only
             f = pool.pop()
             f.update(upper, upper=True)
@@ -196,6 +198,14 @@ def _checked_symmetric(a_s, requested: str, kind: str, plan=None) -> str:
     raise InputError(f"solver = {requested!r} assumes a symmetric matrix, but max |A - A^T| = "
                      f"{gap:.3g} of max |A| (allowed <= {SYMMETRY_TOL:g}); allowed for this "
                      "matrix: 'lu', or 'auto' (which falls back to it)")
+
+
+def _emptied(a: sp.csr_matrix) -> None:
+    """Make the scaled copy ``a`` (the factorization's own, or one its caller gave up) the
+    zero matrix of its shape, its arrays freed before the factor is made: at 10⁶ unknowns
+    they are 0.3 GB beside it."""
+    a.data, a.indices = np.empty(0), np.empty(0, dtype=a.indices.dtype)
+    a.indptr = np.zeros(a.indptr.size, dtype=a.indptr.dtype)
 
 
 def _as_dense(a) -> np.ndarray:

@@ -152,17 +152,20 @@ def _release_all(solver, ia, ja) -> None:
     _call(solver, -1, np.zeros(ja.size), ia, ja, maxfct=MAXFCT)
 
 
-def factor(a: sp.csr_matrix, plan=None):
+def factor(a: sp.csr_matrix, plan=None, release=None):
     """(solve, nnz of the factor) of the symmetric ``a`` (scaled CSR): through the plan's
-    :class:`Pattern` when there is a plan and a free slot, else a handle of its own."""
+    :class:`Pattern` when there is a plan and a free slot, else a handle of its own;
+    ``release()`` (if given) is called once the plan's upper triangle is gathered, before
+    the numerical factorization (to drop ``a``)."""
     if plan is not None:
-        upper = plan.upper_csr(a)
         pattern = plan.memo.get("pardiso")
         if pattern is None:
-            pattern = plan.memo["pardiso"] = Pattern(upper)
-        solve = pattern.factor(upper.data)
-        if solve is not None:
-            return solve, pattern.nnz
+            pattern = plan.memo["pardiso"] = Pattern(plan.upper_csr(a))
+        if pattern.free:
+            data = plan.upper_data(a)
+            if release:
+                release()                            # before the factor is made
+            return pattern.factor(data), pattern.nnz
     return _own(a)
 
 

@@ -34,8 +34,45 @@ def small(positions: np.ndarray, n: int) -> np.ndarray:
 
 def same_pattern(a: sp.csr_matrix, indptr: np.ndarray, indices: np.ndarray) -> bool:
     """Whether CSR ``a`` stores exactly the entries (indptr, indices)."""
+    if _same_memory(a.indptr, indptr) and _same_memory(a.indices, indices):
+        return True                                      # one read-only pattern, shared
     return (a.indptr.size == indptr.size and a.indices.size == indices.size
             and np.array_equal(a.indptr, indptr) and np.array_equal(a.indices, indices))
+
+
+def _read_only(a: np.ndarray) -> np.ndarray:
+    """A read-only view of ``a`` (index arrays shared by matrices of one pattern)."""
+    view = a.view()
+    view.flags.writeable = False
+    return view
+
+
+def _same_memory(a: np.ndarray, b: np.ndarray) -> bool:
+    """Whether ``a`` and ``b`` are read-only views of one array's memory, of one size."""
+    return (not a.flags.writeable and not b.flags.writeable and a.size == b.size
+            and a.dtype == b.dtype and a.__array_interface__["data"] == b.__array_interface__["data"])
+
+
+def pick(values: np.ndarray, where: np.ndarray) -> np.ndarray:
+    """``values`` at ``where``: a mask (in order) or positions."""
+    return values[where] if where.dtype == bool else values.take(where)
+
+
+def kept(a: np.ndarray) -> np.ndarray:
+    """``a`` itself if it is read-only (a pattern shared by construction), else a copy."""
+    return a if not a.flags.writeable else a.copy()
+
+
+def increasing(rows: np.ndarray, cols: np.ndarray, chunk: int = 1 << 22) -> bool:
+    """Whether the entries (rows[k], cols[k]) are in strictly increasing (row, column)
+    order, in pieces of ``chunk`` entries (no int64 key of every entry at once: at 10⁶
+    unknowns such a key and its difference were 0.4 GB)."""
+    for lo in range(0, max(rows.size - 1, 0), chunk):
+        hi = min(lo + chunk + 1, rows.size)
+        dr, dc = np.diff(rows[lo:hi]), np.diff(cols[lo:hi])
+        if not ((dr > 0) | ((dr == 0) & (dc > 0))).all():
+            return False
+    return True
 
 
 class Block:
@@ -44,46 +81,56 @@ class Block:
     with sorted indices; entries that land on one place are summed."""
 
     def __init__(self, rows: np.ndarray, cols: np.ndarray, shape: tuple[int, int]):
-        src = np.flatnonzero((rows >= 0) & (cols >= 0))
+        inside = (rows >= 0) & (cols >= 0)
+        src = np.flatnonzero(inside)
         r, c = rows.take(src), cols.take(src)
-        keys = r.astype(np.int64) * shape[1] + c
         self.shape = shape
-        if keys.size < 2 or (np.diff(keys) > 0).all():   # already in order, each once
+        if increasing(r, c):                             # already in order, each once
             slots, where = None, None
         else:
-            slots, where = np.unique(keys, return_inverse=True)
+            slots, where = np.unique(r.astype(np.int64) * shape[1] + c, return_inverse=True)
             r, c = np.divmod(slots, shape[1])
         self.indptr = small(np.concatenate([[0], np.cumsum(np.bincount(r, minlength=shape[0]))]),
                             r.size + 1)
         self.indices = small(c, max(shape[1], 1))
-        if slots is None:                                # in order: a plain gather
-            self.gather, self.sum = small(src, rows.size), None
-        elif slots.size == src.size:                     # a permutation
+        # in order: the entries inside, by a mask (a byte an entry, against 4 for int32
+        # positions: at 10⁶ unknowns 0.08 GB less beside the factor, for 2.5 ms more a gather
+        # at 10⁵) when they are more than a quarter of the pattern, else by their positions
+        mask = slots is None and 4 * src.size > rows.size
+        self.inside, self.gather, self.sum = (inside if mask else None), None, None
+        if slots is None and not mask:
+            self.gather = small(src, rows.size)
+        elif slots is not None and slots.size == src.size:   # a permutation
             self.gather = np.empty(src.size, dtype=index_type(rows.size))
             self.gather[where] = src
-            self.sum = None
-        else:                                            # ties: slot = Σ of its entries
-            self.gather = None
+        elif slots is not None:                              # ties: slot = Σ of its entries
             self.sum = sp.csr_matrix((np.ones(src.size), (where, src)),
                                      shape=(slots.size, rows.size))
 
-    def __call__(self, data: np.ndarray) -> sp.csr_matrix:
-        values = data.take(self.gather) if self.sum is None else self.sum @ data
-        out = sp.csr_matrix((values, self.indices.copy(), self.indptr.copy()), shape=self.shape)
+    def __call__(self, data: np.ndarray, shared: bool = False) -> sp.csr_matrix:
+        """The block of the pattern's values ``data`` (nnz,); ``shared``: its index arrays
+        are the block's own, read-only (a matrix factored and dropped needs no copy of them:
+        at 10⁶ unknowns 0.1 GB), else copies."""
+        values = (data[self.inside] if self.inside is not None
+                  else data.take(self.gather) if self.gather is not None else self.sum @ data)
+        indices, indptr = ((_read_only(self.indices), _read_only(self.indptr)) if shared
+                           else (self.indices.copy(), self.indptr.copy()))
+        out = sp.csr_matrix((values, indices, indptr), shape=self.shape)
         out.has_sorted_indices = True
         return out
 
 
-def _transposed(a: sp.csr_matrix, key: np.ndarray, in_order: bool) -> np.ndarray | None:
+def _transposed(a: sp.csr_matrix, key: np.ndarray | None, in_order: bool) -> np.ndarray | None:
     """The position of each entry's transpose in ``a``'s CSR data (None if the pattern is not
     symmetric).  Rows in order: the CSC form of the entries' own positions, whose layout is
     the CSR one exactly when the pattern is symmetric (one O(nnz) conversion); else by a
     search among the sorted keys (``key``: row · n + column of each entry)."""
-    n = a.shape[0]
+    n, nnz = a.shape[0], a.indices.size
     if in_order:
-        t = sp.csr_matrix((np.arange(1, key.size + 1), a.indices, a.indptr), shape=a.shape).tocsc()
+        t = sp.csr_matrix((np.arange(nnz, dtype=index_type(nnz)), a.indices, a.indptr),
+                          shape=a.shape).tocsc()
         same = np.array_equal(t.indptr, a.indptr) and np.array_equal(t.indices, a.indices)
-        return small(t.data - 1, key.size) if same else None
+        return t.data if same else None
     key_t = a.indices.astype(np.int64) * n + key // n   # (column, row) of each entry
     order = np.argsort(key, kind="stable")
     keys = key[order]
@@ -93,31 +140,45 @@ def _transposed(a: sp.csr_matrix, key: np.ndarray, in_order: bool) -> np.ndarray
 
 
 class Symmetric:
-    """For a square CSR pattern: the position of each entry's transpose (None if the pattern
-    is not symmetric) and the upper triangle in CSC order; ``memo`` keeps what a solver
-    learns once per pattern (the size of qdldl's factor)."""
+    """For a square CSR pattern: the upper triangle's entries (``upper_keep``, diagonal
+    included, in CSR order: a mask when the rows are sorted, else positions), the position of each one's mirror image (``mirror``; None if
+    the pattern is not symmetric: the symmetry check's one gather) and the upper triangle in
+    CSC order; ``memo`` keeps what a solver learns once per pattern (the size of qdldl's
+    factor)."""
 
     def __init__(self, a: sp.csr_matrix):
-        n = a.shape[0]
-        self.shape = a.shape
+        self.shape, self.n = a.shape, a.shape[0]
         r, c = _rows_of(a), a.indices
-        self.indptr, self.indices = a.indptr.copy(), a.indices.copy()
-        key = r.astype(np.int64) * n + c                 # (row, column) in one int64
-        in_order = key.size < 2 or bool((np.diff(key) > 0).all())     # sorted CSR rows
-        self.transpose = _transposed(a, key, in_order)
-        self.sorted_rows = in_order
-        self.n = n
+        self.indptr, self.indices = kept(a.indptr), kept(a.indices)
+        self.sorted_rows = increasing(r, c)
+        if self.sorted_rows:                             # already by row, then column
+            self.upper_keep = r <= c                     # (a mask: a byte an entry)
+        else:
+            keep = np.flatnonzero(r <= c)
+            self.upper_keep = small(keep[np.lexsort((c[keep], r[keep]))], r.size)
+        transpose = self.transpose                       # (half of it is kept)
+        self.mirror = None if transpose is None else pick(transpose, self.upper_keep)
         self.memo: dict = {}
+
+    @property
+    def transpose(self) -> np.ndarray | None:
+        """The position of each entry's transpose (None if the pattern is not symmetric),
+        made at each call (only its upper half, ``mirror``, is kept)."""
+        key = None if self.sorted_rows else _rows_of(self).astype(np.int64) * self.n + self.indices
+        return _transposed(self, key, self.sorted_rows)
 
     @cached_property
     def _upper_csc(self) -> tuple:
         """(gather, indices, indptr) of the upper triangle in CSC order (made when a qdldl
         factorization first asks: PARDISO reads the CSR one)."""
         r, c = _rows_of(self), self.indices
-        if self.transpose is not None and self.sorted_rows:
-            # column j of the upper triangle is row j's lower part transposed, in order
-            low = np.flatnonzero(c <= r)
-            up, rows, per = self.transpose.take(low), c.take(low), r.take(low)
+        if self.mirror is not None and self.sorted_rows:
+            # column j of the upper triangle is row j's lower part transposed, in order: the
+            # lower entries are the mirrors, by position
+            order = np.argsort(self.mirror, kind="stable")
+            low = self.mirror.take(order)
+            up = small(np.flatnonzero(self.upper_keep), r.size).take(order)
+            rows, per = c.take(low), r.take(low)
         else:
             up = np.flatnonzero(r <= c)
             up = small(up[np.lexsort((r[up], c[up]))], r.size)   # by column, then row: CSC
@@ -129,26 +190,26 @@ class Symmetric:
         return same_pattern(a, self.indptr, self.indices)
 
     def asymmetry(self, a: sp.csr_matrix) -> float | None:
-        """max |A − Aᵀ| / max |A| in one gather, or None if the pattern is not symmetric."""
-        if self.transpose is None:
+        """max |A − Aᵀ| / max |A| in two gathers, or None if the pattern is not symmetric."""
+        if self.mirror is None:
             return None
         big = np.abs(a.data).max(initial=0.0)
-        return float(np.abs(a.data - a.data.take(self.transpose)).max() / big) if big > 0 else 0.0
+        gap = np.abs(pick(a.data, self.upper_keep) - a.data.take(self.mirror)).max(initial=0.0)
+        return float(gap / big) if big > 0 else 0.0
+
+    def upper_data(self, a: sp.csr_matrix) -> np.ndarray:
+        """The values of :meth:`upper_csr` (one gather: what a factor of the pattern, whose
+        analysis holds the indices, needs)."""
+        return pick(a.data, self.upper_keep)
 
     def upper_csr(self, a: sp.csr_matrix) -> sp.csr_matrix:
-        """The upper triangle of ``a`` (diagonal included) as CSR, sorted indices (the rows
-        and columns gathered once per pattern)."""
-        if "upper_csr" not in self.memo:
-            r = _rows_of(self)
-            keep = np.flatnonzero(r <= self.indices)
-            if self.sorted_rows:                         # already by row, then column
-                keep = small(keep, r.size)
-            else:
-                keep = small(keep[np.lexsort((self.indices[keep], r[keep]))], r.size)
-            indptr = np.concatenate([[0], np.cumsum(np.bincount(r[keep], minlength=self.n))])
-            self.memo["upper_csr"] = (keep, self.indices[keep], small(indptr, keep.size + 1))
-        keep, indices, indptr = self.memo["upper_csr"]
-        out = sp.csr_matrix((a.data.take(keep), indices, indptr), shape=a.shape)
+        """The upper triangle of ``a`` (diagonal included) as CSR, sorted indices (the
+        positions gathered once per pattern; the indices made at each call)."""
+        keep = self.upper_keep
+        rows = pick(_rows_of(self), keep)
+        indptr = small(np.concatenate([[0], np.cumsum(np.bincount(rows, minlength=self.n))]),
+                       rows.size + 1)
+        out = sp.csr_matrix((pick(a.data, keep), pick(self.indices, keep), indptr), shape=a.shape)
         out.has_sorted_indices = True
         return out
 
