@@ -83,13 +83,17 @@ def test_the_transpose_positions_found_by_either_path(sorted_rows):
     want = np.array([where[c, r] for r, c in zip(rows, a.indices)])
     assert np.array_equal(plan.transpose, want)
     a.data[:] = rng.standard_normal(a.nnz)
-    assert plan.asymmetry(a) > 0.1
+    gap = plan.asymmetry(a)                             # from the upper half's mirrors
+    csr = plan.upper_csr(a)                  # PARDISO's triangle, by row, and its values
+    assert csr.has_sorted_indices and np.array_equal(csr.toarray(), np.triu(a.toarray()))
+    assert np.array_equal(plan.upper_data(a), csr.data)
     up = plan.upper_csc(a)              # by the transposes (rows in order) or by a sort
     assert np.array_equal(up.toarray(), np.triu(a.toarray()))
     resorted = up.copy()
     resorted.has_sorted_indices = False
     resorted.sort_indices()                     # each column's rows really in order
     assert np.array_equal(resorted.indices, up.indices)
+    assert gap == asymmetry(a) > 0.1                    # (scipy's a - a.T sorts a's rows)
     lower = sp.tril(a, format="csr")
     lower.sort_indices()
     assert Symmetric(lower).transpose is None
