@@ -3,15 +3,16 @@ step against the memory-bandwidth bound, end-to-end times and peak memory from a
 1e6 unknowns, each run in its own process, hydrolab and its peers interleaved.
 
 Per size, the runs alternate hydrolab (BE), the scikit-fem peer with the same solver as
-hydrolab (the one hydrolab chooses, through the same call: qdldl below 5,000 unknowns,
-PARDISO above), the scikit-fem peer with SuperLU configured as its guide recommends, and the
-NGSolve peer (:mod:`ngsolve_peer`: Q1, BE, PARDISO through NGSolve's binding) serial and with
+hydrolab (the one hydrolab chooses, through the same call: qdldl below 120,000 matrix
+entries, about 4,600 unknowns here, PARDISO above), the scikit-fem peer with SuperLU
+configured as its guide recommends, and the NGSolve peer (:mod:`ngsolve_peer`: Q1, BE,
+PARDISO through NGSolve's binding) serial and with
 its TaskManager on ``--threads`` threads, ``rounds`` times; each figure is the median over the
 rounds.  End to end means from the mesh to the last of 101 steps, the initial state and every
 factorization included.  BDF2 is run once at the largest size, for its peak memory (its
 start-up factor is released).  NGSolve's ratio is taken at its best threading per size (the
-lower median end to end), against hydrolab's solver of that size (PARDISO from 5,000
-unknowns, qdldl below).
+lower median end to end), against hydrolab's solver of that size (PARDISO from 120,000
+matrix entries, qdldl below).
 """
 from __future__ import annotations
 

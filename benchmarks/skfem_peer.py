@@ -14,7 +14,7 @@ symmetric by scaling its conservation rows by χRT/(a c0), and is factored once 
   pivoting) store 1.7× the fill at 10⁴ unknowns; a threshold of 0.01 lets off-diagonal
   pivots in and stores 30×;
 - ``"same"``: the sparse direct solver hydrolab itself chooses for the matrix (qdldl below
-  5,000 unknowns, PARDISO above when installed), through the same call
+  120,000 matrix entries, about 4,600 unknowns on Q4 cells, PARDISO above when installed), through the same call
   (:class:`hydrolab.solve.linsolve.Factorized`), so that a ratio taken with it measures
   everything but the solver.
 

@@ -11,12 +11,14 @@ measured on a Q4 plate under the printed convention, one BLAS thread, 24 against
 from __future__ import annotations
 
 DENSE_UP_TO = 200
-# unknowns; below it qdldl is ahead (its ordering is cheaper on small patterns).  Measured end
-# to end, Q4 plates, 101 BE steps, both cores: qdldl ahead at 3·10³ (90-93 against 100 ms),
-# even at 5·10³, PARDISO ahead at 7·10³ (145-194 against 240-306 ms) and 10⁴ (392-421 against
-# 480-668 ms, its factorization 2× as fast); once PARDISO's library search per factorization
-# was gone, the crossover moved down from 2·10⁴
-PARDISO_FROM = 5_000
+# stored entries of the step matrix; below it qdldl is ahead (its ordering is cheaper on small
+# patterns), from it PARDISO (its supernodal solves are faster).  Entries, not unknowns: a Q9
+# system has 45 an unknown, a Q4 one 26.  Measured end to end on rollers plates, both cores:
+# Q4, 101 BE steps, qdldl ahead at 3·10³ unknowns (8·10⁴ entries: 90-93 against 100 ms), even
+# at 5·10³ (1.3·10⁵), PARDISO ahead at 7·10³ (1.9·10⁵: 145-194 against 240-306 ms) and 10⁴;
+# Q9, 100 BDF2 steps, qdldl ahead on 12 × 12 cells (8.5·10⁴ entries: 30-33 against 36 ms),
+# PARDISO on 16 × 16 (1.5·10⁵: 48-50 against 52-54 ms)
+PARDISO_FROM = 120_000
 # Chebyshev iterations on a nearby step size's factor beyond which a step size is factored
 # itself (hydrolab.solve.nearby); 0: every step size factored
 NEARBY_ITERATIONS = 12

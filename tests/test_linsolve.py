@@ -171,7 +171,7 @@ def test_choosing_pardiso_imports_pypardiso_without_a_search():
         "glob.glob = no_search",
         "import numpy as np, scipy.sparse as sp",
         "from hydrolab.solve.linsolve import Factorized, available_direct",
-        "assert available_direct(10**5) == 'pardiso'",
+        "assert available_direct(10**5, 10**7) == 'pardiso'",
         "a = sp.diags([4.0] * 30 + [-4.0] * 30).tocsc() + sp.eye(60, k=30) + sp.eye(60, k=-30)",
         "b = np.arange(60.0)",
         "x = Factorized(a.tocsc(), 'pardiso').solve(b)",
@@ -203,3 +203,30 @@ def test_qdldls_factor_size_is_counted_when_asked_and_after_its_solver_is_recycl
         second = Factorized((2.0 * a).tocsr(), "qdldl", plan=plan)
         assert second.nnz_factors == want
     assert first.nnz_factors == want
+
+
+def test_auto_chooses_pardiso_by_the_matrix_entries_not_the_unknowns():
+    """PARDISO from PARDISO_FROM stored entries: a Q9 plate of 3,267 unknowns (149,769
+    entries) is factored by PARDISO, a Q4 plate of more unknowns (4,107; 106,929 entries)
+    by qdldl; at the threshold itself the choice flips."""
+    pytest.importorskip("pypardiso")
+    from hydrolab import Material
+    from hydrolab.fem.elements import get
+    from hydrolab.mesh import rectangle
+    from hydrolab.problem import Dirichlet, Problem, assemble_system, rollers
+    from hydrolab.problem.timefunctions import step
+    from hydrolab.sizes import PARDISO_FROM
+    from hydrolab.solve import initial_state
+    from hydrolab.solve.linsolve import available_direct
+    from hydrolab.solve.stepping import BACKWARD_EULER, Operators
+    assert available_direct(10**4, PARDISO_FROM - 1) == "qdldl"
+    assert available_direct(10**4, PARDISO_FROM) == "pardiso"
+    kinds = {}
+    for el, n in (("q9", 16), ("q4", 36)):
+        p = Problem(rectangle(1e-3, 1e-3, n, n, el), get(el), Material(),
+                    dirichlet=rollers("left", "right", "bottom") + (Dirichlet("c", "top", step(10.0)),))
+        s = assemble_system(p)
+        ops = Operators(s, "auto")
+        BACKWARD_EULER.step(ops, [(0.0, initial_state(s).y)], 10.0, 1)
+        kinds[el] = (s.n_u + s.n_c, s.terms.plan.nnz, ops.linear.factors[-1].kind)
+    assert kinds == {"q9": (3267, 149_769, "pardiso"), "q4": (4107, 106_929, "qdldl")}

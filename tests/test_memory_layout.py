@@ -34,7 +34,7 @@ def test_only_a_matrix_handed_over_is_emptied_and_both_solve(kind):
     """overwrite=True gives the matrix up: it is the zero matrix of its shape afterwards (its
     0.3 GB at 10⁶ unknowns are not kept beside the factor); without it the caller's matrix
     is untouched, values and pattern."""
-    if kind == "pardiso" and not linsolve.available_direct(10**9) == "pardiso":
+    if kind == "pardiso" and not linsolve.available_direct(10**9, 10**9) == "pardiso":
         pytest.skip("pypardiso is not installed")
     a = _spd(300, 1)
     b = np.random.default_rng(2).standard_normal(300)

@@ -85,14 +85,15 @@ def estimate(data: dict) -> dict:
     return {"mesh": 8.0 * (dim * n_nodes + nen * n_cells),
             "assembly": 24.0 * pairs,
             "matrices": BYTES_PER_NONZERO * nonzeros,
-            "factors": _factor(unknowns),
+            "factors": _factor(unknowns, nonzeros),
             "time levels": 2 * 8.0 * kept * unknowns}
 
 
-def _factor(unknowns: int) -> float:
-    """Bytes of one factor of ``unknowns`` unknowns, for the solver "auto" chooses."""
+def _factor(unknowns: int, nonzeros: int) -> float:
+    """Bytes of one factor of ``unknowns`` unknowns (a matrix of ``nonzeros`` entries), for
+    the solver "auto" chooses."""
     from ..solve.linsolve import available_direct
-    kind = available_direct(unknowns)
+    kind = available_direct(unknowns, nonzeros)
     if kind == "dense":
         return 16.0 * unknowns**2
     return FACTOR_BYTES.get(kind, FACTOR_BYTES["superlu"]) * unknowns * math.log2(max(unknowns, 2))

@@ -89,7 +89,7 @@ class DirichletSolver:
         if key not in self._factors:
             kind = solver or self.solver
             a = sp.csr_matrix(build())
-            chosen = available_direct(self.n_kept) if kind == "auto" else kind
+            chosen = available_direct(self.n_kept, a.nnz) if kind == "auto" else kind
             reduction = self._reduction(a, dense=chosen == "dense")   # small: scattered densely
             sparse_plan = chosen not in ("dense", "lu")
             a, a_fd = reduction(a, rows, shared=sparse_plan)   # the factor's: indices shared

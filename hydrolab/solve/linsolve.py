@@ -10,7 +10,8 @@ pivots (its defaults, partial pivoting with COLAMD, about double the fill here).
 Jacobi scaling makes the u and c rows of one size first.
 
 ``kind``: "auto" ("dense" up to 200 unknowns, then the first installed of "pardiso" (from
-5,000 unknowns), "qdldl", "superlu"), "dense" (LAPACK's LU with partial pivoting of the
+120,000 stored entries: about 4,600 unknowns on Q4 cells, 2,700 on Q9), "qdldl",
+"superlu"), "dense" (LAPACK's LU with partial pivoting of the
 dense matrix: for the small systems of 1D meshes, where a sparse factorization's set-up costs
 more than the factorization), "pardiso" (MKL PARDISO via pypardiso, x86-64 only), "qdldl",
 "superlu", "lu" (SuperLU with partial pivoting, for matrices that are not symmetric after
@@ -32,13 +33,14 @@ KINDS = ("auto", "dense", "pardiso", "qdldl", "superlu", "lu", "krylov")
 
 
 
-def available_direct(n: int = PARDISO_FROM) -> str:
-    """The fastest installed for an n × n matrix: "dense" up to DENSE_UP_TO unknowns,
-    "pardiso" (MKL PARDISO through pypardiso: supernodal, multithreaded, METIS ordering) from
-    PARDISO_FROM unknowns on, else "qdldl", else "superlu"."""
+def available_direct(n: int, entries: int) -> str:
+    """The fastest installed for an n × n matrix of ``entries`` stored entries: "dense" up to
+    DENSE_UP_TO unknowns, "pardiso" (MKL PARDISO through pypardiso: supernodal,
+    multithreaded, METIS ordering) from PARDISO_FROM entries on, else "qdldl", else
+    "superlu"."""
     if n <= DENSE_UP_TO:
         return "dense"
-    if n >= PARDISO_FROM:
+    if entries >= PARDISO_FROM:
         from .pardiso import installed
         if installed():
             return "pardiso"
@@ -66,7 +68,7 @@ class Factorized:
                  overwrite: bool = False, plan=None):
         if kind not in KINDS:
             raise InputError(f"solver = {kind!r} is out of range: allowed one of {KINDS}")
-        self.kind = available_direct(a.shape[0]) if kind == "auto" else kind
+        self.kind = available_direct(a.shape[0], _entries(a)) if kind == "auto" else kind
         d = np.abs(a.diagonal())
         self.scale = 1.0 / np.sqrt(np.where(d > 0, d, 1.0))
         a_s = (self.scale[:, None] * _as_dense(a) * self.scale if self.kind == "dense"
@@ -206,6 +208,11 @@ def _emptied(a: sp.csr_matrix) -> None:
     they are 0.3 GB beside it."""
     a.data, a.indices = np.empty(0), np.empty(0, dtype=a.indices.dtype)
     a.indptr = np.zeros(a.indptr.size, dtype=a.indptr.dtype)
+
+
+def _entries(a) -> int:
+    """The stored entries of a sparse matrix, the nonzeros of a dense one."""
+    return int(a.nnz) if sp.issparse(a) else int(np.count_nonzero(a))
 
 
 def _as_dense(a) -> np.ndarray:

@@ -114,7 +114,8 @@ class Operators:
     def _factor_preconditions(self) -> bool:
         """Whether the run's solver makes factors the iteration may use (decided once)."""
         kind = self.linear.solver
-        return usable(available_direct(self.linear.n_kept) if kind == "auto" else kind)
+        # (dense or sparse is what decides here: every sparse kind "auto" picks is usable)
+        return usable(available_direct(self.linear.n_kept, 0) if kind == "auto" else kind)
 
     @cached_property
     def nearby(self) -> Nearby:
