@@ -104,11 +104,13 @@ def _stored(store) -> int:
 def test_ctrl_c_during_a_sweep_on_two_workers_keeps_its_points(tmp_path):
     """SIGINT to the process group (Ctrl-C) once a point is stored: exit 130 and one line
     (before: a CancelledError or KeyboardInterrupt traceback from Dask, its warnings about
-    the cancelled tasks, once the signal lost), every stored point whole."""
+    the cancelled tasks, once the signal lost), every stored point whole.  Ten times the
+    harness's steps a point: with its own, a loaded machine stored all twelve points between
+    the first and the signal."""
     pytest.importorskip("distributed")
     import os
     import time
-    argv = interrupts.sweep_folder(tmp_path)
+    argv = interrupts.sweep_folder(tmp_path, steps=(2000, 4000, 6000))
     child, read = interrupts.start(argv, tmp_path)
     try:
         assert interrupts.marks(read, child, "enter sweep")[-1][0] == "enter sweep"

@@ -99,11 +99,13 @@ def _newton(folder: Path) -> list:
             str(folder / "out"), "--quiet"]
 
 
-def sweep_folder(folder: Path) -> list:
+def sweep_folder(folder: Path, steps: tuple = (200, 400, 600)) -> list:
+    """The command line of a 12-point sweep (4 meshes × the 3 step counts ``steps``) written
+    into ``folder``."""
     path = folder / "sweep.toml"
     path.write_text(f'scene = "{SCENES / "gallery_terzaghi_1d.toml"}"\nstore = "runs.zarr"\n'
                     '[[parameter]]\npath = "geometry.n_el"\nvalues = [8, 16, 24, 32]\n'
-                    '[[parameter]]\npath = "time.n_steps"\nvalues = [200, 400, 600]\n'
+                    f'[[parameter]]\npath = "time.n_steps"\nvalues = {list(steps)}\n'
                     '[[output]]\nkind = "final"\nprobe = "base"\n')
     return ["sweep", str(path), "--workers", "2", "--quiet"]
 
