@@ -6,7 +6,8 @@ system as soon as the free memory at the top of its heap passes a trim threshold
 largest array it has served by ``mmap``, 128 KiB at start), and the next array of the set-up
 is paged in afresh, one minor page fault per 4 KiB page.  On the 2-core machine this project
 is measured on, a page fault costs about 3 µs: a 16 × 16 Q9 plate run (3,267 unknowns, 100
-BDF2 steps) took about 5,100 of them, some 16 ms of its 100 (counted with ``getrusage``).
+BDF2 steps) took about 5,100 of them, some 16 ms of its 100 (counted with ``getrusage``;
+1,100-2,000 once the run kept fewer copies of its index arrays).
 Arrays below :data:`MMAP_MIB` served from the heap, and up to :data:`TRIM_MIB` of free memory
 kept there, take that run to no page fault at all (81-90 ms).  These are the values glibc's
 own rule reaches after its first large frees (its mmap threshold grows to 32 MiB at most),

@@ -12,7 +12,7 @@ from hydrolab.errors import InputError
 
 GLIBC = allocator.glibc() is not None
 
-#: three runs of an 8 × 8 Q9 plate (867 unknowns, 30 BDF2 steps), counting the minor page
+#: three runs of a 16 × 16 Q9 plate (3,267 unknowns, 100 BDF2 steps), counting the minor page
 #: faults of the third: the first two leave the heap as a run needs it
 RUN = """
 import json, resource, sys
@@ -23,10 +23,10 @@ from hydrolab.fem.elements import get
 from hydrolab.problem import Dirichlet, rollers
 
 def run():
-    mesh = hl.rectangle(1e-3, 1e-3, 8, 8, "q9")
+    mesh = hl.rectangle(1e-3, 1e-3, 16, 16, "q9")
     p = hl.Problem(mesh, get("q9"), hl.Material(), dirichlet=rollers("left", "right", "bottom")
                    + (Dirichlet("c", "top", hl.step(10.0)),))
-    for _ in hl.integrate(p, np.linspace(0.0, 10.0, 31), "bdf2"):
+    for _ in hl.integrate(p, np.linspace(0.0, 10.0, 101), "bdf2"):
         pass
 
 run(); run()
@@ -46,10 +46,12 @@ def _faults(setting: str) -> dict:
 
 @pytest.mark.skipif(not GLIBC, reason="the setting is glibc's")
 def test_a_repeated_run_reuses_its_memory_instead_of_paging_it_in_again():
-    """An 8 × 8 Q9 plate run (867 unknowns, 30 BDF2 steps) makes arrays of 0.1-0.3 MB: with
-    the system's settings the heap is trimmed between them and about 850 pages are faulted in
-    again in every run (measured); tuned, none or a handful (a page is 4 KiB: the run's
-    arrays are some 3 MB, so 100 faults would be an eighth of them)."""
+    """A 16 × 16 Q9 plate run (3,267 unknowns, 100 BDF2 steps) makes arrays of 0.03-1.2 MB:
+    with the system's settings the heap is trimmed between them and 1,100-2,000 pages are
+    faulted in again in every run (measured); tuned, none or a handful (1-4 measured; a page
+    is 4 KiB, so 100 faults would be 0.4 MB).  (An 8 × 8 plate faulted only 280-480 pages
+    with the system's settings once its run held fewer copies of its index arrays: too close
+    to the bound.)"""
     tuned, system = _faults("tuned"), _faults("system")
     assert tuned["tuned"] and not system["tuned"]
     assert tuned["faults"] <= 100
