@@ -101,37 +101,36 @@ def test_chebyshev_converges_within_its_a_priori_count(r):
                 <= 10 * max(r, 1 / r) * 1e-13 * np.abs(exact[block]).max())
 
 
+def _mandel_pair(seed: int, r: float = 1.3, tau0: float = 20.0):
+    """(apply A(r τ0), apply the factor of A(τ0), f, the exact solution, n_u) of Mandel's
+    tied plate, f drawn from ``seed``."""
+    nb = nearby_of(PROBLEMS["Mandel (a tied plate)"]())
+    a = (nb.p_ff + r * tau0 * nb.q_ff).tocsc()
+    lu_m = sla.lu_factor((nb.p_ff + tau0 * nb.q_ff).toarray())
+    f = np.random.default_rng(seed).standard_normal(a.shape[0])
+    exact = sla.lu_solve(sla.lu_factor(a.toarray()), f)
+    return (lambda v: a @ v), (lambda v: sla.lu_solve(lu_m, v)), f, exact, nb.linear.n_u_free
+
+
 def test_a_first_guess_at_the_solution_stops_after_one_iteration():
     """The convergence test is skipped until two short of the a-priori count, but not after
     the first iteration: from the exact solution (a state at equilibrium, say) the iteration
     stops there instead of iterating on."""
-    nb = nearby_of(PROBLEMS["Mandel (a tied plate)"]())
-    tau0, r = 20.0, 1.3
-    m = (nb.p_ff + tau0 * nb.q_ff).toarray()
-    a = (nb.p_ff + r * tau0 * nb.q_ff).tocsc()
-    lu_m = sla.lu_factor(m)
-    f = np.random.default_rng(2).standard_normal(a.shape[0])
-    exact = sla.lu_solve(sla.lu_factor(a.toarray()), f)
+    r = 1.3
+    apply_a, apply_m, f, exact, n_u = _mandel_pair(2, r)
     assert iterations_needed(r) >= 5
-    x, k, ok = chebyshev(lambda v: a @ v, lambda v: sla.lu_solve(lu_m, v), f, r, 40,
-                         nb.linear.n_u_free, x0=exact)
+    x, k, ok = chebyshev(apply_a, apply_m, f, r, 40, n_u, x0=exact)
     assert ok and k == 1 and np.allclose(x, exact, rtol=1e-12, atol=0.0)
 
 
 def test_a_limit_below_the_a_priori_count_still_tests_its_last_iteration():
     """With fewer iterations allowed than the count a zero guess needs, a first guess close to
     the solution still converges within them: the test is made at the last one."""
-    nb = nearby_of(PROBLEMS["Mandel (a tied plate)"]())
-    tau0, r = 20.0, 1.3
-    m = (nb.p_ff + tau0 * nb.q_ff).toarray()
-    a = (nb.p_ff + r * tau0 * nb.q_ff).tocsc()
-    lu_m = sla.lu_factor(m)
-    f = np.random.default_rng(3).standard_normal(a.shape[0])
-    exact = sla.lu_solve(sla.lu_factor(a.toarray()), f)
+    r = 1.3
+    apply_a, apply_m, f, exact, n_u = _mandel_pair(3, r)
     near = exact * (1 + 1e-9 * np.random.default_rng(4).standard_normal(exact.size))
     limit = iterations_needed(r) - 4
-    x, k, ok = chebyshev(lambda v: a @ v, lambda v: sla.lu_solve(lu_m, v), f, r, limit,
-                         nb.linear.n_u_free, x0=near)
+    x, k, ok = chebyshev(apply_a, apply_m, f, r, limit, n_u, x0=near)
     assert ok and k <= limit
 
 
