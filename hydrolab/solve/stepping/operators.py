@@ -14,7 +14,6 @@ import scipy.sparse as sp
 
 from ... import sizes
 from ..dirichlet import DirichletSolver
-from ..linsolve import available_direct
 from ..nearby import Nearby, usable
 
 
@@ -114,8 +113,9 @@ class Operators:
     def _factor_preconditions(self) -> bool:
         """Whether the run's solver makes factors the iteration may use (decided once)."""
         kind = self.linear.solver
-        # (dense or sparse is what decides here: every sparse kind "auto" picks is usable)
-        return usable(available_direct(self.linear.n_kept, 0) if kind == "auto" else kind)
+        if kind == "auto":              # every sparse kind "auto" picks is usable, dense is not
+            return self.linear.n_kept > sizes.DENSE_UP_TO
+        return usable(kind)
 
     @cached_property
     def nearby(self) -> Nearby:
