@@ -67,6 +67,32 @@ def test_the_plans_matrices_share_its_read_only_pattern():
         one.indices[0] = 1
 
 
+@pytest.mark.parametrize("limit", [0, 1 << 16])
+def test_a_small_plan_keeps_its_maps_and_a_large_one_makes_them_anew(monkeypatch, limit):
+    """Up to KEEP_MAPS_UP_TO pattern entries the blocks' slot maps and indices are made
+    once and kept read-only; above it they are made at each use (nothing kept beside a
+    large factor).  Either way they are the same maps, and a block placed with them is the
+    block assembled by scipy from the same element matrices."""
+    from hydrolab import sizes
+    monkeypatch.setattr(sizes, "KEEP_MAPS_UP_TO", limit)
+    m = rectangle(1.0, 1.0, 3, 2, "q9")
+    plan = Plan(m.cells, m.n_nodes, 2)
+    fresh = Plan(m.cells, m.n_nodes, 2)
+    for test, trial in (("u", "u"), ("u", "c"), ("c", "u"), ("c", "c")):
+        first, again = plan.to_full(test, trial), plan.to_full(test, trial)
+        assert np.array_equal(first, fresh._full_slots(test, trial))
+        assert (first is again) == (limit > 0) and (not first.flags.writeable) == (limit > 0)
+        assert np.array_equal(plan._block_layout(test, trial)[1], fresh._columns(test, trial))
+    rng = np.random.default_rng(3)
+    k = rng.standard_normal((m.n_el, 9, 9))
+    direct = sp.coo_matrix((k.ravel(), (np.repeat(m.cells, 9, axis=1).ravel(),
+                                        np.tile(m.cells, (1, 9)).ravel())),
+                           shape=(m.n_nodes,) * 2).toarray()
+    placed = plan.csr(plan.place({("c", "c"): plan.values("c", "c", k)})).toarray()
+    assert np.abs(placed[plan.n_u:, plan.n_u:] - direct).max() <= 1e-13 * np.abs(direct).max()
+    assert not placed[:plan.n_u].any() and not placed[:, :plan.n_u].any()
+
+
 @pytest.mark.parametrize("chunk", [1, 2, 3, 5, 1 << 22])
 def test_the_order_check_agrees_with_the_keys_across_its_pieces(chunk):
     """The (row, column) order test made in pieces against the int64 keys it replaces: a

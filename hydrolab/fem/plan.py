@@ -26,6 +26,7 @@ from functools import cached_property
 import numpy as np
 import scipy.sparse as sp
 
+from .. import sizes
 from ..errors import InputError
 
 FIELDS = ("u", "c")
@@ -80,15 +81,34 @@ class Plan:
     def _block_layout(self, test: str, trial: str):
         """(indptr, indices) of the (test × trial) block: node i's n_r rows each hold the
         n_s columns of every neighbour j, in order (one ragged gather of the pairs' columns).
-        The indices are made at each call (a block is built once; kept, the four blocks'
-        would be 0.1 GB beside the factor at 10⁶ unknowns)."""
+        The indices are kept (read-only) on a small plan and made at each call on a large
+        one (a block is built once; kept, the four blocks' would be 0.1 GB beside the
+        factor at 10⁶ unknowns)."""
+        indptr = self._block_indptr(test, trial)
+        return indptr, self._kept_map(("layout", test, trial), lambda: self._columns(test, trial))
+
+    def _columns(self, test: str, trial: str) -> np.ndarray:
         n_r, n_s = self._width(test), self._width(trial)
         indptr = self._block_indptr(test, trial)
-        widths = np.diff(indptr)
         columns = (n_s * self._j[:, None] + np.arange(n_s)).ravel()    # node by node
         first = np.repeat(n_s * self._first, n_r)                      # node i's segment
-        indices = columns[_ragged(first, widths, int(indptr[-1]))].astype(self.index)
-        return indptr, indices
+        return columns[_ragged(first, np.diff(indptr), int(indptr[-1]))].astype(self.index)
+
+    def _kept_map(self, key: tuple, make) -> np.ndarray:
+        """``make()``, kept read-only under ``key`` when the pattern has at most
+        ``sizes.KEEP_MAPS_UP_TO`` entries (a small plan: its maps cost more to make than
+        to keep), made at each call otherwise."""
+        if self.nnz > sizes.KEEP_MAPS_UP_TO:
+            return make()
+        if key not in self._maps:
+            out = make()
+            out.flags.writeable = False
+            self._maps[key] = out
+        return self._maps[key]
+
+    @cached_property
+    def _maps(self) -> dict:
+        return {}
 
     def _block_indptr(self, test: str, trial: str) -> np.ndarray:
         """The (test × trial) block's row pointers (read-only, kept)."""
@@ -107,8 +127,11 @@ class Plan:
     def to_full(self, test: str, trial: str) -> np.ndarray:
         """The slot in the whole pattern of every entry of the block, (block nnz,): block row
         (i, r) is a contiguous run of full row (i, r), after its u columns if trial is c.
-        Made at each call, not kept: a few ms at 10⁵ unknowns, against 0.1 GB kept beside
-        the factor at 10⁶."""
+        Kept (read-only) on a small plan, made at each call on a large one: a few ms at 10⁵
+        unknowns, against 0.1 GB kept beside the factor at 10⁶."""
+        return self._kept_map(("full", test, trial), lambda: self._full_slots(test, trial))
+
+    def _full_slots(self, test: str, trial: str) -> np.ndarray:
         n_r = self._width(test)
         nodes = np.repeat(np.arange(self.n_nodes), n_r)
         rows = (self.dim * nodes + np.tile(np.arange(n_r), self.n_nodes) if test == "u"
