@@ -108,6 +108,25 @@ def test_the_terms_are_the_models_blocks(plane):
     assert np.array_equal(a.indptr, terms.plan.indptr) and np.array_equal(a.indices, terms.plan.indices)
 
 
+@pytest.mark.parametrize("dense_up_to", [0, 200])
+def test_the_steps_products_are_the_models_rows_dense_or_sparse(monkeypatch, dense_up_to):
+    """The content m(y) = [c0β Mᵀ, X] y and the diffusion row K_c c a step multiplies by
+    (dense arrays on a system of at most DENSE_UP_TO unknowns, CSR row blocks above) are
+    the rows scipy builds from the model's blocks, on a 147-unknown plate."""
+    from hydrolab import sizes
+    monkeypatch.setattr(sizes, "DENSE_UP_TO", dense_up_to)
+    s = assemble_system(_plate(membranes=(Membrane("right", 1e-6, 1.0),)))
+    ops = Operators(s)
+    assert isinstance(ops.products["capacity"], np.ndarray) == (dense_up_to > 0)
+    y = np.random.default_rng(4).standard_normal(s.n_u + s.n_c)
+    u, c = y[:s.n_u], y[s.n_u:]
+    content = s.storage_coupling * (s.M.T @ u) + s.X @ c
+    assert np.abs(ops.content((2.0, y), (-0.5, y)) - 1.5 * content).max() <= (
+        1e-14 * np.abs(content).max())
+    diffusion = s.K_c @ c
+    assert np.abs(ops.diffusion_of(y) - diffusion).max() <= 1e-14 * np.abs(diffusion).max()
+
+
 def test_every_step_matrix_of_a_run_shares_the_plans_pattern_whatever_its_weights():
     """Weights that zero a whole row block (w_eq = 0, w_diff = 0) keep the pattern: the
     solvers' gathers (hydrolab.solve.pattern) are made once per run."""

@@ -248,6 +248,14 @@ class Plan:
         out.has_canonical_format = True
         return out
 
+    def row_dense(self, values: np.ndarray, field: str) -> np.ndarray:
+        """The rows of ``field`` as a dense array ((n_u, n) or (n_c, n)) from the values of
+        those rows (see :meth:`row_block`): for the products of a small system."""
+        indptr, indices = self._rows_pattern(field)
+        out = np.zeros((indptr.size - 1, self.n))
+        out[np.repeat(np.arange(indptr.size - 1), np.diff(indptr)), indices] = values
+        return out
+
     def _rows_pattern(self, field: str) -> tuple:
         """(indptr, indices) of the rows of ``field``, read-only and shared by the row blocks:
         the u rows' indices a view of the pattern's, the c rows' one copy (scipy copies a

@@ -81,10 +81,11 @@ class NonlinearOperators(Operators):
         self._matrices: dict = {}
 
     def content(self, *terms: tuple[float, np.ndarray]) -> np.ndarray:
-        return sum(w * (self.capacity @ y + self.excess(y)) for w, y in terms)
+        return sum(w * (self.products["capacity"] @ y + self.excess(y)) for w, y in terms)
 
     def diffusion_of(self, y: np.ndarray) -> np.ndarray:
-        return self.diffusion @ y + (self.excess.diffusion(y) if self.excess.has_diffusion else 0.0)
+        extra = self.excess.diffusion(y) if self.excess.has_diffusion else 0.0
+        return self.products["diffusion"] @ y + extra
 
     def release_size(self, dt: float) -> list:
         keys = super().release_size(dt)

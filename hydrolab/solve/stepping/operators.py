@@ -30,10 +30,29 @@ class Operators:
         self.n_u = s.n_u
         self.plan = s.terms.plan
         self.values = s.row_values()
-        self.equilibrium = self.plan.row_block(self.values["equilibrium"], "u")
-        self.capacity = self.plan.row_block(self.values["capacity"], "c")
-        self.diffusion = self.plan.row_block(self.values["diffusion"], "c")
         self.linear = DirichletSolver(s.n_u + s.n_c, s.fixed(), solver, s.n_u, s.ties())
+
+    @cached_property
+    def equilibrium(self) -> sp.csr_matrix:
+        return self.plan.row_block(self.values["equilibrium"], "u")
+
+    @cached_property
+    def capacity(self) -> sp.csr_matrix:
+        return self.plan.row_block(self.values["capacity"], "c")
+
+    @cached_property
+    def diffusion(self) -> sp.csr_matrix:
+        return self.plan.row_block(self.values["diffusion"], "c")
+
+    @cached_property
+    def products(self) -> dict:
+        """The "capacity" and "diffusion" rows as the step's products use them: dense arrays
+        up to ``sizes.DENSE_UP_TO`` unknowns (there a CSR product's call costs 4 µs, three
+        times the dense product, and no CSR row block is made), the CSR row blocks above."""
+        if self.plan.n > sizes.DENSE_UP_TO:
+            return {"capacity": self.capacity, "diffusion": self.diffusion}
+        return {name: self.plan.row_dense(self.values[name], "c")
+                for name in ("capacity", "diffusion")}
 
     def step_matrix(self, w_eq: float, w_cap: float, w_diff: float) -> sp.csr_matrix:
         """[w_eq · equilibrium; w_cap · capacity + w_diff · diffusion], (n, n): a weighted sum
@@ -57,11 +76,11 @@ class Operators:
         y = y if w == 1.0 else w * y
         for w, other in more:
             y = y + w * other
-        return self.capacity @ y
+        return self.products["capacity"] @ y
 
     def diffusion_of(self, y: np.ndarray) -> np.ndarray:
         """The diffusion row of y, (n_c,): K_c c (the nonlinear rungs add to it)."""
-        return self.diffusion @ y
+        return self.products["diffusion"] @ y
 
     def canonical(self, dt: float) -> float:
         """The step size under which ``dt``'s factorization is kept (see
