@@ -318,6 +318,18 @@ def test_nan_in_a_step_is_named():
         check_finite(y, 3, 7, 3.5)
 
 
+def test_finite_values_whose_sum_overflows_pass_and_an_inf_is_named():
+    """The check's one pass is a sum: finite values that overflow it are looked at value by
+    value and pass; an infinite displacement is still named."""
+    from hydrolab.solve import check_finite
+    y = np.full(6, 1e308)
+    assert not np.isfinite(y.sum())
+    check_finite(y, 3, 2, 1.0)
+    y[1] = -np.inf
+    with pytest.raises(FloatingPointError, match=r"^step 2 \(t = 1 s\): 1 non-finite value\(s\) in u"):
+        check_finite(y, 3, 2, 1.0)
+
+
 def test_volumetric_locking_and_its_remedies():
     r = st.locking()
     q4, sri, q9 = r["errors"]["q4"], r["errors"]["q4 selective"], r["errors"]["q9"]

@@ -177,6 +177,12 @@ class System:
         return self._ties
 
     @cached_property
+    def plate_unknowns(self) -> np.ndarray:
+        """The index into y of each rigid plate's shared unknown (its group's first dof),
+        (n_plates,)."""
+        return np.array([g[0] for g in self.ties()], dtype=int)
+
+    @cached_property
     def _ties(self) -> list[np.ndarray]:
         groups = plate_dofs(self.problem)
         for g in groups:

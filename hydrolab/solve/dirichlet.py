@@ -160,8 +160,8 @@ class DirichletSolver:
         values' share of their free rows, remembered under ``key`` and recomputed only when g
         changes (it does not, step after step, for constant boundary values)."""
         last = self._lift.get(key)
-        if last is None or (last[0] != g).any():               # (same shape: the fixed dofs)
-            last = self._lift[key] = (g.copy(), tuple(b @ g for b in blocks))
+        if last is None or last[0] != g.tobytes():     # bit for bit (same shape: the fixed dofs)
+            last = self._lift[key] = (g.tobytes(), tuple(b @ g for b in blocks))
         return last[1]
 
     def reduce(self, a, both: bool = False):

@@ -50,7 +50,8 @@ def initial_state(system, t0: float = 0.0) -> State:
     fixed, g = system.fixed(), system.fixed_values(t0)
     c[fixed[fixed >= n] - n] = g[fixed >= n]
     f_s, _ = system.loads(t0)
-    rhs, g_u = f_s - system.coupling * (system.M @ c), g[fixed < n]
+    rhs = f_s - system.coupling * (system.M @ c) if c.any() else f_s   # (M not made for c = 0)
+    g_u = g[fixed < n]
     if not (rhs.any() or g_u.any()):
         return State(np.zeros(system.u_shape), c)
     solver = DirichletSolver(n, fixed[fixed < n], ties=system.ties())
@@ -62,13 +63,13 @@ def state_of(system, y: np.ndarray) -> State:
     """The :class:`State` of y = [u, c] (copies), its plates' displacements read off the
     shared unknown of each."""
     u = y[:system.n_u].reshape(system.u_shape).copy()
-    return State(u, y[system.n_u:].copy(), np.array([y[g[0]] for g in system.ties()]))
+    return State(u, y[system.n_u:].copy(), y[system.plate_unknowns])
 
 
 def check_finite(y: np.ndarray, n_u: int, step: int, t: float) -> None:
     """Raise FloatingPointError naming the step, the time and the field if y has NaN or Inf."""
-    if np.isfinite(y).all():                      # one pass in the common case
-        return
+    if np.isfinite(y.sum()):                      # one pass in the common case (a sum that
+        return                                    # overflows is looked at closer below)
     bad = {name: int(np.sum(~np.isfinite(part))) for name, part in (("c", y[n_u:]), ("u", y[:n_u]))}
     if any(bad.values()):
         where = " and ".join(f"{n} non-finite value(s) in {f}" for f, n in bad.items() if n)
