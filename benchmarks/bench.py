@@ -115,12 +115,13 @@ def _peer_tables(case, part) -> list[str]:
         rows = [f"| ≤ {b['level']:.0e} | — | — | no {b['missing']} setting reaches it in the "
                 "sweep | — |" if "missing" in b else
                 f"| ≤ {b['level']:.0e} | {b['ours']} ({b['ours_time']:.4f} s) | {b['peer']} "
-                f"({b['peer_time']:.4f} s) | **{b['ratio']:.2f}** | "
+                f"({b['peer_time']:.4f} s) | **{b['ratio']:.2f}** ({b.get('rounds', '—')}) | "
                 f"{'met' if b['met'] else 'NOT met'} |" for b in part["best_vs_best"]]
         target = case["best_vs_best"][0].get("target", "—")
-        lines += _table(f"Best against best (medians of alternating runs; ratio = peer / "
-                        f"hydrolab; target ≥ {target}):", ("level", "hydrolab", "peer", "ratio",
-                                                          "target"), rows)
+        lines += _table(f"Best against best (medians of alternating runs, at least {wp.DUEL} "
+                        f"rounds and {wp.DUEL_SECONDS:g} s a side, at most {wp.DUEL_MAX}; ratio = "
+                        f"peer / hydrolab (rounds); target ≥ {target}):",
+                        ("level", "hydrolab", "peer", "ratio", "target"), rows)
     if part.get("same"):
         rows = [f"| {r['setting']} | {r['ours_time']:.4f} | {r['peer_time']:.4f} | "
                 f"**{r['ratio']:.2f}** | {r['ours_error']:.4e}, {r['peer_error']:.4e} |"
@@ -285,6 +286,8 @@ def main(argv=None) -> int:
         return 0
     t0 = time.perf_counter()
     sections = {}
+    if args.quick:                      # a quick run's duels: their five rounds only
+        wp.DUEL_SECONDS = 0.0
 
     def timed(name, fn, *a):
         start = time.perf_counter()

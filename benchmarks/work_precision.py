@@ -8,8 +8,9 @@ to end (problem, assembly, initial state, factorizations, steps).
 - A sweep times every setting (median of ``repeat`` runs) and names the cheapest one per
   error level, for hydrolab and for the peer.
 - **Best against best**: at each of the levels 1e-3, 3e-4 and 1e-4, the cheapest hydrolab
-  setting and the cheapest peer setting are timed again, alternately (``DUEL`` rounds), and
-  the ratio is that of the medians: what a user gains.
+  setting and the cheapest peer setting are timed again, alternately (at least ``DUEL``
+  rounds, and until each side has run ``DUEL_SECONDS``, at most ``DUEL_MAX``), and the
+  ratio is that of the medians: what a user gains.
 - **Same discretisation, same solver**: matched settings (same mesh, element, scheme, steps;
   SuperLU with a minimum-degree ordering in both) timed alternately; the two errors agree to
   round-off, which is checked: the code's own efficiency.
@@ -48,7 +49,9 @@ LEVELS = (1e-2, 1e-3, 3e-4, 1e-4, 1e-5)
 TARGET_LEVELS = (1e-3, 3e-4, 1e-4)    # where the ratios are taken
 TARGET_1D = 2.0                       # hydrolab at least 2× the best peer in 1D (the baseline)
 TARGET_2D = 1.5                       # ... and 1.5× the best of scikit-fem and of NGSolve in 2D
-DUEL = 5                              # alternating rounds of a final comparison
+DUEL = 5                              # alternating rounds of a final comparison, at least ...
+DUEL_SECONDS = 1.0                    # ... and until each side has run this long (s) ...
+DUEL_MAX = 51                         # ... in at most this many rounds
 REPEAT_BELOW = 0.3                    # s: a setting faster than this is timed ``repeat`` times
 
 
@@ -62,15 +65,24 @@ def median_time(fn, repeat=3):
     return statistics.median(times), out
 
 
-def interleaved(fns: dict, rounds: int = DUEL) -> dict:
-    """Median wall time of each of ``fns`` (name -> callable), the calls alternating."""
+def interleaved(fns: dict, rounds: int = DUEL, seconds: float | None = None,
+                most: int = DUEL_MAX) -> dict:
+    """Median wall time of each of ``fns`` (name -> callable), the calls alternating: at
+    least ``rounds`` rounds, more while a side has run less than ``seconds`` in all (a run of
+    a few ms is timed about a hundred times: the median of five moved by 30 % between runs
+    on a shared machine), at most ``most``; ``"rounds"`` says how many.  ``seconds``:
+    ``DUEL_SECONDS`` by default (a quick run sets it to 0)."""
+    seconds = DUEL_SECONDS if seconds is None else seconds
     times = {k: [] for k in fns}
-    for _ in range(rounds):
+    while len(times[next(iter(fns))]) < rounds or (
+            min(sum(v) for v in times.values()) < seconds and len(times[next(iter(fns))]) < most):
         for k, fn in fns.items():
             t0 = time.perf_counter()
             fn()
             times[k].append(time.perf_counter() - t0)
-    return {k: statistics.median(v) for k, v in times.items()}
+    out = {k: statistics.median(v) for k, v in times.items()}
+    out["rounds"] = len(times[next(iter(fns))])
+    return out
 
 
 def _last(run):
@@ -127,7 +139,7 @@ def _best_vs_best(ours, peer, runs, target):
         t = interleaved({"ours": runs[a["setting"]], "peer": runs[b["setting"]]})
         out.append({"level": level, "ours": a["setting"], "ours_error": a["error"],
                     "ours_time": t["ours"], "peer": b["setting"], "peer_error": b["error"],
-                    "peer_time": t["peer"], "ratio": t["peer"] / t["ours"],
+                    "peer_time": t["peer"], "ratio": t["peer"] / t["ours"], "rounds": t["rounds"],
                     "target": target, "met": t["peer"] / t["ours"] >= target})
     return out
 
@@ -139,7 +151,8 @@ def _same(pairs):
         e_ours, e_peer = ours()(), peer()()
         t = interleaved({"ours": ours, "peer": peer})
         out.append({"setting": label, "ours_time": t["ours"], "peer_time": t["peer"],
-                    "ratio": t["peer"] / t["ours"], "ours_error": e_ours, "peer_error": e_peer})
+                    "ratio": t["peer"] / t["ours"], "ours_error": e_ours, "peer_error": e_peer,
+                    "rounds": t["rounds"]})
     return out
 
 

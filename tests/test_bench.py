@@ -79,6 +79,7 @@ def _check_peer(part, agree):
         if "missing" not in duel:
             assert duel["ours_error"] <= duel["level"] and duel["peer_error"] <= duel["level"]
             assert duel["ratio"] == duel["peer_time"] / duel["ours_time"]
+            assert duel["rounds"] == 5                   # a quick run: its five rounds only
 
 
 def _check_scaling(scaling):
@@ -107,6 +108,36 @@ def _check_scaling(scaling):
     assert len(targets) == 3                                 # 1e4 end to end; BE, BDF2 memory
     assert all(t["met"] == (t["value"] >= 1.3 if "end to end" in t["what"] else t["value"] <= 1)
                for t in targets)
+
+
+def test_a_duel_runs_its_rounds_then_until_each_side_has_run_long_enough(monkeypatch):
+    """At least ``rounds`` alternating rounds; more while either side has run less than
+    ``seconds`` in all (the slower side reaches it first, the faster decides), never more
+    than ``most``; the medians are of every round.  The clock is a counter here: each call
+    of a side advances it by that side's cost."""
+    sys.path.insert(0, str(BENCH.parent))
+    import work_precision as wp
+    clock = [0.0]
+    monkeypatch.setattr(wp.time, "perf_counter", lambda: clock[0])
+    calls = {"fast": 0, "slow": 0}
+
+    def side(name, cost):
+        def run():
+            calls[name] += 1
+            clock[0] += cost * calls[name]           # the k-th call costs k · cost
+        return run
+    out = wp.interleaved({"fast": side("fast", 0.01), "slow": side("slow", 0.1)}, rounds=5,
+                         seconds=1.0, most=51)
+    # the fast side has run 0.01 · k(k+1)/2 s after k rounds: 1 s first at k = 14
+    assert out["rounds"] == 14 and calls == {"fast": 14, "slow": 14}
+    # medians of the costs 1..14 (the clock's differences carry its sums' round-off)
+    assert abs(out["fast"] - 0.075) < 1e-12 and abs(out["slow"] - 0.75) < 1e-12
+    calls.update(fast=0, slow=0)
+    assert wp.interleaved({"fast": side("fast", 0.01), "slow": side("slow", 0.1)},
+                          rounds=5, seconds=0.0)["rounds"] == 5
+    calls.update(fast=0, slow=0)
+    assert wp.interleaved({"fast": side("fast", 1e-6), "slow": side("slow", 1e-6)},
+                          rounds=5, seconds=1.0, most=9)["rounds"] == 9
 
 
 GALLERY = BENCH.with_name("gallery_cost.py")
