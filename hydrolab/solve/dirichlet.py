@@ -88,7 +88,8 @@ class DirichletSolver:
             self._size_of[key] = size
         if key not in self._factors:
             kind = solver or self.solver
-            a = sp.csr_matrix(build())
+            a = build()
+            a = a if sp.isspmatrix_csr(a) else sp.csr_matrix(a)
             chosen = available_direct(self.n_kept, a.nnz) if kind == "auto" else kind
             reduction = self._reduction(a, dense=chosen == "dense")   # small: scattered densely
             sparse_plan = chosen not in ("dense", "lu")
