@@ -83,6 +83,9 @@ def test_a_small_plan_keeps_its_maps_and_a_large_one_makes_them_anew(monkeypatch
         assert np.array_equal(first, fresh._full_slots(test, trial))
         assert (first is again) == (limit > 0) and (not first.flags.writeable) == (limit > 0)
         assert np.array_equal(plan._block_layout(test, trial)[1], fresh._columns(test, trial))
+        # the whole pattern's indices (made in one pass) hold each block's columns at its slots
+        assert np.array_equal(plan.indices[first], fresh._columns(test, trial)
+                              + (plan.n_u if trial == "c" else 0))
     rng = np.random.default_rng(3)
     k = rng.standard_normal((m.n_el, 9, 9))
     direct = sp.coo_matrix((k.ravel(), (np.repeat(m.cells, 9, axis=1).ravel(),

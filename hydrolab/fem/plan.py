@@ -57,13 +57,21 @@ class Plan:
         self.index = np.int32 if self.nnz < 2**31 - 1 else np.int64    # as scipy would store
         self.indptr = indptr.astype(self.index)
         self.nnz_u = int(self.indptr[self.n_u])          # the entries of the u rows
-        self.indices = np.empty(self.nnz, dtype=self.index)
-        for test in FIELDS:
-            for trial in FIELDS:
-                self.indices[self.to_full(test, trial)] = self._block_layout(test, trial)[1] + (
-                    self.n_u if trial == "c" else 0)
+        self.indices = self._full_indices()
         # read-only: the matrices of the plan share these two arrays (no copy per matrix)
         self.indptr.flags.writeable = self.indices.flags.writeable = False
+
+    def _full_indices(self) -> np.ndarray:
+        """The whole pattern's column indices, (nnz,): node i's row of columns (the u
+        columns dim·j + s of its neighbours j, then their c columns n_u + j) once for each
+        of its dim u rows, then once for its c row (in one scatter and one gather)."""
+        d, n_pairs, deg = self.dim, self._pairs.size, self._deg
+        start = (d + 1) * self._first                       # node i's row of columns in ``row``
+        row = np.empty((d + 1) * n_pairs, dtype=self.index)
+        row[_ragged(start, d * deg, d * n_pairs)] = (d * self._j[:, None] + np.arange(d)).ravel()
+        row[_ragged(start + d * deg, deg, n_pairs)] = self.n_u + self._j
+        u_rows = _ragged(np.repeat(start, d), np.repeat((d + 1) * deg, d), d * row.size)
+        return np.concatenate([row[u_rows], row])
 
     def _width(self, field: str) -> int:
         if field not in FIELDS:
