@@ -19,7 +19,8 @@ from ..nearby import Nearby, usable
 
 class Operators:
     """Row blocks (n, n_u + n_c) of a :class:`~hydrolab.problem.System`:
-    ``equilibrium`` [K_s, χRTβ M], ``capacity`` [c0β Mᵀ, X], ``diffusion`` [0, K_c]."""
+    ``equilibrium`` [K_s, χRTβ M], ``capacity`` [c0β Mᵀ, X], ``diffusion`` [0, K_c] (CSR,
+    each made when first asked for; a step multiplies by :attr:`products`)."""
 
     step_index = 0                    # the step being taken (for messages), set by the integrator
     once: frozenset = frozenset()     # step sizes the grid uses once, set by the integrator
@@ -47,8 +48,9 @@ class Operators:
     @cached_property
     def products(self) -> dict:
         """The "capacity" and "diffusion" rows as the step's products use them: dense arrays
-        up to ``sizes.DENSE_UP_TO`` unknowns (there a CSR product's call costs 4 µs, three
-        times the dense product, and no CSR row block is made), the CSR row blocks above."""
+        up to ``sizes.DENSE_UP_TO`` unknowns (a CSR product's call costs 2.7 µs on a 17 × 34
+        block against 1.0 µs dense, and 3.7 against 3.0 µs at 100 × 200; no CSR row block is
+        made), the CSR row blocks above."""
         if self.plan.n > sizes.DENSE_UP_TO:
             return {"capacity": self.capacity, "diffusion": self.diffusion}
         return {name: self.plan.row_dense(self.values[name], "c")
