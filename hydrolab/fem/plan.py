@@ -200,7 +200,9 @@ class Plan:
         return {}
 
     def block(self, values: np.ndarray, test: str, trial: str) -> sp.csr_matrix:
-        """The (test × trial) block of ``values`` (block nnz,) as CSR: K_s is ("u", "u")."""
+        """The (test × trial) block of ``values`` (block nnz,) as CSR: K_s is ("u", "u")
+        (its row pointers, and on a small plan its indices, the plan's read-only arrays: as
+        for :meth:`csr`, change the pattern of a ``copy()``)."""
         indptr, indices = self._block_layout(test, trial)
         shape = (self._width(test) * self.n_nodes, self._width(trial) * self.n_nodes)
         out = sp.csr_matrix((values, indices, indptr), shape=shape)
