@@ -174,12 +174,9 @@ class Symmetric:
         r, c = _rows_of(self), self.indices
         if self.mirror is not None and self.sorted_rows:
             # column j of the upper triangle is row j's lower part transposed, in order: the
-            # lower entries (the mirrors) by position, each mapped back to the upper entry it
-            # mirrors by the inverse of ``mirror`` (a scatter: no sort)
+            # lower entries by position, each read at its transpose (no sort)
             low = np.flatnonzero(r >= c)
-            back = np.empty(r.size, dtype=index_type(r.size))
-            back[self.mirror] = np.arange(self.mirror.size, dtype=back.dtype)
-            up = small(np.flatnonzero(self.upper_keep), r.size).take(back.take(low))
+            up = small(self.transpose.take(low), r.size)
             rows, per = c.take(low), r.take(low)
         else:
             up = np.flatnonzero(r <= c)
