@@ -15,7 +15,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..fem.ties import kept_positions, tie_matrix
-from .linsolve import Factorized, available_direct
+from .linsolve import Factorized, factored_densely
 from .pattern import Block, Symmetric, index_type, kept, same_pattern
 
 
@@ -90,9 +90,9 @@ class DirichletSolver:
             kind = solver or self.solver
             a = build()
             a = a if sp.isspmatrix_csr(a) else sp.csr_matrix(a)
-            chosen = available_direct(self.n_kept, a.nnz) if kind == "auto" else kind
-            reduction = self._reduction(a, dense=chosen == "dense")   # small: scattered densely
-            sparse_plan = chosen not in ("dense", "lu")
+            dense = factored_densely(kind, self.n_kept)
+            reduction = self._reduction(a, dense=dense)           # small: scattered densely
+            sparse_plan = not dense and kind != "lu"
             a, a_fd = reduction(a, rows, shared=sparse_plan)   # the factor's: indices shared
             plan = reduction.symmetric if sparse_plan else None
             self._factors[key] = (Factorized(a, kind, self.n_u_free, overwrite=True, plan=plan),

@@ -51,6 +51,13 @@ def available_direct(n: int, entries: int) -> str:
     return "qdldl"
 
 
+def factored_densely(kind: str, n: int) -> bool:
+    """Whether ``kind`` factors an n × n matrix densely: "dense", or "auto" up to
+    DENSE_UP_TO unknowns (which sparse kind "auto" picks above is :class:`Factorized`'s, from
+    the entries of the matrix it factors)."""
+    return kind == "dense" or (kind == "auto" and n <= DENSE_UP_TO)
+
+
 class Factorized:
     """solve(b) for a sparse matrix A (n, n) that is symmetric after Jacobi scaling.
 

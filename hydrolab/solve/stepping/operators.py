@@ -14,6 +14,7 @@ import scipy.sparse as sp
 
 from ... import sizes
 from ..dirichlet import DirichletSolver
+from ..linsolve import factored_densely
 from ..nearby import Nearby, usable
 
 
@@ -135,7 +136,7 @@ class Operators:
         """Whether the run's solver makes factors the iteration may use (decided once)."""
         kind = self.linear.solver
         if kind == "auto":              # every sparse kind "auto" picks is usable, dense is not
-            return self.linear.n_kept > sizes.DENSE_UP_TO
+            return not factored_densely(kind, self.linear.n_kept)
         return usable(kind)
 
     @cached_property
