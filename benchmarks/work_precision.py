@@ -73,16 +73,14 @@ def interleaved(fns: dict, rounds: int = DUEL, seconds: float | None = None,
     on a shared machine), at most ``most``; ``"rounds"`` says how many.  ``seconds``:
     ``DUEL_SECONDS`` by default (a quick run sets it to 0)."""
     seconds = DUEL_SECONDS if seconds is None else seconds
-    times = {k: [] for k in fns}
-    while len(times[next(iter(fns))]) < rounds or (
-            min(sum(v) for v in times.values()) < seconds and len(times[next(iter(fns))]) < most):
+    times, done = {k: [] for k in fns}, 0
+    while done < rounds or (done < most and min(sum(v) for v in times.values()) < seconds):
         for k, fn in fns.items():
             t0 = time.perf_counter()
             fn()
             times[k].append(time.perf_counter() - t0)
-    out = {k: statistics.median(v) for k, v in times.items()}
-    out["rounds"] = len(times[next(iter(fns))])
-    return out
+        done += 1
+    return {**{k: statistics.median(v) for k, v in times.items()}, "rounds": done}
 
 
 def _last(run):
