@@ -22,8 +22,9 @@ PARDISO_FROM = 120_000
 # Chebyshev iterations on a nearby step size's factor beyond which a step size is factored
 # itself (hydrolab.solve.nearby); 0: every step size factored
 NEARBY_ITERATIONS = 12
-# pattern entries up to which a sparsity plan keeps its blocks' index maps (at most 6 bytes an
-# entry: 0.4 MiB) instead of making them at each use (11-15 µs each on a 1D mesh, where a run
+# pattern entries up to which a sparsity plan keeps its blocks' index maps (the four blocks'
+# slots in the pattern and their column indices, int32: 8 bytes an entry, 0.5 MiB at most)
+# instead of making them at each use (11-15 µs each on a 1D mesh, where a run
 # makes nine; at 10⁶ unknowns, kept, they would be 0.1 GB beside the factor)
 KEEP_MAPS_UP_TO = 1 << 16
 
