@@ -137,7 +137,6 @@ def _budget(s, ops) -> dict:
             "the free block's indices and its mask on the pattern": 4 * big_f + big,
             "the upper triangle's mask and mirror positions": big_f + 4 * tri,
             "the factor's input triangle and its kept CSC gathers": (8 + 4) * tri + 8 * tri,
-            "the initial state's coupling block": 12 * plan.block_nnz("u", "c"),
             "the node graph": 20 * pairs + 4 * n_el * nen**2,
             "the mesh and 16 vectors of the unknowns": 8 * 3 * s.n_c + 32 * n_el + 16 * 8 * (s.n_u + s.n_c)}
 
@@ -145,7 +144,8 @@ def _budget(s, ops) -> dict:
 def test_the_memory_alive_at_the_factorization_is_what_a_run_must_hold(monkeypatch):
     """At the numerical factorization of a 19,683-unknown Q4 plate (N = 522,729 pattern
     entries) the live NumPy memory is within 2 % of the arrays a run must hold
-    (:func:`_budget`: about 53 B per pattern entry).  A copy of the pattern kept by mistake
+    (:func:`_budget`: about 52 B per pattern entry; the initial state
+    makes no coupling block M when c starts at zero).  A copy of the pattern kept by mistake
     is 4 B an entry (a transpose map, the placement), the step matrix kept beside its
     factor 12 B: each fails it."""
     import qdldl
