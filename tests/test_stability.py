@@ -319,11 +319,12 @@ def test_nan_in_a_step_is_named():
 
 
 def test_finite_values_whose_sum_overflows_pass_and_an_inf_is_named():
-    """The check's one pass is a sum: finite values that overflow it are looked at value by
-    value and pass; an infinite displacement is still named."""
+    """Finite values pass however large (their sum overflows: the check reads each value,
+    not a sum), and an infinite displacement is named."""
     from hydrolab.solve import check_finite
     y = np.full(6, 1e308)
-    assert not np.isfinite(y.sum())
+    with np.errstate(over="ignore"):
+        assert not np.isfinite(y.sum())
     check_finite(y, 3, 2, 1.0)
     y[1] = -np.inf
     with pytest.raises(FloatingPointError, match=r"^step 2 \(t = 1 s\): 1 non-finite value\(s\) in u"):
@@ -385,8 +386,12 @@ def test_stability_map_orders_the_schemes():
 
 
 def test_overflowing_run_stops_with_the_guard_not_a_warning():
-    """Run the ill-posed tiny case until it overflows: the guard names the step and field."""
-    r = st.unguarded_blow_up(n_steps=2000)
+    """Run the ill-posed tiny case until it overflows: the guard names the step and field,
+    and no NumPy RuntimeWarning comes before it (the guard's own check reads the values
+    without arithmetic on them)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        r = st.unguarded_blow_up(n_steps=2000)
     assert r["error"].startswith("step ") and "non-finite value(s) in c" in r["error"]
 
 

@@ -68,8 +68,8 @@ def state_of(system, y: np.ndarray) -> State:
 
 def check_finite(y: np.ndarray, n_u: int, step: int, t: float) -> None:
     """Raise FloatingPointError naming the step, the time and the field if y has NaN or Inf."""
-    if np.isfinite(y.sum()):                      # one pass in the common case (a sum that
-        return                                    # overflows is looked at closer below)
+    if np.isfinite(y).all():                      # one pass in the common case
+        return
     bad = {name: int(np.sum(~np.isfinite(part))) for name, part in (("c", y[n_u:]), ("u", y[:n_u]))}
     if any(bad.values()):
         where = " and ".join(f"{n} non-finite value(s) in {f}" for f, n in bad.items() if n)
